@@ -1,0 +1,3 @@
+"""The vehicle model: symbolic derivation, code generation, compiled loading."""
+
+from .compiled import CompiledModel, load  # noqa: F401

@@ -1,0 +1,130 @@
+"""Load (generating on first use) the compiled right-hand side of the vehicle model.
+
+Generated modules are cached by the model hash (:func:`codegen.model_hash`): a
+change of the model source regenerates them; a parameter edit does not. The
+cache directory is ``$RAILHUNT_CACHE`` or ``~/.cache/railhunt``; the pipeline's
+``model`` stage writes into ``results/<run>/model/<creep>/`` instead and later
+stages load from there.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from types import ModuleType
+
+import numpy as np
+
+from .. import __version__
+from ..io import atomic_write_text
+from . import codegen
+
+MODULE_FILE = "generated_model.py"
+MANIFEST_FILE = "manifest.json"
+
+
+def default_cache_dir() -> Path:
+    env = os.environ.get("RAILHUNT_CACHE")
+    return Path(env) if env else Path.home() / ".cache" / "railhunt"
+
+
+@dataclass(frozen=True)
+class CompiledModel:
+    """The compiled vehicle model for one creep law.
+
+    Attributes ``rhs(x, c, V, out)`` and ``jac(x, c, V, out)`` are numba functions
+    taking the coefficient vector ``c = prepare(p)``; they can be passed to other
+    numba functions (the RK4 integrator). The methods below allocate and are for
+    convenience outside hot loops.
+    """
+
+    creep: str
+    model_hash: str
+    module: ModuleType
+    path: Path
+
+    @property
+    def rhs(self):
+        return self.module.rhs
+
+    @property
+    def jac(self):
+        return self.module.jac
+
+    @property
+    def prepare(self):
+        return self.module.prepare
+
+    def coefficients(self, p: np.ndarray) -> np.ndarray:
+        return self.module.prepare(np.ascontiguousarray(p, dtype=np.float64))
+
+    def f(self, x: np.ndarray, p: np.ndarray, V: float, c: np.ndarray | None = None) -> np.ndarray:
+        """F(x; p, V) (allocating)."""
+        c = self.coefficients(p) if c is None else c
+        out = np.empty(x.shape[0])
+        self.module.rhs(np.ascontiguousarray(x, dtype=np.float64), c, float(V), out)
+        return out
+
+    def J(self, x: np.ndarray, p: np.ndarray, V: float, c: np.ndarray | None = None) -> np.ndarray:
+        """dF/dx (allocating)."""
+        c = self.coefficients(p) if c is None else c
+        out = np.empty((x.shape[0], x.shape[0]))
+        self.module.jac(np.ascontiguousarray(x, dtype=np.float64), c, float(V), out)
+        return out
+
+
+def generate(creep: str, directory: Path | str) -> Path:
+    """Write the generated module and its manifest for ``creep`` into ``directory``."""
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    src = codegen.generate_source(creep)
+    atomic_write_text(directory / MODULE_FILE, src)
+    manifest = {
+        "creep": creep,
+        "model_hash": codegen.model_hash(creep),
+        "generator_version": codegen.GENERATOR_VERSION,
+        "railhunt_version": __version__,
+        "module": MODULE_FILE,
+    }
+    atomic_write_text(directory / MANIFEST_FILE, json.dumps(manifest, indent=2) + "\n")
+    return directory / MODULE_FILE
+
+
+def _import(path: Path, name: str) -> ModuleType:
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.spec_from_file_location(name, path)
+    mod = importlib.util.module_from_spec(spec)
+    assert spec.loader is not None
+    spec.loader.exec_module(mod)
+    sys.modules[name] = mod
+    return mod
+
+
+def load(creep: str, directory: Path | str | None = None) -> CompiledModel:
+    """The compiled model for ``creep`` ("linear" or "heuristic").
+
+    With ``directory`` (the pipeline's model stage output), load from there and
+    refuse a stale module; without, use the cache and generate on a miss.
+    """
+    mh = codegen.model_hash(creep)
+    if directory is None:
+        directory = default_cache_dir() / f"model-{mh}" / creep
+        if not (directory / MANIFEST_FILE).exists():
+            generate(creep, directory)
+    directory = Path(directory)
+    try:
+        manifest = json.loads((directory / MANIFEST_FILE).read_text())
+    except FileNotFoundError:
+        raise FileNotFoundError(f"no generated model in {directory}: run the 'model' stage first") from None
+    if manifest.get("model_hash") != mh or manifest.get("creep") != creep:
+        raise RuntimeError(
+            f"generated model in {directory} is stale (hash {manifest.get('model_hash')}, "
+            f"creep {manifest.get('creep')}; the source gives {mh}, {creep}): rerun the 'model' stage"
+        )
+    mod = _import(directory / manifest["module"], f"railhunt_generated_{creep}_{mh}")
+    return CompiledModel(creep=creep, model_hash=mh, module=mod, path=directory)

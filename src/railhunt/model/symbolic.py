@@ -1,0 +1,344 @@
+"""Symbolic equations of motion of the 31-DOF vehicle (Kim & Seok 2010, Eqs. 1-2, App. A).
+
+Parameters stay symbols (:data:`railhunt.params.MODEL_PARAMS`), so the generated
+code never has to be regenerated after a parameter edit.
+
+Structure of the model, chosen so that each fact lives in one place:
+
+* **Suspension** (App. A.1-A.3): every spring and damper is an *element* with a
+  stiffness (or damping) coefficient, a direction (x, y or z), the two bodies it
+  joins and the point where it sits. Its deflection is the difference of the
+  small-motion displacements of that point on the two bodies; forces and moments
+  follow from the element's energy ``k d^2 / 2`` (Rayleigh ``c d'^2 / 2``), so each
+  element acts equally and oppositely on the two bodies by construction and the
+  stiffness and damping matrices are symmetric. This replaces the printed,
+  typo-laden Eqs. (A.1)-(A.14); docs/model.md lists the differences.
+* **Wheelset local forces** (Eqs. 2a-2d, App. A.4-A.8): wheel-rail contact of one
+  wheelset as a function of its own 8 states only: creepages and Kalker's linear
+  creep (A.26-A.31), rotation into the track frame (A.16-A.25), normal forces
+  (A.34-A.35), contact position vectors (A.36-A.41), the saturation factor
+  ``alpha`` (A.32-A.33), flange force (A.15) and gyroscopic couples.
+* **Body forces**: gravity, centrifugal and cant terms of Eqs. (1a)-(2b).
+
+The non-smooth pieces, ``alpha(beta)`` and the flange dead band, are represented
+by the placeholder symbols ``alpha`` and ``F_t`` with their arguments ``beta``
+and ``y``: the code generator emits explicit branches for them, and
+:func:`full_rhs` substitutes ``Piecewise`` forms for reference evaluation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import sympy as sp
+
+from .. import dofs
+from ..params import MODEL_PARAMS
+
+#: parameter symbols by name
+P = {n: sp.Symbol(n, real=True) for n in MODEL_PARAMS}
+#: forward speed (m/s)
+V = sp.Symbol("V", positive=True)
+#: generalised coordinates and their rates
+Q = {n: sp.Symbol(n, real=True) for n in dofs.Q_NAMES}
+QD = {n: sp.Symbol("d_" + n, real=True) for n in dofs.Q_NAMES}
+
+#: local states of one wheelset, in the order the local force function takes them
+W_LOCAL = ("y", "z", "psi", "phi")
+WY, WZ, WPSI, WPHI = (sp.Symbol(c, real=True) for c in W_LOCAL)
+WDY, WDZ, WDPSI, WDPHI = (sp.Symbol("d_" + c, real=True) for c in W_LOCAL)
+W_STATES = (WY, WZ, WPSI, WPHI, WDY, WDZ, WDPSI, WDPHI)
+#: placeholders of the non-smooth pieces
+ALPHA = sp.Symbol("alpha", real=True)
+F_T = sp.Symbol("F_t", real=True)
+
+CREEP_LAWS = ("linear", "heuristic")
+
+
+# --------------------------------------------------------------------------- geometry
+def body_position(body: str) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+    """Nominal position of a body's mass centre (x forward, z up from the wheelset-centre plane).
+
+    Carbody at height ``h``, bogie frames at ``h_G`` and ``x = +/- L_c``, wheelsets
+    at ``x = x_bogie +/- L_t1`` (leading wheelset ahead).
+    """
+    if body == "c":
+        return (sp.S.Zero, sp.S.Zero, P["h"])
+    if body in dofs.BOGIES:
+        return (bogie_x(body), sp.S.Zero, P["h_G"])
+    bogie = dofs.WHEELSET_BOGIE[body]
+    return (bogie_x(bogie) + wheelset_sign(body) * P["L_t1"], sp.S.Zero, sp.S.Zero)
+
+
+def bogie_x(bogie: str) -> sp.Expr:
+    return P["L_c"] if bogie == "t1" else -P["L_c"]
+
+
+def wheelset_sign(ws: str) -> int:
+    """+1 for a leading wheelset (j = 1), -1 for a trailing one (j = 2)."""
+    return 1 if ws[-1] == "1" else -1
+
+
+def point_displacement(body: str, point, rates: bool = False) -> sp.Matrix:
+    """Small-motion displacement (or velocity) of a point fixed in a body.
+
+    ``u = (0, y, z) + theta x r`` with ``theta = (phi, gamma, psi)`` and ``r`` the
+    point relative to the body's mass centre (wheelsets have no pitch).
+    """
+    S = QD if rates else Q
+    coords = dofs.BODY_COORDS[body]
+    g = lambda c: S[f"{c}_{body}"] if c in coords else sp.S.Zero  # noqa: E731
+    r = sp.Matrix(point) - sp.Matrix(body_position(body))
+    theta = sp.Matrix([g("phi"), g("gamma"), g("psi")])
+    return sp.Matrix([0, g("y"), g("z")]) + theta.cross(r)
+
+
+@dataclass(frozen=True)
+class Element:
+    """A linear spring or damper joining two bodies at a point.
+
+    ``coef`` is the stiffness (N/m) or damping (N s/m) of one element, ``count`` how
+    many identical elements act in parallel, ``axis`` 0/1/2 for x/y/z.
+    """
+
+    name: str
+    kind: str  # "spring" or "damper"
+    coef: sp.Expr
+    axis: int
+    body_a: str
+    body_b: str
+    point: tuple
+    count: int = 1
+
+    def deflection(self, rates: bool = False) -> sp.Expr:
+        ua = point_displacement(self.body_a, self.point, rates)
+        ub = point_displacement(self.body_b, self.point, rates)
+        return sp.expand(ub[self.axis] - ua[self.axis])
+
+
+def suspension_elements() -> list[Element]:
+    """All primary and secondary springs and dampers of the vehicle."""
+    p = P
+    els: list[Element] = []
+    z_s = p["h_G"] + p["h_0"]  # secondary suspension height above the wheelset centres
+    for bog in dofs.BOGIES:
+        x = bogie_x(bog)
+        els += [
+            Element(f"K_sy/{bog}", "spring", p["K_sy"], 1, "c", bog, (x, 0, z_s), 2),
+            Element(f"C_sy/{bog}", "damper", p["C_sy"], 1, "c", bog, (x, 0, z_s), 2),
+        ]
+        for side, s in (("L", 1), ("R", -1)):
+            els += [
+                Element(f"K_sx/{bog}/{side}", "spring", p["K_sx"], 0, "c", bog, (x, s * p["b_c1"], z_s)),
+                Element(f"C_sx/{bog}/{side}", "damper", p["C_sx"], 0, "c", bog, (x, s * p["b_c2"], z_s)),
+                Element(f"K_sz/{bog}/{side}", "spring", p["K_sz"], 2, "c", bog, (x, s * p["b_c3"], z_s)),
+                Element(f"C_sz/{bog}/{side}", "damper", p["C_sz"], 2, "c", bog, (x, s * p["b_c4"], z_s)),
+            ]
+    for ws in dofs.WHEELSETS:
+        bog = dofs.WHEELSET_BOGIE[ws]
+        sj = wheelset_sign(ws)
+        xw = body_position(ws)[0]
+        els += [
+            # lateral spring offset L_w outward from the axle; lateral damper at arm L_t2
+            Element(f"K_py/{ws}", "spring", p["K_py"], 1, bog, ws, (xw + sj * p["L_w"], 0, 0), 2),
+            Element(f"C_py/{ws}", "damper", p["C_py"], 1, bog, ws, (bogie_x(bog) + sj * p["L_t2"], 0, 0), 2),
+        ]
+        for side, s in (("L", 1), ("R", -1)):
+            els += [
+                Element(f"K_px/{ws}/{side}", "spring", p["K_px"], 0, bog, ws, (xw, s * p["b_t1"], 0)),
+                Element(f"C_px/{ws}/{side}", "damper", p["C_px"], 0, bog, ws, (xw, s * p["b_t2"], 0)),
+                Element(f"K_pz/{ws}/{side}", "spring", p["K_pz"], 2, bog, ws, (xw, s * p["b_t3"], 0)),
+                Element(f"C_pz/{ws}/{side}", "damper", p["C_pz"], 2, bog, ws, (xw, s * p["b_t4"], 0)),
+            ]
+    return els
+
+
+def element_forces(el: Element) -> dict[str, sp.Expr]:
+    """Generalised forces of one element on every coordinate it touches.
+
+    ``Q_k = -count * coef * d * dd/dq_k`` with ``d`` the deflection (spring) or
+    deflection rate (damper); for a damper ``dd'/dq'_k = dd/dq_k``.
+    """
+    d = el.deflection(rates=(el.kind == "damper"))
+    d_q = el.deflection(rates=False)
+    out: dict[str, sp.Expr] = {}
+    for n in dofs.Q_NAMES:
+        dd = sp.diff(d_q, Q[n])
+        if dd != 0:
+            out[n] = sp.expand(-el.count * el.coef * d * dd)
+    return out
+
+
+@lru_cache(maxsize=None)
+def suspension_forces() -> tuple[sp.Expr, ...]:
+    """Sum of all suspension generalised forces, one per coordinate (linear in q, q')."""
+    tot = {n: sp.S.Zero for n in dofs.Q_NAMES}
+    for el in suspension_elements():
+        for n, f in element_forces(el).items():
+            tot[n] += f
+    return tuple(sp.expand(tot[n]) for n in dofs.Q_NAMES)
+
+
+def suspension_matrices() -> tuple[sp.Matrix, sp.Matrix]:
+    """Stiffness and damping matrices: suspension forces = -(K q + C q')."""
+    f = sp.Matrix(suspension_forces())
+    qv = sp.Matrix([Q[n] for n in dofs.Q_NAMES])
+    qdv = sp.Matrix([QD[n] for n in dofs.Q_NAMES])
+    return -f.jacobian(qv), -f.jacobian(qdv)
+
+
+# --------------------------------------------------------------------------- inertia
+def mass_diagonal() -> tuple[sp.Expr, ...]:
+    """Diagonal of the mass matrix in coordinate order (Eqs. 1a-1e, 2a-2d)."""
+    inertia = {"y": "m", "z": "m", "psi": "I_{}z", "phi": "I_{}x", "gamma": "I_{}y"}
+    out = []
+    for n in dofs.Q_NAMES:
+        coord, body = n.split("_", 1)
+        tag = "c" if body == "c" else ("t" if body.startswith("t") else "w")
+        key = inertia[coord]
+        out.append(P[f"m_{tag}"] if key == "m" else P[key.format(tag)])
+    return tuple(out)
+
+
+def body_forces() -> tuple[sp.Expr, ...]:
+    """Gravity, centrifugal and cant terms of Eqs. (1a), (1b), (2a), (2b)."""
+    p = P
+    m = mass_diagonal()
+    out = []
+    for i, n in enumerate(dofs.Q_NAMES):
+        coord = n.split("_", 1)[0]
+        if coord == "y":
+            out.append(m[i] * (V**2 * p["curv"] - p["g"] * p["phi_se"]))
+        elif coord == "z":
+            out.append(m[i] * (-p["g"] - V**2 * p["phi_se"] * p["curv"]))
+        else:
+            out.append(sp.S.Zero)
+    return tuple(out)
+
+
+# --------------------------------------------------------------------------- contact
+@dataclass
+class WheelsetForces:
+    """Local generalised forces of one wheelset: lateral, vertical, yaw, roll.
+
+    ``forces`` depend on the 8 local states, ``V``, the parameters and the
+    placeholders ``alpha`` and ``F_t``; ``beta`` is the saturation argument
+    (A.33) and ``flange_arg`` the argument of the dead band (A.15).
+    """
+
+    forces: tuple[sp.Expr, sp.Expr, sp.Expr, sp.Expr]
+    beta: sp.Expr
+    flange_arg: sp.Expr
+    parts: dict = field(default_factory=dict)
+
+
+def wheelset_forces(creep: str) -> WheelsetForces:
+    """Wheel-rail and gyroscopic forces on one wheelset, Eqs. (2a)-(2d) with App. A.4-A.8.
+
+    Conical wheels on knife-edge rails, contact angle ``delta_0`` on both sides
+    with mirrored signs for the right wheel, rolling radii ``r_0 +/- conicity*y``,
+    small-angle forms. ``s = +1`` for the left wheel, ``-1`` for the right.
+    The saturation factor multiplies every creep force and moment component
+    (for ``creep="linear"`` it is 1).
+    """
+    if creep not in CREEP_LAWS:
+        raise ValueError(f"creep law {creep!r}: expected one of {CREEP_LAWS}")
+    p = P
+    lam, d0, r0, a = p["conicity"], p["delta_0"], p["r_0"], p["a"]
+    k = p["k_creep"]
+    f11, f12, f22, f33 = (k * p[n] for n in ("f_11", "f_12", "f_22", "f_33"))
+    c = p["curv"]
+    y, z, psi, phi = WY, WZ, WPSI, WPHI
+    dy, dpsi, dphi = WDY, WDPSI, WDPHI
+    alpha = ALPHA if creep == "heuristic" else sp.S.One
+
+    Fy = Fz = Mz = Mx = sp.S.Zero
+    beta_sides = []
+    parts = {}
+    for side, s in (("L", 1), ("R", -1)):
+        r = r0 + s * lam * y  # rolling radius
+        # Kalker's linear theory (A.26)-(A.31): creepages times V
+        xi_x = V * (1 + s * a * c - r / r0) - s * a * dpsi
+        xi_y = dy + r * dphi - V * psi
+        xi_sp = dpsi - V * c - s * V * d0 / r0
+        Fx_s = -f33 / V * xi_x
+        Fy_s = -f11 / V * xi_y - f12 / V * xi_sp
+        Mz_s = f12 / V * xi_y - f22 / V * xi_sp
+        # contact-plane normal: lateral component -(s*delta_0 + phi) per unit vertical (A.35)
+        tilt = s * d0 + phi
+        # creep forces in the track frame (A.16)-(A.25)
+        Fx_c = Fx_s - Fy_s * psi
+        Fy_c = Fx_s * psi + Fy_s
+        Fz_c = Fy_s * tilt
+        Mx_c = Mz_s * tilt * psi
+        Mz_c = Mz_s
+        # normal forces (A.34), (A.35), right wheel the mirror of the left
+        Nz = -p["K_rz"] * (z - s * lam * y + s * a * phi)
+        Ny = -Nz * tilt
+        # contact position vector (A.36)-(A.41)
+        Rx, Ry, Rz = -s * a * psi, s * a + r * phi, s * a * phi - r
+        # resultant on the wheelset
+        Fy += alpha * Fy_c + Ny
+        Fz += alpha * Fz_c + Nz
+        Mz += Rx * (alpha * Fy_c) - Ry * (alpha * Fx_c) + Rx * Ny + alpha * Mz_c
+        Mx += Ry * (alpha * Fz_c + Nz) - Rz * (alpha * Fy_c + Ny) + alpha * Mx_c
+        beta_sides.append(sp.sqrt(Fx_s**2 + Fy_s**2) / (p["mu"] * sp.sqrt(Ny**2 + Nz**2)))
+        parts[side] = dict(Fx_star=Fx_s, Fy_star=Fy_s, Mz_star=Mz_s, Nz=Nz, Ny=Ny)
+    # flange contact (A.15) acts laterally
+    Fy += -F_T
+    # gyroscopic couples of the spinning wheelset (wheel spin V/r_0), moved to the right-hand side
+    Mz += -p["I_wy"] * V * dphi / r0
+    Mx += -p["I_wy"] * V * (V * c - dpsi) / r0
+    beta = (beta_sides[0] + beta_sides[1]) / 2
+    return WheelsetForces((Fy, Fz, Mz, Mx), beta, y, parts)
+
+
+def saturation_piecewise(beta: sp.Expr) -> sp.Expr:
+    """Heuristic saturation factor, Eq. (A.32)."""
+    return sp.Piecewise((1 - beta / 3 + beta**2 / 27, beta <= 3), (1 / beta, True))
+
+
+def flange_piecewise(y: sp.Expr) -> sp.Expr:
+    """Flange contact force as a dead-band spring, Eq. (A.15)."""
+    K, d = P["K_ry"], P["delta"]
+    return sp.Piecewise((K * (y - d), y > d), (K * (y + d), y < -d), (0, True))
+
+
+def wheelset_substitution(ws: str) -> dict:
+    """Map local wheelset symbols to the global coordinates of wheelset ``ws``."""
+    sub = {}
+    for c, sym, dsym in zip(W_LOCAL, W_STATES[:4], W_STATES[4:]):
+        sub[sym] = Q[f"{c}_{ws}"]
+        sub[dsym] = QD[f"{c}_{ws}"]
+    return sub
+
+
+def full_rhs(creep: str) -> list[sp.Expr]:
+    """The complete right-hand side dx/dt = F(x; p, V) as 62 sympy expressions.
+
+    For reference evaluation and tests; the saturation and flange pieces appear as
+    ``Piecewise``. The generated numeric code must agree with this.
+    """
+    m = mass_diagonal()
+    f = list(suspension_forces())
+    b = body_forces()
+    wf = wheelset_forces(creep)
+    for ws in dofs.WHEELSETS:
+        sub = wheelset_substitution(ws)
+        alpha = saturation_piecewise(wf.beta.xreplace(sub)) if creep == "heuristic" else 1
+        ft = flange_piecewise(wf.flange_arg.xreplace(sub))
+        for c, force in zip(W_LOCAL, wf.forces):
+            i = dofs.q_index(f"{c}_{ws}")
+            f[i] += force.xreplace(sub).xreplace({ALPHA: alpha, F_T: ft})
+    acc = [(f[i] + b[i]) / m[i] for i in range(dofs.N_DOF)]
+    return [QD[n] for n in dofs.Q_NAMES] + acc
+
+
+def state_symbols() -> list[sp.Symbol]:
+    """The 62 state symbols in state order."""
+    return [Q[n] for n in dofs.Q_NAMES] + [QD[n] for n in dofs.Q_NAMES]
+
+
+def param_symbols() -> list[sp.Symbol]:
+    return [P[n] for n in MODEL_PARAMS]
