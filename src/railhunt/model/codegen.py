@@ -29,7 +29,7 @@ from ..params import MODEL_PARAMS
 from . import symbolic as S
 
 #: bump when the layout of the generated module changes
-GENERATOR_VERSION = "1"
+GENERATOR_VERSION = "2"
 
 
 def model_hash(creep: str) -> str:
@@ -93,7 +93,7 @@ def _wheelset_functions(creep: str) -> list[str]:
     names = ", ".join(s.name for s in st)
 
     # ---- forces
-    L += ["@njit(cache=True, fastmath=False)", "def wheelset_forces(s, c, V, out):",
+    L += ['@njit(cache=True, error_model="numpy")', "def wheelset_forces(s, c, V, out):",
           '    """Local forces of one wheelset: lateral, vertical, yaw, roll (Eqs. 2a-2d)."""']
     L += [f"    {names} = s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]"]
     used = _used_params(G + [wf.beta])
@@ -117,7 +117,7 @@ def _wheelset_functions(creep: str) -> list[str]:
         exprs += dGa + dbeta
     dGf = [sp.diff(g, S.F_T) for g in G]
     exprs += dGf
-    L += ["@njit(cache=True, fastmath=False)", "def wheelset_jacobian(s, c, V, out):",
+    L += ['@njit(cache=True, error_model="numpy")', "def wheelset_jacobian(s, c, V, out):",
           '    """d(wheelset_forces)/d(local states), 4 x 8, by the chain rule through alpha and F_t."""']
     L += [f"    {names} = s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]"]
     L += _unpack_params("    ", _used_params(exprs))
@@ -206,7 +206,7 @@ def generate_source(creep: str) -> str:
         f"N_STATES = {dofs.N_STATES}",
         "",
         "",
-        "@njit(cache=True)",
+        '@njit(cache=True, error_model="numpy")',
         "def prepare(p):",
         '    """Coefficient vector: p, then -K/m, -C/m, b0/m, b2/m entries."""',
         "    c = np.empty(N_COEF)",
@@ -222,7 +222,7 @@ def generate_source(creep: str) -> str:
     nq = dofs.N_DOF
     qn = [f"q[{i}]" for i in range(nq)]
     # ---- rhs
-    L += ["@njit(cache=True)", "def rhs(x, c, V, out):",
+    L += ['@njit(cache=True, error_model="numpy")', "def rhs(x, c, V, out):",
           '    """dx/dt = F(x; p, V) with c = prepare(p); writes into out (62)."""',
           f"    q = x[:{nq}]", f"    qd = x[{nq}:]",
           "    s = np.empty(8)", "    f = np.empty(4)", "    V2 = V * V"]
@@ -235,7 +235,7 @@ def generate_source(creep: str) -> str:
     L += _wheelset_calls("    ", "rhs")
     L += ["", ""]
     # ---- jacobian
-    L += ["@njit(cache=True)", "def jac(x, c, V, out):",
+    L += ['@njit(cache=True, error_model="numpy")', "def jac(x, c, V, out):",
           '    """Jacobian dF/dx (62 x 62) with c = prepare(p); writes into out."""',
           f"    q = x[:{nq}]", f"    qd = x[{nq}:]",
           "    s = np.empty(8)", "    g = np.empty((4, 8))", "    out[:, :] = 0.0"]
