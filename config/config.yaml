@@ -55,7 +55,7 @@ parameters:
   conicity: {value: 0.025, unit: "1", source: std, note: "wheel conicity lambda, 1:40 conical tread"}
   delta_0:  {value: derived, unit: rad, source: derived, note: "arctan(conicity): cone on a knife-edge rail"}
   N_0:      {value: derived, unit: N, source: derived, note: "(m_c + 2 m_t + 4 m_w) g / 8, static wheel load (55.9 kN)"}
-  k_creep:  {value: 0.8310, unit: "1", source: calib, note: "railhunt calibrate: Case I, linear creep, v_cr = 377 km/h"}
+  k_creep:  {value: 0.83158, unit: "1", source: calib, note: "railhunt calibrate: Case I, linear creep, v_cr = 377 km/h"}
   f_11: {value: 7.39e+6,   unit: N, source: derived, note: "lateral creep coefficient G ab C22 (before k_creep)"}
   f_12: {value: 1.40e+4,   unit: N m, source: derived, note: "lateral/spin G (ab)^1.5 C23"}
   f_22: {value: 60.6,     unit: N m^2, source: derived, note: "spin G (ab)^2 C33"}
