@@ -329,6 +329,48 @@ def hunting_speed(model, p, rl: RootLocus, c=None, tol_kmh: float = 0.01, eq_kw=
     )
 
 
+def run_linear(model, p, grid_kmh, settings: dict) -> dict:
+    """The whole linear stage for one parameter vector: summary (JSON), root locus and modes (NPZ).
+
+    ``settings`` is the config's ``linear`` section (``tol_kmh``, ``equilibrium_tol``,
+    ``equilibrium_max_iter``).
+    """
+    eq_kw = {"tol": settings.get("equilibrium_tol", 1e-12), "max_iter": settings.get("equilibrium_max_iter", 20)}
+    c = model.coefficients(p)
+    rl = root_locus(model, p, grid_kmh, c=c, eq_kw=eq_kw)
+    hopf = hunting_speed(model, p, rl, c=c, tol_kmh=settings.get("tol_kmh", 0.01), eq_kw=eq_kw)
+    # every eigenvalue (not only the oscillatory, tracked ones) is stable on the grid below v_cr
+    below = [v for v in grid_kmh if v < hopf.v_cr_kmh]
+    worst = -np.inf
+    for v in below[:: max(1, len(below) // 10)]:
+        A, _ = jacobian(model, p, kmh_to_ms(v), c, x0=hopf.x_eq, **eq_kw)
+        worst = max(worst, float(np.linalg.eigvals(A).real.max()))
+    summary = linear_summary(hopf)
+    summary["max_real_below_v_cr"] = worst
+    summary["stable_below_v_cr"] = bool(worst < 0)
+    A_cr, _ = jacobian(model, p, kmh_to_ms(hopf.v_cr_kmh), c, x_eq=hopf.x_eq)
+    e = Eigen(np.array([hopf.lam1, hopf.lam1.conjugate(), hopf.lam3, hopf.lam3.conjugate()]), hopf.phi, hopf.chi)
+    summary["biorthonormality_residual"] = e.residual_biorthonormality(A_cr)
+    summary["equilibrium"] = {n: float(hopf.x_eq[dofs.q_index(n)]) for n in ("z_c", "z_t1", "z_t2", "z_w11", "z_w22")}
+    rootlocus = {
+        "v_kmh": rl.v_kmh,
+        "lam": rl.lam,
+        "lateral_fraction": rl.lateral,
+        "critical_branch": hopf.branch,
+        "shadow_branch": hopf.shadow_branch,
+    }
+    modes = {
+        "v_cr_kmh": hopf.v_cr_kmh,
+        "lam": e.lam,
+        "phi": hopf.phi,
+        "chi": hopf.chi,
+        "x_eq": hopf.x_eq,
+        "A": A_cr,
+        "lam_all": hopf.lam_all,
+    }
+    return {"summary": summary, "rootlocus": rootlocus, "modes": modes, "hopf": hopf, "root_locus": rl}
+
+
 def linear_summary(hopf: HopfResult) -> dict:
     """The JSON fields of the linear stage."""
     return {

@@ -29,7 +29,7 @@ from ..params import MODEL_PARAMS
 from . import symbolic as S
 
 #: bump when the layout of the generated module changes
-GENERATOR_VERSION = "2"
+GENERATOR_VERSION = "3"
 
 
 def model_hash(creep: str) -> str:
@@ -56,6 +56,13 @@ class _Printer(PythonCodePrinter):
 
     def _print_Rational(self, expr):
         return f"({float(expr.p)!r}/{float(expr.q)!r})"
+
+    def _print_Pow(self, expr, rational=False):
+        # x**(-k) as 1/x**k: numba raises for 0.0**negative even under error_model="numpy",
+        # while a division by zero gives inf (a lifted wheel: zero normal force)
+        if expr.exp.is_number and expr.exp.is_negative:
+            return f"(1.0/{self._print(sp.Pow(expr.base, -expr.exp, evaluate=False))})"
+        return super()._print_Pow(expr, rational=rational)
 
 
 _PR = _Printer({"fully_qualified_modules": True, "standard": "python3"})

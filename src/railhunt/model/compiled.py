@@ -69,6 +69,17 @@ class CompiledModel:
         self.module.rhs(np.ascontiguousarray(x, dtype=np.float64), c, float(V), out)
         return out
 
+    def warm_up(self) -> None:
+        """Compile (or load from the numba cache) every generated function."""
+        from .. import dofs
+        from ..params import MODEL_PARAMS
+
+        p = np.ones(len(MODEL_PARAMS))
+        x = np.zeros(dofs.N_STATES)
+        x[dofs.q_index("z_w11")] = -1e-4  # the other wheels unloaded: must give inf/nan, not raise
+        self.f(x, p, 1.0)
+        self.J(x, p, 1.0)
+
     def J(self, x: np.ndarray, p: np.ndarray, V: float, c: np.ndarray | None = None) -> np.ndarray:
         """dF/dx (allocating)."""
         c = self.coefficients(p) if c is None else c

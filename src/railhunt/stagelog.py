@@ -1,0 +1,47 @@
+"""Per-rule log files: inputs, parameter hash, settings, timings (one file per rule under logs/)."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import logging
+import platform
+import sys
+import time
+from pathlib import Path
+
+from . import __version__
+
+
+@contextlib.contextmanager
+def stage_log(path, stage: str, **context):
+    """Log a stage run to ``path`` (and stderr): context at the start, wall time at the end.
+
+    Yields a :class:`logging.Logger`. An exception is logged with its message and re-raised.
+    """
+    logger = logging.getLogger(f"railhunt.{stage}.{id(context)}")
+    logger.setLevel(logging.INFO)
+    logger.propagate = False
+    handlers = [logging.StreamHandler(sys.stderr)]
+    if path:
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        handlers.append(logging.FileHandler(path, mode="w"))
+    fmt = logging.Formatter("%(asctime)s %(levelname)s [" + stage + "] %(message)s")
+    for h in handlers:
+        h.setFormatter(fmt)
+        logger.addHandler(h)
+    t0 = time.perf_counter()
+    logger.info("railhunt %s, python %s, %s", __version__, platform.python_version(), platform.node())
+    for k, v in context.items():
+        logger.info("%s: %s", k, json.dumps(v, default=str, sort_keys=True) if not isinstance(v, str) else v)
+    try:
+        yield logger
+    except BaseException as e:
+        logger.error("failed after %.2f s: %s: %s", time.perf_counter() - t0, type(e).__name__, e)
+        raise
+    else:
+        logger.info("done in %.2f s", time.perf_counter() - t0)
+    finally:
+        for h in handlers:
+            h.close()
+            logger.removeHandler(h)

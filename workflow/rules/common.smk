@@ -1,0 +1,49 @@
+# Helpers shared by all rules: validated config, wildcards, parameter slices, library inputs.
+from railhunt import config as rh_config
+from railhunt import params as rh_params
+from railhunt.params import ConfigError
+
+try:
+    # `--configfile` replaces the configfile directive: overlays (config/smoke.yaml) go on top of the base
+    _merged = rh_config.deep_merge(rh_config.read_yaml(REPO / "config" / "config.yaml"), config)
+    _validated = rh_config.validate(_merged)
+except ConfigError as _e:
+    # one line naming the key, the value and the allowed range; nothing runs
+    sys.stderr.write(f"{_e}\n")
+    raise SystemExit(1)
+config.clear()
+config.update(_validated)
+
+RUN = config["run"]
+CASES = list(config["analysis"]["cases"])
+CREEPS = list(config["analysis"]["creep_laws"])
+
+
+wildcard_constraints:
+    run=RUN,
+    case="|".join(CASES),
+    creep="linear|heuristic",
+
+
+def lib(*modules):
+    """Source files of railhunt modules a script imports, so a code change reruns that stage."""
+    out = []
+    for m in modules:
+        p = SRC / "railhunt" / m
+        out.append(str(p) if p.suffix == ".py" else str(p.with_suffix(".py")))
+    return out
+
+
+MODEL_LIB = lib("model/symbolic.py", "model/codegen.py", "model/compiled.py", "dofs.py", "params.py")
+
+
+def case_parameters(wc):
+    """Resolved parameter values of one case: the only parameter slice a case's rules see."""
+    return rh_params.resolve(config["parameters"], config["cases"][wc.case])
+
+
+def grid(spec):
+    """Speed grid dict -> list of km/h values (inclusive stop)."""
+    import numpy as np
+
+    return np.arange(spec["start"], spec["stop"] + 0.5 * spec["step"], spec["step"]).round(9).tolist()

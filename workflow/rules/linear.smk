@@ -1,0 +1,54 @@
+# Stage `linear`: equilibrium, root locus, hunting speed, principal eigenpairs.
+
+
+rule linear:
+    input:
+        manifest="results/{run}/model/{creep}/manifest.json",
+        lib=lib("linear.py", "io.py") + MODEL_LIB,
+    output:
+        summary="results/{run}/{case}/{creep}/linear.json",
+        rootlocus="results/{run}/{case}/{creep}/rootlocus.npz",
+        modes="results/{run}/{case}/{creep}/linear_modes.npz",
+    params:
+        parameters=case_parameters,
+        settings=lambda wc: config["linear"],
+        grid_kmh=lambda wc: grid(config["linear"]["rootlocus_kmh"]),
+    log:
+        "logs/{run}/linear_{case}_{creep}.log",
+    script:
+        "../scripts/linear.py"
+
+
+rule rootlocus_figure:
+    input:
+        rootlocus="results/{run}/{case}/{creep}/rootlocus.npz",
+        summary="results/{run}/{case}/{creep}/linear.json",
+        lib=lib("figures/__init__.py", "figures/rootlocus.py"),
+    output:
+        pdf=report("results/{run}/figures/rootlocus_{case}_{creep}.pdf", category="Linear stability"),
+        png="results/{run}/figures/rootlocus_{case}_{creep}.png",
+    log:
+        "logs/{run}/rootlocus_figure_{case}_{creep}.log",
+    script:
+        "../scripts/rootlocus_figure.py"
+
+
+rule calibrate:
+    """Target: the calibrated creep factor (not part of `all`): snakemake calibrate."""
+    input:
+        f"results/{RUN}/calibration.json",
+
+
+rule calibration:
+    """The creep factor that puts the calibration case at the target speed."""
+    input:
+        manifest=lambda wc: f"results/{wc.run}/model/{config['calibration']['creep']}/manifest.json",
+        lib=lib("calibrate.py", "linear.py") + MODEL_LIB,
+    output:
+        "results/{run}/calibration.json",
+    params:
+        cfg=lambda wc: {k: config[k] for k in ("parameters", "cases", "linear", "calibration")},
+    log:
+        "logs/{run}/calibrate.log",
+    script:
+        "../scripts/calibrate.py"
