@@ -1,0 +1,51 @@
+"""Shared fixtures: the validated config, the compiled models, the paper's case parameters."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+from railhunt import config as rh_config
+from railhunt import params
+from railhunt.model import load
+
+
+@pytest.fixture(scope="session")
+def cfg():
+    """The shipped full config (config/config.yaml), validated."""
+    return rh_config.load()
+
+
+@pytest.fixture(scope="session")
+def model_linear():
+    return load("linear")
+
+
+@pytest.fixture(scope="session")
+def model_heuristic():
+    return load("heuristic")
+
+
+@pytest.fixture(scope="session", params=["linear", "heuristic"])
+def model(request):
+    return load(request.param)
+
+
+@pytest.fixture(scope="session")
+def p_I(cfg):
+    return params.case_vector(cfg, "I")
+
+
+@pytest.fixture(scope="session")
+def p_II(cfg):
+    return params.case_vector(cfg, "II")
+
+
+@pytest.fixture(autouse=True)
+def _quiet_numpy():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        with np.errstate(all="ignore"):
+            yield
