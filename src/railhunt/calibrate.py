@@ -47,11 +47,13 @@ def calibrate(model, cfg: dict, grid_kmh=None) -> Calibration:
         p = p0.copy()
         p[P_INDEX["k_creep"]] = k
         count[0] += 1
+        rl = linear.root_locus(model, p, grid_kmh)
         try:
-            return critical_speed(model, p, grid_kmh, tol_v).v_cr_kmh - target
+            return linear.hunting_speed(model, p, rl, tol_kmh=tol_v).v_cr_kmh - target
         except linear.ConvergenceError:
-            # no crossing on the grid: the critical speed is above it
-            return float(grid_kmh[-1]) - target
+            # no crossing on the grid: the critical speed lies below it (unstable at the first speed) or above
+            below = np.nanmax(rl.lam.real[0]) > 0
+            return float(grid_kmh[0] if below else grid_kmh[-1]) - target
 
     f_lo, f_hi = miss(lo), miss(hi)
     if np.sign(f_lo) == np.sign(f_hi):

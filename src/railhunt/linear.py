@@ -106,13 +106,13 @@ class Eigen:
         return float(r)
 
 
-def eigen(A: np.ndarray) -> Eigen:
+def eigen(A: np.ndarray, cluster_tol: float = 1e-6) -> Eigen:
     """All eigenpairs of A, biorthonormalised.
 
     Left eigenvectors from LAPACK satisfy ``vl^H A = lam vl^H``, so ``chi = conj(vl)``
     satisfies ``chi^T A = lam chi^T``; each ``chi_j`` is scaled so ``chi_j^T phi_j = 1``.
-    Distinct eigenvalues make ``chi_i^T phi_j = 0`` for ``i != j`` automatically.
-    Each right vector is first scaled to unit length with its largest component real.
+    Distinct eigenvalues make ``chi_i^T phi_j = 0`` for ``i != j`` automatically; clusters of
+    eigenvalues equal to ``cluster_tol`` (relative) are biorthonormalised as blocks. Each right vector is first scaled to unit length with its largest component real.
     """
     lam, vl, vr = scipy.linalg.eig(A, left=True, right=True)
     order = np.lexsort((-lam.imag, -lam.real))
@@ -121,10 +121,20 @@ def eigen(A: np.ndarray) -> Eigen:
     vr = vr * (np.abs(vr[k, np.arange(vr.shape[1])]) / vr[k, np.arange(vr.shape[1])])
     vr /= np.linalg.norm(vr, axis=0)
     chi = np.conj(vl)
-    d = np.einsum("ij,ij->j", chi, vr)
-    if np.min(np.abs(d)) < 1e-13:
-        raise ConvergenceError("eigen: defective or nearly defective eigenvalue; cannot biorthonormalise")
-    chi = chi / d
+    # (nearly) repeated eigenvalues - the four wheelsets have identical contact modes - leave the
+    # solver's vectors non-biorthogonal inside their eigenspace: biorthonormalise each cluster as a block
+    done = np.zeros(lam.size, dtype=bool)
+    for i in range(lam.size):
+        if done[i]:
+            continue
+        cl = np.where(~done & (np.abs(lam - lam[i]) <= cluster_tol * max(1.0, abs(lam[i]))))[0]
+        B = chi[:, cl].T @ vr[:, cl]
+        if np.linalg.cond(B) > 1e12:
+            raise ConvergenceError(
+                f"eigen: defective or nearly defective eigenvalue {lam[i]:.6g}; cannot biorthonormalise"
+            )
+        chi[:, cl] = chi[:, cl] @ np.linalg.inv(B).T
+        done[cl] = True
     return Eigen(lam, vr, chi)
 
 
@@ -151,7 +161,8 @@ def mac(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Modal assurance criterion between columns of u and columns of v (0..1)."""
     nu = np.linalg.norm(u, axis=0)
     nv = np.linalg.norm(v, axis=0)
-    return np.abs(u.conj().T @ v) / np.outer(nu, nv)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.abs(u.conj().T @ v) / np.outer(nu, nv)
 
 
 # --------------------------------------------------------------------------- root locus
@@ -274,6 +285,11 @@ def hunting_speed(model, p, rl: RootLocus, c=None, tol_kmh: float = 0.01, eq_kw=
                 crossings.append((k, j))
                 break
     if not crossings:
+        if np.nanmax(re[0]) > 0:
+            raise ConvergenceError(
+                f"hunting_speed: an oscillatory eigenvalue is already unstable at the grid's first speed "
+                f"{rl.v_kmh[0]:.1f} km/h (Re = {np.nanmax(re[0]):.3e} 1/s); lower the grid start"
+            )
         raise ConvergenceError(
             f"hunting_speed: no oscillatory eigenvalue crosses Re = 0 between {rl.v_kmh[0]:.1f} and "
             f"{rl.v_kmh[-1]:.1f} km/h (largest real part {np.nanmax(re):.3e} 1/s); widen the speed grid"

@@ -1,0 +1,139 @@
+"""Command line: one number without the pipeline.
+
+    railhunt linear --case I --creep linear     hunting speed and Hopf frequency
+    railhunt calibrate                          the creep factor that puts Case I/linear at 377 km/h
+    railhunt info                               version, model hash, cache location, config in use
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import warnings
+
+from . import __version__
+
+
+def _config(args):
+    from . import config
+
+    return config.load(args.config, args.overlay or ())
+
+
+def _add_config_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--config", default=None, help="config file (default: config/config.yaml)")
+    p.add_argument("--overlay", action="append", help="overlay merged on top of the config (repeatable)")
+
+
+def cmd_linear(args) -> int:
+    import numpy as np
+
+    from . import linear, params
+    from .model import load
+
+    from . import config
+
+    cfg = _config(args)
+    if args.case not in cfg["cases"]:
+        raise params.ConfigError(f"--case {args.case!r}: not a case of the config (cases: {', '.join(cfg['cases'])})")
+    for kv in args.set or ():
+        # overrides go through the config schema, so they get the same range checks as the file
+        key, _, val = kv.partition("=")
+        try:
+            value = float(val)
+        except ValueError:
+            raise params.ConfigError(f"--set {kv!r}: value {val!r} is not a number") from None
+        where = cfg["cases"][args.case] if key in cfg["cases"][args.case] else cfg["parameters"]
+        if key not in where:
+            raise params.ConfigError(f"--set {kv!r}: {key!r} is not a parameter of the config")
+        where[key]["value"] = value
+    cfg = config.validate(cfg)
+    p = params.case_vector(cfg, args.case)
+    g = cfg["linear"]["rootlocus_kmh"]
+    grid = np.arange(g["start"], g["stop"] + 0.5 * g["step"], g["step"])
+    model = load(args.creep)
+    res = linear.run_linear(model, p, grid, cfg["linear"])
+    s = res["summary"]
+    if args.json:
+        print(json.dumps({"case": args.case, "creep": args.creep, **s}, indent=2))
+    else:
+        print(f"Case {args.case}, {args.creep} creep: hunting speed v_cr = {s['v_cr_kmh']:.2f} km/h, "
+              f"Hopf frequency {s['f_hopf_hz']:.4f} Hz (omega = {s['omega_rad_s']:.4f} rad/s)")
+        print(f"  shadow pair {s['shadow_pair'][0]:+.4f} {s['shadow_pair'][1]:+.4f}i 1/s, "
+              f"kappa = {s['kappa'][0]:+.5f} {s['kappa'][1]:+.5f}i")
+    return 0
+
+
+def cmd_calibrate(args) -> int:
+    from . import calibrate
+    from .model import load
+
+    cfg = _config(args)
+    model = load(cfg["calibration"]["creep"])
+    cal = calibrate.calibrate(model, cfg)
+    print(f"k_creep = {cal.k_creep:.6f}: Case {cfg['calibration']['case']}, {cfg['calibration']['creep']} creep, "
+          f"v_cr = {cal.v_cr_kmh:.3f} km/h (target {cal.target_kmh:.2f}), f_hopf = {cal.f_hopf_hz:.4f} Hz")
+    return 0
+
+
+def cmd_info(args) -> int:
+    from . import paths
+    from .model import compiled
+    from .model.codegen import model_hash
+
+    cfg = _config(args)
+    print(f"railhunt {__version__}")
+    for creep in ("linear", "heuristic"):
+        print(f"model hash ({creep} creep): {model_hash(creep)}")
+    print(f"generated-code cache: {compiled.default_cache_dir()}")
+    print(f"config: {args.config or paths.DEFAULT_CONFIG}" + (f" + {', '.join(args.overlay)}" if args.overlay else ""))
+    print(f"run: {cfg['run']}, cases: {', '.join(cfg['analysis']['cases'])}, creep laws: {', '.join(cfg['analysis']['creep_laws'])}")
+    if args.full:
+        print(json.dumps(cfg, indent=2, default=str))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="railhunt", description="Nonlinear hunting of a 31-DOF dual-bogie railway vehicle.")
+    ap.add_argument("--version", action="version", version=f"railhunt {__version__}")
+    sub = ap.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("linear", help="hunting (linear critical) speed and Hopf frequency of one case")
+    p.add_argument("--case", required=True, help="case name from the config (I or II)")
+    p.add_argument("--creep", required=True, choices=["linear", "heuristic"], help="creep law")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a model parameter (SI), repeatable")
+    p.add_argument("--json", action="store_true", help="print the full summary as JSON")
+    _add_config_args(p)
+    p.set_defaults(func=cmd_linear)
+
+    p = sub.add_parser("calibrate", help="the creep factor k_creep that puts the calibration case at its target speed")
+    _add_config_args(p)
+    p.set_defaults(func=cmd_calibrate)
+
+    p = sub.add_parser("info", help="version, model hash, generated-code cache, config in use")
+    p.add_argument("--full", action="store_true", help="also print the whole validated config")
+    _add_config_args(p)
+    p.set_defaults(func=cmd_info)
+    return ap
+
+
+def main(argv=None) -> int:
+    from .linear import ConvergenceError
+    from .params import ConfigError
+
+    args = build_parser().parse_args(argv)
+    warnings.simplefilter("ignore", RuntimeWarning)
+    try:
+        return args.func(args)
+    except ConfigError as e:
+        msg = str(e)
+        print(msg if msg.startswith("config error") else f"error: {msg}", file=sys.stderr)
+        return 2
+    except ConvergenceError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 3
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,62 @@
+"""Command line: one number without the pipeline, and clear refusals of bad arguments."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import subprocess
+
+import pytest
+
+from railhunt.cli import main
+
+
+def test_linear_prints_hunting_speed_and_frequency(capsys):
+    assert main(["linear", "--case", "I", "--creep", "linear"]) == 0
+    out = capsys.readouterr().out
+    m = re.search(r"v_cr = ([0-9.]+) km/h, Hopf frequency ([0-9.]+) Hz", out)
+    assert m and float(m.group(1)) == pytest.approx(377.0, abs=0.5)
+    assert 0.5 < float(m.group(2)) < 5.0
+
+
+def test_linear_json_and_parameter_override(capsys):
+    assert main(["linear", "--case", "I", "--creep", "linear", "--json", "--set", "C_sx=100e3"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["case"] == "I" and d["v_cr_kmh"] != pytest.approx(377.0, abs=0.5)  # the override took effect
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["linear", "--case", "III", "--creep", "linear"], "--case 'III': not a case of the config"),
+        (["linear", "--case", "I", "--creep", "linear", "--set", "k_creep=-1"], "parameters.k_creep.value = -1.0: must be > 0"),
+        (["linear", "--case", "I", "--creep", "linear", "--set", "C_sx=-3"], "cases.I.C_sx.value = -3.0: must be >= 0"),
+        (["linear", "--case", "I", "--creep", "linear", "--set", "foo=1"], "'foo' is not a parameter"),
+        (["linear", "--case", "I", "--creep", "linear", "--set", "m_c=heavy"], "value 'heavy' is not a number"),
+        (["linear", "--case", "I", "--creep", "linear", "--config", "/nonexistent.yaml"], "does not exist"),
+    ],
+)
+def test_bad_arguments_exit_2_with_one_line(capsys, argv, message):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and "\n" not in err and "Traceback" not in err
+
+
+def test_bad_creep_law_is_refused_by_argparse(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["linear", "--case", "I", "--creep", "polach"])
+    assert e.value.code == 2
+    assert "invalid choice: 'polach'" in capsys.readouterr().err
+
+
+def test_info(capsys):
+    assert main(["info"]) == 0
+    out = capsys.readouterr().out
+    assert "railhunt 0.1.0" in out and "model hash (linear creep):" in out and "cache" in out
+
+
+@pytest.mark.skipif(shutil.which("railhunt") is None, reason="console script not installed")
+def test_console_script_entry_point():
+    r = subprocess.run(["railhunt", "--version"], capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.startswith("railhunt ")

@@ -1,0 +1,81 @@
+"""The Snakemake workflow: full DAG dry run, the smoke run of model and linear, per-case reruns."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+import yaml
+
+from railhunt import paths
+
+from .workflow_utils import scheduled_jobs, snakemake
+
+pytestmark = pytest.mark.workflow
+
+LINEAR_TARGETS = [f"results/smoke/{c}/{k}/linear.json" for c in ("I", "II") for k in ("linear", "heuristic")]
+
+
+def test_full_dag_dry_run(tmp_path):
+    r = snakemake(tmp_path, "-n", configfiles=())
+    jobs = scheduled_jobs(r.output)
+    linear = {(w["case"], w["creep"]) for rule, w in jobs if rule == "linear"}
+    assert linear == {("I", "linear"), ("I", "heuristic"), ("II", "linear"), ("II", "heuristic")}
+    assert {w["run"] for _, w in jobs if "run" in w} == {"paper"}
+    assert sum(rule == "model" for rule, _ in jobs) == 2
+
+
+def test_bad_config_stops_before_any_stage(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump({"parameters": {"conicity": {"value": 1.5, "source": "std"}}}))
+    r = snakemake(tmp_path, "-n", configfiles=(paths.CONFIG_DIR / "smoke.yaml", bad), check=False)
+    assert r.returncode != 0
+    assert "config error: parameters.conicity.value = 1.5: must be < 1" in r.output
+    assert not (tmp_path / "results").exists()
+
+
+@pytest.fixture(scope="module")
+def smoke_dir(tmp_path_factory):
+    """A workdir where the smoke overlay has run the model and linear stages."""
+    d = tmp_path_factory.mktemp("smoke")
+    snakemake(d, *LINEAR_TARGETS)
+    return d
+
+
+def test_smoke_run_of_model_and_linear(smoke_dir):
+    for t in LINEAR_TARGETS:
+        d = json.loads((smoke_dir / t).read_text())
+        assert d["param_hash"] and d["railhunt_version"]
+        assert 250 < d["v_cr_kmh"] < 500
+        assert d["biorthonormality_residual"] < 1e-10
+    case_I = json.loads((smoke_dir / LINEAR_TARGETS[0]).read_text())
+    assert case_I["v_cr_kmh"] == pytest.approx(377.0, abs=0.5)
+    for creep in ("linear", "heuristic"):
+        m = json.loads((smoke_dir / f"results/smoke/model/{creep}/manifest.json").read_text())
+        assert m["creep"] == creep and len(m["model_hash"]) == 16
+    assert (smoke_dir / "logs/smoke/linear_II_heuristic.log").read_text().count("param_hash") == 1
+
+
+def test_nothing_to_do_after_the_run(smoke_dir):
+    r = snakemake(smoke_dir, "-n", *LINEAR_TARGETS)
+    assert scheduled_jobs(r.output) == []
+
+
+def test_editing_a_case_II_damping_reruns_only_case_II_linear(smoke_dir, tmp_path):
+    edit = tmp_path / "edit.yaml"
+    edit.write_text(yaml.safe_dump({"cases": {"II": {"C_sz": {"value": 90.0e3, "source": "paper"}}}}))
+    r = snakemake(smoke_dir, "-n", *LINEAR_TARGETS, configfiles=(paths.CONFIG_DIR / "smoke.yaml", edit))
+    jobs = scheduled_jobs(r.output)
+    assert {(rule, w.get("case"), w.get("creep")) for rule, w in jobs} == {
+        ("linear", "II", "linear"),
+        ("linear", "II", "heuristic"),
+    }
+
+
+def test_editing_a_shared_parameter_never_regenerates_the_model(smoke_dir, tmp_path):
+    edit = tmp_path / "edit.yaml"
+    edit.write_text(yaml.safe_dump({"parameters": {"K_py": {"value": 4.0e6, "source": "zhai"}}}))
+    r = snakemake(smoke_dir, "-n", *LINEAR_TARGETS, configfiles=(paths.CONFIG_DIR / "smoke.yaml", edit))
+    rules = [rule for rule, _ in scheduled_jobs(r.output)]
+    assert "model" not in rules
+    assert sorted(rules) == ["linear"] * 4

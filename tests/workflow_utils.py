@@ -1,0 +1,38 @@
+"""Run Snakemake on the repository's workflow in a scratch working directory."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+
+from railhunt import paths
+
+SNAKEFILE = paths.REPO / "Snakefile"
+SMOKE = paths.CONFIG_DIR / "smoke.yaml"
+
+
+def snakemake(workdir, *args, configfiles=(SMOKE,), check=True, timeout=900):
+    """``snakemake -s <repo>/Snakefile -d <workdir> ...``; returns the CompletedProcess (stdout+stderr)."""
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "-d", str(workdir), "--cores", "2"]
+    cmd += list(args)
+    if configfiles:  # last: --configfile takes every following word
+        cmd += ["--configfile", *map(str, configfiles)]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    r.output = r.stdout + r.stderr
+    if check and r.returncode != 0:
+        raise AssertionError(f"snakemake failed ({r.returncode}):\n{r.output[-4000:]}")
+    return r
+
+
+def scheduled_jobs(output: str) -> list[tuple[str, dict]]:
+    """(rule, wildcards) of every job a dry run lists."""
+    jobs = []
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", output):
+        m = re.match(r"(?:local)?rule (\w+):", block.strip())
+        if not m:
+            continue
+        w = re.search(r"wildcards: (.*)", block)
+        wc = dict(kv.split("=", 1) for kv in w.group(1).split(", ")) if w else {}
+        jobs.append((m.group(1), wc))
+    return jobs
