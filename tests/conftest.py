@@ -49,3 +49,13 @@ def _quiet_numpy():
         warnings.simplefilter("ignore", RuntimeWarning)
         with np.errstate(all="ignore"):
             yield
+
+
+@pytest.fixture(scope="session")
+def smoke_linear_dir(tmp_path_factory):
+    """A scratch workdir where the smoke overlay has run the model and linear stages."""
+    from .workflow_utils import LINEAR_TARGETS, snakemake
+
+    d = tmp_path_factory.mktemp("smoke_linear")
+    snakemake(d, *LINEAR_TARGETS)
+    return d

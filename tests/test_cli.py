@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import json
 import re
-import shutil
 import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
@@ -56,7 +57,8 @@ def test_info(capsys):
     assert "railhunt 0.1.0" in out and "model hash (linear creep):" in out and "cache" in out
 
 
-@pytest.mark.skipif(shutil.which("railhunt") is None, reason="console script not installed")
 def test_console_script_entry_point():
-    r = subprocess.run(["railhunt", "--version"], capture_output=True, text=True)
+    exe = Path(sys.executable).parent / "railhunt"
+    assert exe.exists(), "the railhunt console script is installed beside the interpreter"
+    r = subprocess.run([str(exe), "--version"], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.startswith("railhunt ")

@@ -9,11 +9,9 @@ import yaml
 
 from railhunt import paths
 
-from .workflow_utils import scheduled_jobs, snakemake
+from .workflow_utils import LINEAR_TARGETS, scheduled_jobs, snakemake
 
 pytestmark = pytest.mark.workflow
-
-LINEAR_TARGETS = [f"results/smoke/{c}/{k}/linear.json" for c in ("I", "II") for k in ("linear", "heuristic")]
 
 
 def test_full_dag_dry_run(tmp_path):
@@ -35,11 +33,8 @@ def test_bad_config_stops_before_any_stage(tmp_path):
 
 
 @pytest.fixture(scope="module")
-def smoke_dir(tmp_path_factory):
-    """A workdir where the smoke overlay has run the model and linear stages."""
-    d = tmp_path_factory.mktemp("smoke")
-    snakemake(d, *LINEAR_TARGETS)
-    return d
+def smoke_dir(smoke_linear_dir):
+    return smoke_linear_dir
 
 
 def test_smoke_run_of_model_and_linear(smoke_dir):

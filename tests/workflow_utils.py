@@ -10,6 +10,7 @@ from railhunt import paths
 
 SNAKEFILE = paths.REPO / "Snakefile"
 SMOKE = paths.CONFIG_DIR / "smoke.yaml"
+LINEAR_TARGETS = [f"results/smoke/{c}/{k}/linear.json" for c in ("I", "II") for k in ("linear", "heuristic")]
 
 
 def snakemake(workdir, *args, configfiles=(SMOKE,), check=True, timeout=900):
@@ -36,3 +37,20 @@ def scheduled_jobs(output: str) -> list[tuple[str, dict]]:
         wc = dict(kv.split("=", 1) for kv in w.group(1).split(", ")) if w else {}
         jobs.append((m.group(1), wc))
     return jobs
+
+
+def result_numbers(workdir) -> dict:
+    """Every JSON and CSV result under ``workdir/results``, parsed, keyed by relative path."""
+    import csv
+    import json
+    from pathlib import Path
+
+    out = {}
+    root = Path(workdir) / "results"
+    for f in sorted(root.rglob("*")):
+        if f.suffix == ".json":
+            out[str(f.relative_to(root))] = json.loads(f.read_text())
+        elif f.suffix == ".csv":
+            with open(f, newline="") as fh:
+                out[str(f.relative_to(root))] = list(csv.reader(fh))
+    return out

@@ -10,6 +10,7 @@ value and what is allowed, e.g.::
 from __future__ import annotations
 
 import copy
+import functools
 import math
 from collections.abc import Mapping
 from pathlib import Path
@@ -49,8 +50,14 @@ def deep_merge(base: Mapping, overlay: Mapping) -> dict:
     return out
 
 
+@functools.lru_cache(maxsize=1)
+def _schema_cached(path: str, mtime: float) -> dict:
+    return read_yaml(path)
+
+
 def schema() -> dict:
-    return read_yaml(paths.SCHEMA)
+    """The config schema (parsed once per process unless the file changes)."""
+    return copy.deepcopy(_schema_cached(str(paths.SCHEMA), paths.SCHEMA.stat().st_mtime))
 
 
 def _fmt_path(path) -> str:
@@ -137,6 +144,18 @@ def _defaults(validator_cls):
     return jsonschema.validators.extend(validator_cls, {"properties": set_defaults})
 
 
+def _reject_nan(node, where: str) -> None:
+    """NaN passes every JSON-schema range check (all comparisons are false): refuse it first."""
+    if isinstance(node, float) and math.isnan(node):
+        raise ConfigError(f"config error: {where or '(top level)'} = nan: must be a number")
+    if isinstance(node, dict):
+        for k, v in node.items():
+            _reject_nan(v, f"{where}.{k}" if where else str(k))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            _reject_nan(v, f"{where}[{i}]")
+
+
 def _semantic_checks(cfg: dict) -> None:
     """Cross-key checks a JSON schema cannot express."""
     g = cfg.get("linear", {}).get("rootlocus_kmh")
@@ -153,10 +172,7 @@ def _semantic_checks(cfg: dict) -> None:
     cal = cfg.get("calibration", {})
     if cal and cal.get("case") not in cfg.get("cases", {}):
         raise ConfigError(f"config error: calibration.case = {cal.get('case')!r}: not defined under 'cases'")
-    for k, e in cfg.get("parameters", {}).items():
-        v = e.get("value") if isinstance(e, dict) else e
-        if isinstance(v, float) and math.isnan(v):
-            raise ConfigError(f"config error: parameters.{k}.value = nan: must be a number")
+
 
 
 def validate(cfg: Mapping) -> dict:
@@ -167,6 +183,7 @@ def validate(cfg: Mapping) -> dict:
     if not isinstance(cfg, Mapping):
         raise ConfigError(f"config error: top level must be a mapping, got {type(cfg).__name__}")
     cfg = copy.deepcopy(dict(cfg))
+    _reject_nan(cfg, "")
     sch = schema()
     Validator = _defaults(jsonschema.Draft202012Validator)
     errors = sorted(Validator(sch).iter_errors(cfg), key=lambda e: (len(e.absolute_path), list(map(str, e.absolute_path))))

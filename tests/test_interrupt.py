@@ -1,0 +1,56 @@
+"""Interrupted and repeated runs: kill -9 mid-stage leaves no half-written output; reruns are identical."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from .workflow_utils import LINEAR_TARGETS, SMOKE, SNAKEFILE, result_numbers, snakemake
+
+pytestmark = pytest.mark.workflow
+
+
+def _complete(path):
+    """True if a result file parses completely (JSON, NPZ); False if it is truncated."""
+    try:
+        if path.suffix == ".json":
+            json.loads(path.read_text())
+        elif path.suffix == ".npz":
+            with np.load(path, allow_pickle=False) as d:
+                [d[k] for k in d.files]
+        elif path.suffix == ".py":
+            compile(path.read_text(), str(path), "exec")
+        return True
+    except Exception:
+        return False
+
+
+def test_kill_9_mid_stage_then_rerun_completes(tmp_path, smoke_linear_dir):
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "-d", str(tmp_path), "--cores", "2",
+           *LINEAR_TARGETS, "--configfile", str(SMOKE)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    # wait until a stage is under way (its log exists), then kill the whole process group
+    deadline = time.time() + 120
+    logs = tmp_path / "logs" / "smoke"
+    while time.time() < deadline and not (logs.exists() and any(logs.glob("model_*.log"))):
+        time.sleep(0.2)
+    time.sleep(2.0)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert proc.returncode == -signal.SIGKILL
+    results = tmp_path / "results"
+    finished = [f for f in results.rglob("*") if f.is_file() and not f.name.startswith(".")] if results.exists() else []
+    assert all(_complete(f) for f in finished), [f for f in finished if not _complete(f)]
+    assert not all((tmp_path / t).exists() for t in LINEAR_TARGETS)  # it really was interrupted
+    # the same command completes the work (the workflow profile sets rerun-incomplete)
+    snakemake(tmp_path, *LINEAR_TARGETS)
+    assert all((tmp_path / t).exists() for t in LINEAR_TARGETS)
+    # and gives the same numbers as an uninterrupted run: results are deterministic
+    assert result_numbers(tmp_path) == result_numbers(smoke_linear_dir)
