@@ -1,0 +1,408 @@
+"""Pseudo-arclength continuation of one branch (Keller), through folds.
+
+One step from an accepted point X_k with oriented unit tangent tau_k (scaled
+coordinates, docs/continuation.md):
+
+1. predictor X_k + ds tau_k;
+2. corrector: Newton on G(X) = 0, tau_k . (X - X_k) = ds;
+3. acceptance: the corrector converged, the tangent turned by less than
+   ``max_turn`` and the corrector moved less than ds from the predictor;
+   otherwise ds is halved and the step retried. At ds_min a corrector failure
+   records a failed point and stops this direction (no endless loop);
+4. boundaries: leaving the valid domain or lam_range is located on the step
+   (bisection / Brent) and the branch ends there with an ``"end"`` point;
+5. events: sign changes of the fold, Hopf and branch-point test functions
+   (``detect``) are located and inserted as labelled points;
+6. closed loop (back to the start, angles mod 2 pi) or joining a ``known``
+   branch ends the branch without duplicating points;
+7. step control: ds grows by ``growth`` after a corrector of <= 3 iterations
+   and shrinks after >= 6, within [ds_min, ds_max].
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .branch import Branch, SpecialPoint
+from .geometry import same_curve, segment_distance
+from .detect import NUMERIC_ERRORS, LocalChart, PointData, hopf_pair, point_data, tangent
+from .newton import correct, newton
+from .problem import ContinuationError, Problem, Scaled
+
+DETECT_ALL = ("fold", "hopf", "branch_point")
+
+
+class _Recorder:
+    """Rows of a branch under construction."""
+
+    def __init__(self):
+        self.pts: list[PointData] = []
+        self.types: list[str] = []
+        self.special: list[tuple[str, int, dict]] = []
+        self.failed: list[dict] = []
+
+    def add(self, pd: PointData, ptype: str, kind: str | None = None, info: dict | None = None) -> int:
+        self.pts.append(pd)
+        self.types.append(ptype)
+        if kind is not None:
+            self.special.append((kind, len(self.pts) - 1, dict(info or {})))
+        return len(self.pts) - 1
+
+    def mark_end(self, reason: str, **extra) -> None:
+        """Label the last solution row as the end of the branch."""
+        i = len(self.pts) - 1
+        while i >= 0 and self.types[i] == "failed":
+            i -= 1
+        for kind, idx, info in self.special:
+            if kind == "end" and idx == i:  # the start is also the end (no step taken)
+                info["stop"] = reason
+                info.update(extra)
+                return
+        self.types[i] = "end"
+        self.special.append(("end", i, dict(reason=reason, **extra)))
+
+
+def _known_segments(sc: Scaled, branches) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """Per known branch: chord start and end points and the branch's end rows (scaled)."""
+    out = []
+    for br in branches:
+        X = np.column_stack([br.u / sc.su, br.lam / sc.sl])
+        pairs = br.segments()
+        ok = np.flatnonzero(br.ok)
+        ends = X[[ok[0], ok[-1]]] if (len(ok) and not br.closed) else np.zeros((0, sc.n + 1))
+        if not pairs:
+            out.append((np.zeros((0, sc.n + 1)), np.zeros((0, sc.n + 1)), ends))
+            continue
+        ia, ib = np.array(pairs).T
+        out.append((X[ia], X[ib], ends))
+    return out
+
+
+def follow(problem: Problem, u0, lam0: float, lam_range, ds: float = 0.01, ds_min: float = 1e-8,
+           ds_max: float = 0.1, max_steps: int = 2000, direction: int = +1, tol: float = 1e-10, *,
+           xtol: float = 1e-9, max_corr_iter: int = 8, growth: float = 1.5, max_turn: float = 0.5,
+           tangent0=None, known=(), join_tol: float = 1e-5, stab_tol: float = 1e-9,
+           detect=DETECT_ALL) -> Branch:
+    """Follow the branch of G(u, lam) = 0 through (u0, lam0) by pseudo-arclength continuation.
+
+    Parameters
+    ----------
+    problem : Problem
+    u0 : array_like (n,)
+        A guess of a solution at lam0 (corrected by ``newton`` first).
+    lam0 : float
+        Start parameter, inside ``lam_range``.
+    lam_range : (float, float)
+        The branch ends (``"end"``, reason "lam_range") where it leaves this interval.
+    ds, ds_min, ds_max : float
+        Initial, minimum and maximum step in scaled arclength
+        sqrt(|du / u_scale|^2 + (dlam / lam_scale)^2).
+    max_steps : int
+        Maximum number of accepted steps.
+    direction : {+1, -1}
+        Initial sign of dlam/ds (at a start exactly on a fold: sign of the largest
+        tangent component). Ignored when ``tangent0`` is given.
+    tol : float
+        Residual tolerance max|G| of the corrector (units of G).
+    xtol : float
+        Tolerance on the last corrector step (scaled units).
+    max_corr_iter : int
+        Corrector iterations before a step counts as failed.
+    growth : float
+        Step growth / shrink factor.
+    max_turn : float
+        Largest accepted angle (rad) between consecutive tangents; guards against
+        jumping between branches.
+    tangent0 : array_like (n+1,), optional
+        Initial direction (du, dlam) in the units of u and lam, e.g.
+        ``-branch.tangent[-1]`` to reverse a branch from its last point.
+    known : sequence of Branch
+        Branches already found: this one ends (reason "joined") when it runs onto
+        one of them with a parallel tangent, so no piece is computed twice.
+    join_tol : float
+        Distance (scaled) below which two branches / a loop's ends are identified;
+        the tolerance used is max(join_tol, 0.1 x the local segment length).
+    stab_tol : float
+        Stable iff every eigenvalue has Re < -stab_tol max(1, max|eig|).
+    detect : iterable of str
+        Which special points to detect and locate.
+
+    Returns
+    -------
+    Branch
+        Starts with the corrected start point. Ends are labelled, failures recorded.
+
+    Raises
+    ------
+    ContinuationError
+        The start does not converge, lies outside lam_range or the valid domain.
+    """
+    detect = set(detect)
+    unknown = detect - set(DETECT_ALL)
+    if unknown:
+        raise ValueError(f"unknown detect entries {sorted(unknown)}; choose from {DETECT_ALL}")
+    if not (0 < ds_min <= ds <= ds_max):
+        raise ValueError(f"need 0 < ds_min <= ds <= ds_max, got ds_min={ds_min}, ds={ds}, ds_max={ds_max}")
+    lo, hi = sorted(float(x) for x in lam_range)
+    if not lo <= lam0 <= hi:
+        raise ContinuationError(f"start lam = {lam0!r} outside lam_range [{lo}, {hi}]")
+    u0 = np.asarray(u0, dtype=float).reshape(-1)
+    n = len(u0)
+    sc = Scaled(problem, n)
+    u0, ninfo = newton(problem, u0, lam0, tol=tol, xtol=xtol)
+    if not problem.is_valid(u0, lam0):
+        raise ContinuationError(f"start solution at lam = {lam0!r}, u = {u0.tolist()} is outside the valid domain")
+    X0 = sc.X(u0, lam0)
+
+    # Initial tangent: SVD null vector oriented by tangent0 or by the requested dlam sign.
+    JX0, _ = sc.J(X0)
+    t0 = tangent(JX0, None)
+    if tangent0 is not None:
+        ref = np.asarray(tangent0, dtype=float).reshape(-1) / sc.s_all
+        if ref.shape != (n + 1,) or not np.linalg.norm(ref) > 0:
+            raise ValueError(f"tangent0 must be a non-zero vector of length {n + 1}")
+        t0 = t0 if t0 @ ref >= 0 else -t0
+    else:
+        if direction not in (1, -1):
+            raise ValueError(f"direction must be +1 or -1, got {direction!r}")
+        k = n if abs(t0[n]) > 1e-12 else int(np.argmax(np.abs(t0)))
+        t0 = t0 * (direction * np.sign(t0[k]))
+    P0 = point_data(sc, X0, None, stab_tol, ninfo["residual"], tau=t0)
+
+    rec = _Recorder()
+    rec.add(P0, "end", "end", dict(reason="start"))
+    kn = _known_segments(sc, known)
+    info = dict(kinks=[], neutral_saddles=[], unexplained_stability_changes=[], unlocated_events=[])
+    cos_max = math.cos(max_turn)
+    cur, steps, far, closed = P0, 0, 0.0, False
+    stop = None
+
+    while stop is None:
+        if steps >= max_steps:
+            rec.mark_end("max_steps")
+            stop = "max_steps"
+            break
+        X_pred = cur.X + ds * cur.tau
+        Xn, cinfo = correct(sc, X_pred, cur.tau, cur.X, ds, tol, xtol, max_corr_iter)
+        new = None
+        leaves_domain = False
+        if Xn is not None:
+            if not sc.valid(Xn):
+                leaves_domain = True
+            else:
+                try:
+                    new = point_data(sc, Xn, cur.tau, stab_tol, cinfo["residual"])
+                except NUMERIC_ERRORS as e:
+                    cinfo["reason"] = f"point data failed: {e}"
+        elif not sc.valid(X_pred):
+            leaves_domain = True  # the residual may be undefined outside the domain
+
+        if new is not None and not leaves_domain:
+            turned = new.tau @ cur.tau < cos_max
+            jumped = np.linalg.norm(Xn - X_pred) > ds
+            if (turned or jumped) and ds > ds_min:
+                ds = max(0.5 * ds, ds_min)
+                continue
+            if turned or jumped:
+                info["kinks"].append(dict(lam=sc.unscale(Xn)[1], turn_cos=float(new.tau @ cur.tau)))
+        elif not leaves_domain:  # corrector failure
+            if ds > ds_min:
+                ds = max(0.5 * ds, ds_min)
+                continue
+            Xl = cinfo["X_last"] if np.all(np.isfinite(cinfo["X_last"])) else X_pred
+            ul, laml = sc.unscale(Xl)
+            rec.failed.append(dict(lam=laml, u=ul, residual=cinfo["residual"], history=cinfo["history"],
+                                   ds=ds, reason=cinfo["reason"], lam_pred=sc.unscale(X_pred)[1]))
+            rec.mark_end("newton_failed")
+            rec.add(PointData(X=Xl, tau=cur.tau, eig=np.full(cur.eig.size, np.nan + 0j), stable=False,
+                              n_unstable=-1, psi=np.nan, bp=np.nan, residual=cinfo["residual"]), "failed")
+            stop = "newton_failed"
+            break
+
+        # ---- the accepted step ends at s_end with point `end` (None: no new point)
+        chart = LocalChart(sc, cur, tol, xtol, max_corr_iter, stab_tol)
+        s_end, end, end_reason = ds, new, None
+        if leaves_domain:
+            # a point counts as inside only if it also passes the step acceptance test, so that
+            # the bisection cannot slide onto another branch that crosses near the boundary
+            def inside(s, X):
+                pd = chart.point(s)
+                return (pd is not None and sc.valid(X) and pd.tau @ cur.tau >= cos_max
+                        and np.linalg.norm(X - cur.X - s * cur.tau) <= s)
+            s_end = chart.bisect(inside, ds, max(ds_min, 1e-6 * ds))
+            end = chart.point(s_end) if s_end > 1e-12 * ds else None
+            end_reason = "valid"
+            if end is None:
+                s_end = 0.0
+        if end is not None:
+            lam_e = sc.unscale(end.X)[1]
+            if not lo <= lam_e <= hi:
+                bound = hi if lam_e > hi else lo
+                f = lambda pd, b=bound: sc.unscale(pd.X)[1] - b  # noqa: E731
+                s_b, _ = chart.locate(f, s_end, f(cur), f(end), xtol=1e-12 * s_end)
+                end = chart.point(s_b) if s_b > 1e-12 * s_end else None
+                s_end = s_b if end is not None else 0.0
+                end_reason = "lam_range"
+                if end is not None:
+                    end = _on_bound(problem, sc, end, bound, cur.tau, tol, xtol, stab_tol)
+
+        # closed loop: the new chord passes the start (angles mod 2 pi)
+        closing = None
+        if end is not None and end_reason is None and steps >= 2:
+            dist, _, L = segment_distance(sc, X0, cur.X[None, :], end.X[None, :])
+            tolc = max(join_tol, 0.1 * L[0])
+            if (dist[0] < tolc and far > 4 * tolc and end.tau @ P0.tau > 0
+                    and same_curve(sc, cur.X, end.X, X0, join_tol, tol, xtol)):
+                X0img = cur.X + sc.diff(X0, cur.X)
+                closing = PointData(**{**P0.__dict__, "X": X0img})
+                s_end, end = float(cur.tau @ (X0img - cur.X)), closing
+
+        # joining a known branch
+        # joining a known branch: end exactly at that branch's end row (no gap, no overlap)
+        joined = None
+        if end is not None and closing is None:
+            for j, (A, B, E) in enumerate(kn):
+                if len(A) == 0:
+                    continue
+                dist, dirs, L = segment_distance(sc, end.X, A, B)
+                tolj = np.maximum(join_tol, 0.1 * np.maximum(L, s_end))
+                hit = np.flatnonzero((dist < tolj) & (np.abs(dirs @ end.tau) > 0.9))
+                if hit.size:
+                    k = hit[np.argmin(dist[hit])]
+                    if same_curve(sc, A[k], B[k], end.X, join_tol, tol, xtol):
+                        joined = j
+                        break
+            if joined is not None:
+                end, end_reason = None, "joined"
+                for Xe in kn[joined][2]:
+                    se = float(cur.tau @ sc.diff(Xe, cur.X))
+                    if 1e-12 * ds < se <= 1.05 * s_end:
+                        pe = chart.point(se)
+                        if pe is not None and np.linalg.norm(sc.diff(pe.X, Xe)) <= max(join_tol, 1e-3 * se):
+                            end, s_end = pe, se
+                            break
+
+        # ---- events on (0, s_end)
+        if end is not None and s_end > 1e-12 * ds:
+            events = _events(sc, chart, cur, end, s_end, detect, info)
+            for s_ev, kind, pd, einfo in sorted(events, key=lambda e: e[0]):
+                rec.add(pd, kind, kind, einfo)
+            a, b = cur.n_unstable, end.n_unstable
+            if a != b and not events:
+                info["unexplained_stability_changes"].append(
+                    dict(lam=(sc.unscale(cur.X)[1], sc.unscale(end.X)[1]), n_unstable=(a, b)))
+
+        if joined is not None:
+            if end is None:
+                rec.mark_end("joined", branch=joined)
+            else:
+                rec.add(end, "end", "end", dict(reason="joined", branch=joined))
+            stop = "joined"
+            break
+        if closing is not None:
+            closed = True
+            stop = "closed"
+            break
+        if end is None:
+            rec.mark_end(end_reason)
+            stop = end_reason
+            break
+        if end_reason is not None:
+            rec.add(end, "end", "end", dict(reason=end_reason))
+            stop = end_reason
+            break
+        rec.add(end, "regular")
+        steps += 1
+        far = max(far, float(np.linalg.norm(sc.diff(end.X, X0))))
+        cur = end
+        it = cinfo["iterations"]
+        if it <= 3:
+            ds = min(ds * growth, ds_max)
+        elif it >= 6:
+            ds = max(ds / growth, ds_min)
+
+    if closed:  # no ends on a loop
+        rec.types[0] = "regular"
+        rec.special = [s for s in rec.special if not (s[0] == "end" and s[1] == 0)]
+    info["stop"] = stop
+    return _build(problem, sc, rec, closed, info)
+
+
+def _on_bound(problem, sc, pd: PointData, bound: float, tau_ref, tol, xtol, stab_tol) -> PointData:
+    """Polish a located boundary point to lam = bound exactly (Newton at fixed lam), if that stays close."""
+    u, _ = sc.unscale(pd.X)
+    try:
+        u2, ninfo = newton(problem, u, bound, tol=tol, xtol=xtol, max_iter=8, line_search=False)
+        X2 = sc.X(u2, bound)
+        if np.linalg.norm(X2 - pd.X) <= 1e-6:
+            return point_data(sc, X2, tau_ref, stab_tol, ninfo["residual"])
+    except (ContinuationError,) + NUMERIC_ERRORS:
+        pass
+    return pd
+
+
+def _events(sc, chart: LocalChart, a: PointData, b: PointData, s_b: float, detect, info) -> list:
+    """Locate the sign changes of the test functions between accepted points a and b."""
+    n = sc.n
+    out = []
+    xt = max(1e-13, 1e-12 * s_b)
+    lam_a, lam_b = sc.unscale(a.X)[1], sc.unscale(b.X)[1]
+
+    def unlocated(kind):  # never silently dropped
+        info["unlocated_events"].append(dict(kind=kind, lam=(lam_a, lam_b)))
+
+    if "fold" in detect and (a.tau[n] > 0) != (b.tau[n] > 0):
+        s, pd, ok = chart.locate_point(lambda pd: pd.tau[n], s_b, a.tau[n], b.tau[n], xt)
+        if pd is None:
+            unlocated("fold")
+        else:
+            out.append((s, "fold", pd, dict(turn="max" if a.tau[n] > 0 else "min", stable_before=a.stable,
+                                            stable_after=b.stable, located=ok)))
+    if "hopf" in detect and np.isfinite(a.psi) and np.isfinite(b.psi) and (a.psi > 0) != (b.psi > 0):
+        s, pd, ok = chart.locate_point(lambda pd: pd.psi, s_b, a.psi, b.psi, xt)
+        if pd is None:
+            unlocated("hopf")
+        else:
+            l1, l2, is_pair = hopf_pair(pd.eig)
+            if is_pair:
+                out.append((s, "hopf", pd, dict(omega=abs(float(l1.imag)), to_unstable=b.n_unstable > a.n_unstable,
+                                                stable_before=a.stable, stable_after=b.stable, located=ok)))
+            else:
+                info["neutral_saddles"].append(dict(lam=sc.unscale(pd.X)[1], eig=(complex(l1), complex(l2))))
+    if "branch_point" in detect and np.isfinite(a.bp) and np.isfinite(b.bp) and (a.bp > 0) != (b.bp > 0):
+        s, pd, ok = chart.locate_point(lambda pd: pd.bp, s_b, a.bp, b.bp, xt)
+        if pd is None:
+            unlocated("branch_point")
+        else:
+            out.append((s, "branch_point", pd, dict(stable_before=a.stable, stable_after=b.stable, located=ok)))
+    return out
+
+
+def _build(problem: Problem, sc: Scaled, rec: _Recorder, closed: bool, info: dict) -> Branch:
+    N, n = len(rec.pts), sc.n
+    m = rec.pts[0].eig.size
+    lam = np.empty(N)
+    u = np.empty((N, n))
+    eig = np.full((N, m), np.nan + 0j)
+    mon = np.full(N, np.nan)
+    tau = np.empty((N, n + 1))
+    stable = np.zeros(N, dtype=bool)
+    for i, pd in enumerate(rec.pts):
+        u[i], lam[i] = sc.unscale(pd.X)
+        tau[i] = pd.tau * sc.s_all
+        if rec.types[i] != "failed":
+            eig[i] = pd.eig
+            stable[i] = pd.stable
+        try:
+            mon[i] = problem.mon(u[i], lam[i])
+        except NUMERIC_ERRORS:
+            if rec.types[i] != "failed":
+                raise
+    special = [SpecialPoint(kind, idx, float(lam[idx]), u[idx].copy(), inf) for kind, idx, inf in rec.special]
+    special.sort(key=lambda sp: sp.index)
+    return Branch(lam=lam, u=u, stable=stable, eigenvalues=eig, monitor=mon,
+                  point_type=np.array(rec.types, dtype="<U12"), special=special, failed=rec.failed,
+                  closed=closed, tangent=tau, names=problem.component_names(n),
+                  periodic=tuple(problem.periodic), info=info)

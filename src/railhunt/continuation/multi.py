@@ -1,0 +1,193 @@
+"""Several branches from many seeds: Newton each seed, follow both ways, merge, deduplicate."""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+
+from .branch import Branch, SpecialPoint
+from .follow import follow
+from .geometry import same_curve, segment_distance
+from .newton import newton
+from .problem import ContinuationError, Problem, Scaled
+
+log = logging.getLogger("railhunt.continuation")
+
+
+class BranchList(list):
+    """A list of Branch with ``seed_log``: what happened to every seed (nothing silently dropped).
+
+    Each log entry: ``seed`` (index), ``lam``, ``status`` ("new", "duplicate",
+    "newton_failed", "outside_domain", "outside_lam_range", "follow_failed"),
+    ``branch`` (index in the list, for new/duplicate) and ``message``.
+    """
+
+    seed_log: list[dict]
+
+    def __init__(self, *a):
+        super().__init__(*a)
+        self.seed_log = []
+
+
+def distance_to_branch(problem: Problem, branch: Branch, u, lam: float) -> tuple[float, int]:
+    """Scaled distance from (u, lam) to the polyline of a branch (angles mod 2 pi).
+
+    Returns (distance, index of the nearest segment's first row); (inf, -1) for a
+    branch without segments (then the distance to its only point is not used).
+    """
+    u = np.asarray(u, dtype=float).reshape(-1)
+    sc = Scaled(problem, len(u))
+    X = sc.X(u, lam)
+    pairs = branch.segments()
+    Xb = np.column_stack([branch.u / sc.su, branch.lam / sc.sl])
+    if not pairs:
+        if len(Xb) and branch.ok[0]:
+            return float(np.linalg.norm(sc.diff(X, Xb[0]))), 0
+        return np.inf, -1
+    ia, ib = np.array(pairs).T
+    dist, _, _ = segment_distance(sc, X, Xb[ia], Xb[ib])
+    k = int(np.argmin(dist))
+    return float(dist[k]), int(ia[k])
+
+
+def on_branch(problem: Problem, branch: Branch, u, lam: float, tol: float = 1e-5,
+              newton_tol: float = 1e-10, xtol: float = 1e-9) -> bool:
+    """Whether the solution (u, lam) lies on ``branch`` (to ``tol`` in scaled units).
+
+    A chord of the polyline can be farther from the curve than ``tol``, so a
+    solution within one segment length of the polyline is compared with the
+    branch point on the hyperplane through it normal to the nearest chord (one
+    corrector solve), not with the chord.
+    """
+    u = np.asarray(u, dtype=float).reshape(-1)
+    d, i = distance_to_branch(problem, branch, u, lam)
+    if d <= tol:
+        return True
+    if i < 0:
+        return False
+    sc = Scaled(problem, len(u))
+    pairs = dict(branch.segments())
+    j = pairs[i]
+    Xa = sc.X(branch.u[i], branch.lam[i])
+    Xb = sc.X(branch.u[j], branch.lam[j])
+    if not d <= float(np.linalg.norm(sc.diff(Xb, Xa))):
+        return False
+    return same_curve(sc, Xa, Xb, sc.X(u, lam), tol, newton_tol, xtol)
+
+
+def merge_halves(backward: Branch, forward: Branch) -> Branch:
+    """One branch from two halves followed in opposite directions from the same seed.
+
+    The seed (row 0 of both) becomes an interior "regular" row, unless a half
+    made no step, in which case the seed keeps that half's "end" label.
+    """
+    rb = backward.reversed()
+    Nb = len(rb)
+    nb_ok, nf_ok = int(np.sum(backward.ok)), int(np.sum(forward.ok))
+    cat = lambda a, b: np.concatenate([a, b[1:]], axis=0)  # noqa: E731
+    special: list[SpecialPoint] = []
+    for sp in rb.special:
+        if sp.index == Nb - 1 and sp.kind == "end" and nb_ok > 1:
+            continue
+        special.append(sp)
+    for sp in forward.special:
+        if sp.index == 0 and sp.kind == "end" and (nf_ok > 1 or nb_ok == 1):
+            continue
+        special.append(SpecialPoint(sp.kind, sp.index + Nb - 1, sp.lam, sp.u, sp.info))
+    ptype = cat(rb.point_type, forward.point_type)
+    seed_is_end = nb_ok == 1 or nf_ok == 1
+    ptype[Nb - 1] = "end" if seed_is_end else "regular"
+    if seed_is_end and not any(sp.index == Nb - 1 and sp.kind == "end" for sp in special):
+        half = backward if nb_ok == 1 else forward
+        special.append(SpecialPoint("end", Nb - 1, float(forward.lam[0]), forward.u[0].copy(),
+                                    dict(reason=half.info.get("stop"))))
+    special.sort(key=lambda sp: sp.index)
+    info = dict(stop=dict(backward=backward.info.get("stop"), forward=forward.info.get("stop")))
+    for key in ("kinks", "neutral_saddles", "unexplained_stability_changes", "unlocated_events"):
+        info[key] = list(backward.info.get(key, [])) + list(forward.info.get(key, []))
+    return Branch(lam=cat(rb.lam, forward.lam), u=cat(rb.u, forward.u), stable=cat(rb.stable, forward.stable),
+                  eigenvalues=cat(rb.eigenvalues, forward.eigenvalues), monitor=cat(rb.monitor, forward.monitor),
+                  point_type=ptype, special=special, failed=list(backward.failed) + list(forward.failed),
+                  closed=False, tangent=cat(rb.tangent, forward.tangent), names=forward.names,
+                  periodic=forward.periodic, info=info)
+
+
+def follow_both(problem: Problem, u0, lam0: float, lam_range, known=(), **follow_kw) -> Branch:
+    """Follow from (u0, lam0) with dlam/ds > 0 and < 0 and merge (a loop is followed once)."""
+    fwd = follow(problem, u0, lam0, lam_range, direction=+1, known=known, **follow_kw)
+    if fwd.closed:
+        return fwd
+    bwd = follow(problem, fwd.u[0], fwd.lam[0], lam_range, direction=-1, known=known, **follow_kw)
+    return merge_halves(bwd, fwd)
+
+
+def find_branches(problem: Problem, seeds, lam_range, dedup_tol: float = 1e-5, *,
+                  on_seed_failure: str = "record", **follow_kw) -> BranchList:
+    """All branches reached from a set of seeds, without duplicates.
+
+    Each seed (u_guess, lam) is corrected by ``newton`` at its lam; a solution that
+    already lies on a found branch (``on_branch``, periodic components mod 2 pi)
+    is a duplicate; otherwise the branch through it is followed in both
+    directions (``follow_both``), stopping where it runs onto a branch already
+    found. Seeds are processed in order, so put the most important (e.g. the
+    one from the Hopf point) first.
+
+    Parameters
+    ----------
+    problem : Problem
+    seeds : iterable of (u_guess, lam)
+    lam_range : (float, float)
+    dedup_tol : float
+        Scaled distance below which a seed's solution counts as on a branch.
+    on_seed_failure : {"record", "raise"}
+        A seed whose Newton iteration fails is logged in ``seed_log`` (default)
+        or raises its ContinuationError.
+    **follow_kw
+        Passed to ``follow`` (ds, ds_max, tol, ...).
+
+    Returns
+    -------
+    BranchList
+        The branches in order of discovery, with ``seed_log``.
+    """
+    if on_seed_failure not in ("record", "raise"):
+        raise ValueError(f"on_seed_failure must be 'record' or 'raise', got {on_seed_failure!r}")
+    lo, hi = sorted(float(x) for x in lam_range)
+    tol = follow_kw.get("tol", 1e-10)
+    xtol = follow_kw.get("xtol", 1e-9)
+    out = BranchList()
+    for k, (u_guess, lam) in enumerate(seeds):
+        lam = float(lam)
+        entry = dict(seed=k, lam=lam, status=None, branch=None, message="")
+        out.seed_log.append(entry)
+        if not lo <= lam <= hi:
+            entry.update(status="outside_lam_range", message=f"lam = {lam} outside [{lo}, {hi}]")
+            continue
+        try:
+            u, _ = newton(problem, u_guess, lam, tol=tol, xtol=xtol)
+        except ContinuationError as e:
+            if on_seed_failure == "raise":
+                raise
+            entry.update(status="newton_failed", message=str(e))
+            log.info("seed %d: %s", k, e)
+            continue
+        if not problem.is_valid(u, lam):
+            entry.update(status="outside_domain", message=f"solution u = {u.tolist()} at lam = {lam} is not valid")
+            continue
+        dup = next((j for j, br in enumerate(out) if on_branch(problem, br, u, lam, dedup_tol, tol, xtol)), None)
+        if dup is not None:
+            entry.update(status="duplicate", branch=dup)
+            continue
+        try:
+            br = follow_both(problem, u, lam, (lo, hi), known=list(out), **follow_kw)
+        except ContinuationError as e:
+            if on_seed_failure == "raise":
+                raise
+            entry.update(status="follow_failed", message=str(e))
+            continue
+        out.append(br)
+        entry.update(status="new", branch=len(out) - 1)
+        log.info("seed %d at lam = %g: new branch %d with %d points (%s)", k, lam, len(out) - 1, len(br),
+                 br.info.get("stop"))
+    return out

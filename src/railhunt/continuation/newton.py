@@ -1,0 +1,165 @@
+"""Newton-Raphson at fixed lam and the bordered (pseudo-arclength) corrector.
+
+Convergence test (both): max|G| <= tol *and* the last Newton step, measured in
+scaled units (u / u_scale), is <= xtol. At least one step is always taken, so an
+initial guess that happens to have a small residual (e.g. amplitudes near zero
+when G carries a factor of the amplitude) is still corrected.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .problem import ContinuationError, Problem, Scaled
+
+# Errors a user residual may raise outside its domain; treated as a failed iteration.
+NUMERIC_ERRORS = (ArithmeticError, ValueError, np.linalg.LinAlgError, RuntimeError)
+
+
+def _fmt_hist(hist) -> str:
+    return "[" + ", ".join(f"{r:.3e}" for r in hist) + "]"
+
+
+def newton(problem: Problem, u0, lam: float, tol: float = 1e-10, max_iter: int = 30, *,
+           xtol: float = 1e-9, line_search: bool = True) -> tuple[np.ndarray, dict]:
+    """Solve G(u, lam) = 0 for u at fixed lam by Newton-Raphson.
+
+    The multivariable Newton-Raphson method the paper applies to the steady-state
+    system, Eqs. (39a)-(39c). With ``line_search`` a step that increases max|G| is
+    halved (up to 10 times), which makes starting guesses from a coarse grid
+    converge more often.
+
+    Parameters
+    ----------
+    problem : Problem
+    u0 : array_like (n,)
+        Starting guess.
+    lam : float
+        The fixed parameter.
+    tol : float
+        Residual tolerance on max|G| (units of the residual).
+    max_iter : int
+        Maximum number of Newton steps.
+    xtol : float
+        Tolerance on the last step in scaled units (u / problem.u_scale).
+    line_search : bool
+        Backtrack steps that increase the residual.
+
+    Returns
+    -------
+    u : ndarray (n,)
+    info : dict
+        ``iterations``, ``residual`` (final max|G|), ``history`` (max|G| per iterate),
+        ``step`` (last scaled step).
+
+    Raises
+    ------
+    ContinuationError
+        Non-convergence, a non-finite residual or a singular Jacobian; the message
+        names lam, the iterations and the residual history.
+    """
+    u = np.array(u0, dtype=float).reshape(-1)
+    su = problem.scales(len(u))
+    hist: list[float] = []
+    step = np.inf
+    why = f"no convergence in {max_iter} iterations"
+    with np.errstate(all="ignore"):
+        try:
+            g = problem.G(u, lam)
+        except NUMERIC_ERRORS as e:
+            raise ContinuationError(f"Newton at lam = {lam!r}: residual failed at the starting guess ({e})") from None
+        for it in range(max_iter + 1):
+            r = float(np.max(np.abs(g))) if g.size else 0.0
+            hist.append(r)
+            if not np.isfinite(r):
+                why = "non-finite residual"
+                break
+            if r <= tol and step <= xtol:
+                return u, dict(iterations=it, residual=r, history=hist, step=step)
+            if it == max_iter:
+                break
+            try:
+                du = np.linalg.solve(problem.G_u(u, lam), -g)
+            except np.linalg.LinAlgError:
+                why = "singular Jacobian dG/du"
+                break
+            if not np.all(np.isfinite(du)):
+                why = "non-finite Newton step"
+                break
+            t = 1.0
+            for _ in range(11 if line_search else 1):
+                u_try = u + t * du
+                try:
+                    g_try = problem.G(u_try, lam)
+                    r_try = float(np.max(np.abs(g_try))) if g_try.size else 0.0
+                except NUMERIC_ERRORS:
+                    r_try = np.inf
+                if np.isfinite(r_try) and (r_try <= r or r <= tol or not line_search):
+                    break
+                t *= 0.5
+            if not np.isfinite(r_try):
+                why = "non-finite residual along the Newton step"
+                hist.append(r_try)
+                break
+            u, g = u_try, g_try
+            step = float(np.max(np.abs(t * du / su)))
+    stagn = ""
+    if len(hist) > 3 and np.isfinite(hist[-1]) and hist[-1] > tol and hist[-1] >= 0.3 * hist[-3]:
+        stagn = " (the residual stagnates: is tol below the residual's rounding floor?)"
+    raise ContinuationError(
+        f"Newton at lam = {lam!r} failed: {why}; {len(hist) - 1} iterations, "
+        f"residual max|G| history {_fmt_hist(hist)} (tol {tol:.1e}){stagn}"
+    )
+
+
+def correct(sc: Scaled, X_pred: np.ndarray, tau: np.ndarray, X_base: np.ndarray, s: float,
+            tol: float, xtol: float, max_iter: int):
+    """Pseudo-arclength corrector: Newton on the bordered system (Keller).
+
+    Solves G(X) = 0 together with tau . (X - X_base) = s, starting from the
+    predictor X_pred = X_base + s tau, all in scaled coordinates.
+
+    Returns
+    -------
+    (X, info) on success, (None, info) on failure; info holds ``iterations``,
+    ``history``, ``reason`` and the last iterate ``X_last``.
+    """
+    X = X_pred.copy()
+    hist: list[float] = []
+    step = np.inf
+    reason = f"no convergence in {max_iter} iterations"
+    with np.errstate(all="ignore"):
+        for it in range(max_iter + 1):
+            try:
+                g = sc.G(X)
+            except NUMERIC_ERRORS as e:
+                reason = f"residual raised {type(e).__name__}: {e}"
+                break
+            r = float(np.max(np.abs(g)))
+            hist.append(r)
+            if not np.isfinite(r):
+                reason = "non-finite residual"
+                break
+            if r <= tol and step <= xtol:
+                return X, dict(iterations=it, history=hist, residual=r, reason="converged", X_last=X)
+            if it == max_iter:
+                break
+            try:
+                JX, _ = sc.J(X)
+                M = np.vstack([JX, tau])
+                rhs = np.append(-g, s - tau @ (X - X_base))
+                try:
+                    dX = np.linalg.solve(M, rhs)
+                except np.linalg.LinAlgError:
+                    # exactly singular (e.g. exactly at a branch point): minimum-norm step
+                    dX = np.linalg.lstsq(M, rhs, rcond=None)[0]
+            except NUMERIC_ERRORS as e:
+                reason = f"singular bordered system ({type(e).__name__}: {e})"
+                break
+            if not np.all(np.isfinite(dX)):
+                reason = "non-finite Newton step"
+                break
+            X = X + dX
+            step = float(np.max(np.abs(dX)))
+    return None, dict(iterations=len(hist) - 1, history=hist,
+                      residual=hist[-1] if hist else np.nan, reason=reason, X_last=X)

@@ -1,0 +1,199 @@
+"""The continuation problem G(u, lam) = 0: residual, derivatives, domain, scaling.
+
+The problem is kept separate from the algorithm that follows it (BifurcationKit
+style, docs/continuation.md). For the vehicle it is the steady-state system of
+the modulation equations, Kim & Seok (2010) Eqs. (39a)-(39c) in
+u = (a1, a2, theta-hat) with lam = the running speed; stability comes from the
+Jacobian A' of Eq. (B.4).
+
+All continuation arithmetic works in *scaled* coordinates
+X = (u / u_scale, lam / lam_scale), so that the arclength, the step sizes and
+the tolerances on steps are dimensionless. Residual tolerances stay in the units
+of the residual.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Sequence
+
+import numpy as np
+
+_EPS3 = np.finfo(float).eps ** (1.0 / 3.0)  # central-difference step factor
+
+
+class ContinuationError(RuntimeError):
+    """Newton or continuation failure; the message names lam and the residual history."""
+
+
+@dataclass
+class Problem:
+    """A parametrised system G(u, lam) = 0 to be followed in lam.
+
+    Parameters
+    ----------
+    residual : callable ``G(u, lam) -> (n,)``
+        The steady-state residual (e.g. the right-hand sides of Eqs. (39a)-(39c)).
+    jacobian : callable ``(u, lam) -> (n, n)``, optional
+        dG/du. ``None``: central finite differences.
+    dlam : callable ``(u, lam) -> (n,)``, optional
+        dG/dlam. ``None``: central finite differences.
+    stability_jacobian : callable ``(u, lam) -> (m, m)``, optional
+        The matrix whose eigenvalues decide stability (Eq. (B.4)); default dG/du,
+        i.e. G is taken as the right-hand side of du/dt = G(u, lam).
+    monitor : callable ``(u, lam) -> float``, optional
+        A scalar for bifurcation diagrams (e.g. y_max); default the Euclidean norm of u.
+    names : tuple of str
+        Names of the components of u (tables); default ``u0, u1, ...``.
+    valid : callable ``(u, lam) -> bool``, optional
+        The domain of the problem (e.g. amplitudes > 0). A branch stops with an
+        ``"end"`` point on the boundary (located by bisection) when it leaves it.
+    periodic : tuple of int
+        Indices of angle components (period 2 pi) for deduplication, closed-loop
+        detection and table output. During continuation angles stay unwrapped.
+    u_scale : float or sequence of float
+        Characteristic size of each component of u (e.g. 1e-3 m for amplitudes,
+        1 rad for angles). Arclength, ``ds`` and step tolerances are measured in
+        u / u_scale. Choose it so that the components are O(1).
+    lam_scale : float
+        Characteristic size of a change of lam (same role as u_scale).
+    """
+
+    residual: Callable[[np.ndarray, float], np.ndarray]
+    jacobian: Callable[[np.ndarray, float], np.ndarray] | None = None
+    dlam: Callable[[np.ndarray, float], np.ndarray] | None = None
+    stability_jacobian: Callable[[np.ndarray, float], np.ndarray] | None = None
+    monitor: Callable[[np.ndarray, float], float] | None = None
+    names: tuple[str, ...] = ()
+    valid: Callable[[np.ndarray, float], bool] | None = None
+    periodic: tuple[int, ...] = ()
+    u_scale: float | Sequence[float] = 1.0
+    lam_scale: float = 1.0
+
+    # ------------------------------------------------------------------ evaluations (unscaled)
+    def G(self, u: np.ndarray, lam: float) -> np.ndarray:
+        """Residual as a 1-D float array (shape checked against u)."""
+        g = np.asarray(self.residual(u, lam), dtype=float).reshape(-1)
+        if g.shape != (len(u),):
+            raise ValueError(f"residual returned shape {g.shape}, expected ({len(u)},) at lam = {lam!r}")
+        return g
+
+    def G_u(self, u: np.ndarray, lam: float) -> np.ndarray:
+        """dG/du, analytic or by central differences (step eps^(1/3) max(|u_j|, u_scale_j))."""
+        n = len(u)
+        if self.jacobian is not None:
+            J = np.asarray(self.jacobian(u, lam), dtype=float)
+            if J.shape != (n, n):
+                raise ValueError(f"jacobian returned shape {J.shape}, expected ({n}, {n}) at lam = {lam!r}")
+            return J
+        su = self.scales(n)
+        J = np.empty((n, n))
+        for j in range(n):
+            h = _EPS3 * max(abs(u[j]), su[j])
+            up, um = u.copy(), u.copy()
+            up[j] += h
+            um[j] -= h
+            J[:, j] = (self.G(up, lam) - self.G(um, lam)) / (2 * h)
+        return J
+
+    def G_lam(self, u: np.ndarray, lam: float) -> np.ndarray:
+        """dG/dlam, analytic or by central differences."""
+        if self.dlam is not None:
+            d = np.asarray(self.dlam(u, lam), dtype=float).reshape(-1)
+            if d.shape != (len(u),):
+                raise ValueError(f"dlam returned shape {d.shape}, expected ({len(u)},) at lam = {lam!r}")
+            return d
+        h = _EPS3 * max(abs(lam), abs(self.lam_scale))
+        return (self.G(u, lam + h) - self.G(u, lam - h)) / (2 * h)
+
+    def A_stab(self, u: np.ndarray, lam: float, G_u: np.ndarray | None = None) -> np.ndarray:
+        """The stability matrix (Eq. (B.4)); ``G_u`` is reused when it is the default."""
+        if self.stability_jacobian is None:
+            return self.G_u(u, lam) if G_u is None else G_u
+        A = np.atleast_2d(np.asarray(self.stability_jacobian(u, lam), dtype=float))
+        if A.shape[0] != A.shape[1]:
+            raise ValueError(f"stability_jacobian returned non-square shape {A.shape} at lam = {lam!r}")
+        return A
+
+    def mon(self, u: np.ndarray, lam: float) -> float:
+        """The monitor scalar (default |u|)."""
+        if self.monitor is None:
+            return float(np.linalg.norm(u))
+        return float(self.monitor(u, lam))
+
+    def is_valid(self, u: np.ndarray, lam: float) -> bool:
+        """True inside the problem's domain (always True without ``valid``)."""
+        return True if self.valid is None else bool(self.valid(u, lam))
+
+    # ------------------------------------------------------------------ bookkeeping
+    def scales(self, n: int) -> np.ndarray:
+        """u_scale broadcast to n components (validated positive)."""
+        su = np.broadcast_to(np.asarray(self.u_scale, dtype=float), (n,)).copy()
+        if not np.all(np.isfinite(su)) or np.any(su <= 0):
+            raise ValueError(f"u_scale must be finite and positive, got {self.u_scale!r}")
+        if not (np.isfinite(self.lam_scale) and self.lam_scale > 0):
+            raise ValueError(f"lam_scale must be finite and positive, got {self.lam_scale!r}")
+        return su
+
+    def component_names(self, n: int) -> tuple[str, ...]:
+        """``names`` if given (checked against n), else ``u0, u1, ...``."""
+        if self.names:
+            if len(self.names) != n:
+                raise ValueError(f"names {self.names!r} has {len(self.names)} entries for n = {n} unknowns")
+            return tuple(self.names)
+        return tuple(f"u{j}" for j in range(n))
+
+
+def wrap_angle(x):
+    """Map angles to [-pi, pi)."""
+    return (np.asarray(x) + np.pi) % (2 * np.pi) - np.pi
+
+
+class Scaled:
+    """G and its Jacobian in scaled coordinates X = (u / u_scale, lam / lam_scale).
+
+    Internal to the continuation algorithm; the problem itself stays in its own units.
+    """
+
+    def __init__(self, problem: Problem, n: int):
+        self.p = problem
+        self.n = n
+        self.su = problem.scales(n)
+        self.sl = float(problem.lam_scale)
+        self.s_all = np.append(self.su, self.sl)
+        per = np.zeros(n + 1, dtype=bool)
+        for j in problem.periodic:
+            if not 0 <= j < n:
+                raise ValueError(f"periodic index {j} out of range for n = {n}")
+            per[j] = True
+        self.per = per
+        self.period = np.where(per, 2 * np.pi / self.s_all, np.inf)  # period in scaled units
+
+    def X(self, u, lam) -> np.ndarray:
+        return np.append(np.asarray(u, dtype=float) / self.su, lam / self.sl)
+
+    def unscale(self, X) -> tuple[np.ndarray, float]:
+        return X[: self.n] * self.su, float(X[self.n] * self.sl)
+
+    def G(self, X) -> np.ndarray:
+        u, lam = self.unscale(X)
+        return self.p.G(u, lam)
+
+    def J(self, X) -> tuple[np.ndarray, np.ndarray]:
+        """(J_X, G_u): the n x (n+1) Jacobian in scaled coordinates and the unscaled dG/du."""
+        u, lam = self.unscale(X)
+        Gu = self.p.G_u(u, lam)
+        Gl = self.p.G_lam(u, lam)
+        return np.column_stack([Gu * self.su, Gl * self.sl]), Gu
+
+    def diff(self, Xa, Xb) -> np.ndarray:
+        """Xa - Xb with periodic components reduced to the nearest image (scaled units)."""
+        d = np.asarray(Xa, dtype=float) - np.asarray(Xb, dtype=float)
+        if self.per.any():
+            P = self.period[self.per]
+            d[..., self.per] = d[..., self.per] - P * np.round(d[..., self.per] / P)
+        return d
+
+    def valid(self, X) -> bool:
+        u, lam = self.unscale(X)
+        return self.p.is_valid(u, lam)

@@ -1,0 +1,353 @@
+"""railhunt.continuation on problems with analytic answers (no vehicle model, no stored numbers)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from railhunt.continuation import (
+    Branch,
+    ContinuationError,
+    Problem,
+    SpecialPoint,
+    branches_table,
+    coexisting_counts,
+    distance_to_branch,
+    find_branches,
+    follow,
+    hopf_criticality,
+    max_coexisting,
+    newton,
+    special_points_table,
+)
+
+
+# --------------------------------------------------------------------------- problems
+def bautin(c: float = 1.0, analytic: bool = True, a_min: float = 0.0) -> Problem:
+    """Amplitude equation of the Bautin normal form, da/dt = a (mu + c a^2 - a^4), lam = mu.
+
+    Non-trivial steady states: mu = -c a^2 + a^4, fold at a^2 = c/2, mu = -c^2/4;
+    stability eigenvalue 2 a^2 (c - 2 a^2) (unstable below the fold's amplitude).
+    """
+    G = lambda u, mu: np.array([u[0] * (mu + c * u[0] ** 2 - u[0] ** 4)])  # noqa: E731
+    J = lambda u, mu: np.array([[mu + 3 * c * u[0] ** 2 - 5 * u[0] ** 4]])  # noqa: E731
+    dl = lambda u, mu: np.array([u[0]])  # noqa: E731
+    return Problem(G, J if analytic else None, dl if analytic else None, names=("a",),
+                   valid=lambda u, mu: u[0] > a_min)
+
+
+def small_seed(a: float, c: float = 1.0):
+    return np.array([a]), -c * a**2 + a**4
+
+
+SIGMA, BETA = 10.0, 8.0 / 3.0
+RHO_HOPF = SIGMA * (SIGMA + BETA + 3) / (SIGMA - BETA - 1)  # 470/19
+OMEGA_HOPF = np.sqrt(BETA * (RHO_HOPF + SIGMA))
+
+
+def lorenz(analytic: bool = True) -> Problem:
+    """Lorenz equations, lam = rho: equilibria C+- (Hopf at rho = 470/19), origin (pitchfork at rho = 1)."""
+
+    def G(u, rho):
+        x, y, z = u
+        return np.array([SIGMA * (y - x), x * (rho - z) - y, x * y - BETA * z])
+
+    def J(u, rho):
+        x, y, z = u
+        return np.array([[-SIGMA, SIGMA, 0.0], [rho - z, -1.0, -x], [y, x, -BETA]])
+
+    return Problem(G, J if analytic else None, (lambda u, rho: np.array([0.0, u[0], 0.0])) if analytic else None,
+                   names=("x", "y", "z"))
+
+
+def c_plus(rho):
+    r = np.sqrt(BETA * (rho - 1))
+    return np.array([r, r, rho - 1])
+
+
+# --------------------------------------------------------------------------- (1) Bautin
+@pytest.mark.parametrize("c", [0.5, 1.0, 2.0])
+def test_bautin_fold_stability_and_criticality(c):
+    P = bautin(c)
+    u0, mu0 = small_seed(0.05 * np.sqrt(c), c)
+    br = follow(P, u0, mu0, (-c**2, 0.5), direction=-1, ds=0.01, ds_max=0.05)
+    folds = br.specials("fold")
+    assert len(folds) == 1
+    f = folds[0]
+    assert f.lam == pytest.approx(-c**2 / 4, rel=1e-8, abs=0)
+    assert f.u[0] ** 2 == pytest.approx(c / 2, rel=1e-8, abs=0)
+    assert br.point_type[f.index] == "fold" and f.info["turn"] == "min"
+    # small-amplitude side unstable, large-amplitude side stable: the stability changes at the fold
+    assert f.info["stable_before"] is False and f.info["stable_after"] is True
+    a = br.u[:, 0]
+    away = np.abs(a**2 - c / 2) > 1e-6
+    np.testing.assert_array_equal(br.stable[away], a[away] ** 2 > c / 2)
+    np.testing.assert_allclose(br.eigenvalues[:, 0].real, 2 * a**2 * (c - 2 * a**2), atol=1e-9)
+    # every row is a solution of the analytic branch
+    np.testing.assert_allclose(br.lam, -c * a**2 + a**4, atol=1e-10)
+    assert br.info["stop"] == "lam_range" and br.lam[-1] == 0.5 and br.point_type[-1] == "end"
+    assert hopf_criticality(br, 0.0) == "subcritical"
+
+
+def test_bautin_finite_difference_derivatives():
+    """Without analytic derivatives (central differences) the fold is still found to 1e-8."""
+    P = bautin(1.0, analytic=False)
+    br = follow(P, *small_seed(0.05), (-1, 0.5), direction=-1, ds=0.01, ds_max=0.05)
+    (f,) = br.specials("fold")
+    assert f.lam == pytest.approx(-0.25, rel=1e-8, abs=0)
+    assert f.u[0] ** 2 == pytest.approx(0.5, rel=1e-8, abs=0)
+
+
+def test_bautin_ends_at_zero_amplitude_and_supercritical_counterpart():
+    """Towards a -> 0 the branch ends on the domain boundary near the Hopf point (0, 0)."""
+    br = follow(bautin(), *small_seed(0.05), (-1, 0.5), direction=+1, ds=0.01)
+    assert br.info["stop"] == "valid" and br.point_type[-1] == "end"
+    assert 0 < br.u[-1, 0] < 1e-3 and -1e-6 < br.lam[-1] < 0
+    assert hopf_criticality(br, 0.0) == "subcritical"
+    assert hopf_criticality(br, 0.0, equilibrium_stable="above") == "supercritical"
+    # da/dt = a (mu - a^2): the cycles exist above mu = 0 -> supercritical
+    sup = Problem(lambda u, mu: np.array([u[0] * (mu - u[0] ** 2)]), valid=lambda u, mu: u[0] > 0)
+    bs = follow(sup, [0.1], 0.01, (-0.5, 0.5), direction=-1, ds=0.01)
+    assert np.all(bs.lam[bs.ok] > 0)
+    assert hopf_criticality(bs, 0.0) == "supercritical"
+    assert not bs.specials("fold")
+    assert np.all(bs.stable[bs.point_type == "regular"])  # supercritical cycles are stable
+
+
+# --------------------------------------------------------------------------- (2) reversal
+def test_fold_passed_and_reversed_returns_to_same_points():
+    P = bautin()
+    a = follow(P, *small_seed(0.05), (-1, 0.3), direction=-1, ds=0.02, ds_max=0.05)
+    assert a.lam[-1] == 0.3 and a.u[-1, 0] ** 2 > 0.5  # through the fold onto the large branch
+    b = follow(P, a.u[-1], a.lam[-1], (-1, 0.3), tangent0=-a.tangent[-1], ds=0.013, ds_max=0.04)
+    (fa,), (fb,) = a.specials("fold"), b.specials("fold")
+    assert fb.lam == pytest.approx(fa.lam, abs=1e-12)
+    assert fb.u[0] == pytest.approx(fa.u[0], abs=1e-9)
+    assert fb.info["stable_before"] is True and fb.info["stable_after"] is False
+    # b runs back over a's points (different steps, same curve) to the small-amplitude end
+    assert b.info["stop"] == "valid" and b.u[-1, 0] < 1e-3
+    for u, lam in zip(b.u, b.lam):
+        if lam > a.lam.min() - 1e-9 and u[0] >= a.u[:, 0].min():
+            d, _ = distance_to_branch(P, a, u, lam)
+            assert d < 2e-3
+    # the same solution at the same lam on the same side of the fold
+    for lam, side in [(-0.2, -1), (-0.1, -1), (-0.2, +1), (-0.1, +1), (0.1, +1)]:
+        exact = np.sqrt((1 + side * np.sqrt(1 + 4 * lam)) / 2)
+        ia, ib = np.interp(lam, *_side(a, side)), np.interp(lam, *_side(b, side))
+        assert ia == pytest.approx(exact, abs=2e-3) and ib == pytest.approx(exact, abs=2e-3)
+
+
+def _side(br: Branch, side: int):
+    """(lam, a) of the large (side=+1) or small (side=-1) amplitude part, sorted by lam."""
+    m = (br.u[:, 0] ** 2 > 0.5) if side > 0 else (br.u[:, 0] ** 2 < 0.5)
+    m &= br.ok
+    o = np.argsort(br.lam[m])
+    return br.lam[m][o], br.u[m, 0][o]
+
+
+# --------------------------------------------------------------------------- (3) Hopf of the steady states
+@pytest.mark.parametrize("analytic", [True, False])
+def test_lorenz_hopf_located(analytic):
+    P = lorenz(analytic)
+    br = follow(P, c_plus(5.0) * 1.01, 5.0, (2.0, 30.0), ds=0.05, ds_max=0.5)
+    np.testing.assert_allclose(br.u, np.array([c_plus(r) for r in br.lam]), atol=1e-8)
+    hopf = br.specials("hopf")
+    assert len(hopf) == 1 and not br.specials("fold") and not br.specials("branch_point")
+    h = hopf[0]
+    assert h.lam == pytest.approx(RHO_HOPF, abs=1e-6)
+    assert h.info["omega"] == pytest.approx(OMEGA_HOPF, rel=1e-6)
+    assert h.info["to_unstable"] is True and br.point_type[h.index] == "hopf"
+    assert abs(br.leading_real[h.index]) < 1e-6
+    reg = br.point_type == "regular"
+    np.testing.assert_array_equal(br.stable[reg], br.lam[reg] < RHO_HOPF)
+
+
+@pytest.mark.parametrize("A", [1.0, 2.0])
+def test_brusselator_hopf(A):
+    """x' = A - (B+1) x + x^2 y, y' = B x - x^2 y: equilibrium (A, B/A), Hopf at B = 1 + A^2, omega = A."""
+    G = lambda u, B: np.array([A - (B + 1) * u[0] + u[0] ** 2 * u[1], B * u[0] - u[0] ** 2 * u[1]])  # noqa: E731
+    br = follow(Problem(G), [A, 0.5], 0.5, (0.5, 8.0), ds=0.1, ds_max=0.5)
+    (h,) = br.specials("hopf")
+    assert h.lam == pytest.approx(1 + A**2, abs=1e-6)
+    assert h.info["omega"] == pytest.approx(A, rel=1e-6)
+
+
+def test_lorenz_origin_branch_point():
+    """The origin loses stability through a real eigenvalue at rho = 1 (pitchfork): a branch point, no fold."""
+    br = follow(lorenz(), [0.0, 0.0, 0.0], 0.2, (0.0, 2.0), ds=0.05, ds_max=0.2)
+    (bp,) = br.specials("branch_point")
+    assert not br.specials("fold") and not br.specials("hopf")
+    assert bp.lam == pytest.approx(1.0, abs=1e-8)
+    assert bp.info["stable_before"] is True and bp.info["stable_after"] is False
+    assert br.point_type[bp.index] == "branch_point"
+
+
+# --------------------------------------------------------------------------- (4) several branches
+def isola_problem():
+    """(x^2 + lam^2 - 1)(x - lam - 3) = 0, y = x lam: an isola (folds at lam = +-1) and a line, disjoint."""
+    G = lambda u, lam: np.array([(u[0] ** 2 + lam**2 - 1) * (u[0] - lam - 3), u[1] - u[0] * lam])  # noqa: E731
+    return Problem(G, names=("x", "y"))
+
+
+def test_find_branches_isola_and_main_branch():
+    P = isola_problem()
+    seeds = [(np.array([x, 0.0]), lam) for lam in (-0.6, 0.0, 0.6) for x in np.linspace(-1.5, 5.5, 15)]
+    bs = find_branches(P, seeds, (-2.0, 2.0), ds=0.05, ds_max=0.2)
+    assert len(bs) == 2
+    statuses = [e["status"] for e in bs.seed_log]
+    assert len(statuses) == len(seeds) and statuses.count("new") == 2
+    assert set(statuses) <= {"new", "duplicate", "newton_failed"}
+    assert statuses.count("duplicate") >= 30
+    iso = next(b for b in bs if b.closed)
+    line = next(b for b in bs if not b.closed)
+    np.testing.assert_allclose(iso.u[:, 0] ** 2 + iso.lam**2, 1.0, atol=1e-9)
+    np.testing.assert_allclose(line.u[:, 0], line.lam + 3, atol=1e-9)
+    folds = sorted(sp.lam for sp in iso.specials("fold"))
+    assert folds == pytest.approx([-1.0, 1.0], abs=1e-8)
+    assert not iso.specials("end") and "end" not in set(iso.point_type)
+    assert sorted([line.lam[0], line.lam[-1]]) == [-2.0, 2.0]
+    assert [sp.kind for sp in line.special] == ["end", "end"]
+    # one solution on the line and two on the isola at lam = 0 (the loop's closing segment counts)
+    assert coexisting_counts(bs, 0.0)["total"] == 3
+    assert coexisting_counts(bs, 1.5)["total"] == 1
+    # re-running with the found branches' own points as seeds finds nothing new
+    again = find_branches(P, [(b.u[i], b.lam[i]) for b in bs for i in range(0, len(b), 3)], (-2, 2), ds=0.05)
+    assert len(again) == 2
+
+
+# --------------------------------------------------------------------------- (5) periodic components
+def phase_problem(periodic: bool) -> Problem:
+    """u = (a, theta): a = 1 + lam^2, sin(theta - lam) = 0 -> theta = lam + k pi (two branches mod 2 pi)."""
+    G = lambda u, lam: np.array([u[0] - 1 - lam**2, np.sin(u[1] - lam)])  # noqa: E731
+    return Problem(G, names=("a", "theta"), periodic=(1,) if periodic else ())
+
+
+def test_periodic_components_deduplicated_mod_2pi():
+    seeds = [(np.array([1 + lam**2, lam + k * np.pi + 0.1]), lam)
+             for lam in (-3.0, 0.0, 2.5) for k in (-2, -1, 0, 1, 2, 3)]
+    bs = find_branches(phase_problem(True), seeds, (-4.0, 4.0), ds=0.1, ds_max=0.5)
+    assert len(bs) == 2
+    # the two branches differ by pi in theta (mod 2 pi)
+    d = (bs[0].u[0, 1] - bs[0].lam[0]) - (bs[1].u[0, 1] - bs[1].lam[0])
+    assert abs(np.cos(d) + 1) < 1e-9
+    rows = branches_table(bs, lam_name="lam")
+    assert all(-np.pi <= r["theta"] < np.pi for r in rows)
+    # without the periodic declaration each 2 pi image is a separate branch
+    assert len(find_branches(phase_problem(False), seeds, (-4.0, 4.0), ds=0.1, ds_max=0.5)) == 6
+
+
+def test_closed_loop_on_the_angle_cylinder():
+    """a = 2 + cos(theta), lam = sin(theta)/2: theta winds once and the branch closes mod 2 pi."""
+    G = lambda u, lam: np.array([u[0] - 2 - np.cos(u[1]), lam - 0.5 * np.sin(u[1])])  # noqa: E731
+    P = Problem(G, names=("a", "theta"), periodic=(1,))
+    br = follow(P, [3.0, 0.0], 0.0, (-1, 1), ds=0.05, ds_max=0.2, max_steps=500)
+    assert br.closed and br.info["stop"] == "closed"
+    assert np.ptp(br.u[:, 1]) == pytest.approx(2 * np.pi, abs=0.25)
+    assert sorted(sp.lam for sp in br.specials("fold")) == pytest.approx([-0.5, 0.5], abs=1e-9)
+    # without it the same curve is followed round and round until max_steps
+    P2 = Problem(G, names=("a", "theta"))
+    br2 = follow(P2, [3.0, 0.0], 0.0, (-1, 1), ds=0.05, ds_max=0.2, max_steps=200)
+    assert not br2.closed and br2.info["stop"] == "max_steps"
+
+
+# --------------------------------------------------------------------------- (6) failures are loud
+def test_newton_failure_names_lam_and_residual():
+    P = Problem(lambda u, lam: np.array([u[0] ** 2 + 1.0 + lam]))
+    with pytest.raises(ContinuationError, match=r"lam = 0\.3.*residual") as e:
+        newton(P, [0.5], 0.3)
+    assert "history" in str(e.value)
+    with pytest.raises(ContinuationError, match="lam = 0.3"):
+        follow(P, [0.5], 0.3, (0, 1))
+
+
+def test_follow_records_failed_point_and_stops():
+    """Beyond lam = 1 the residual is NaN: ds halves to ds_min, a failed row is recorded, no endless loop."""
+    P = Problem(lambda u, lam: np.array([u[0] - lam if lam <= 1.0 else np.nan]),
+                jacobian=lambda u, lam: np.eye(1), dlam=lambda u, lam: -np.ones(1))
+    br = follow(P, [0.0], 0.0, (-2, 2), ds=0.1, ds_min=1e-6, ds_max=0.3)
+    assert br.info["stop"] == "newton_failed"
+    assert br.point_type[-1] == "failed" and not br.stable[-1]
+    assert len(br.failed) == 1 and br.failed[0]["lam"] > 1.0 and br.failed[0]["reason"] == "non-finite residual"
+    assert np.isnan(br.failed[0]["residual"]) and br.failed[0]["history"]
+    assert br.failed[0]["ds"] <= 1e-6
+    assert br.point_type[-2] == "end" and 1.0 - 1e-5 < br.lam[-2] <= 1.0
+    assert br.specials("end")[-1].info["reason"] == "newton_failed"
+    assert branches_table([br])[-1]["point_type"] == "failed"
+
+
+def test_failed_seeds_are_recorded():
+    P = Problem(lambda u, lam: np.array([u[0] ** 2 + 1.0]))
+    bs = find_branches(P, [([0.3], 0.0), ([2.0], 0.5), ([1.0], 9.0)], (0, 1))
+    assert len(bs) == 0
+    assert [e["status"] for e in bs.seed_log] == ["newton_failed", "newton_failed", "outside_lam_range"]
+    assert "residual" in bs.seed_log[0]["message"]
+    with pytest.raises(ContinuationError):
+        find_branches(P, [([0.3], 0.0)], (0, 1), on_seed_failure="raise")
+
+
+# --------------------------------------------------------------------------- (7) coexisting solutions
+def test_coexisting_counts_bautin():
+    P = bautin()
+    seeds = [(np.array([a]), mu) for mu in (-0.2, 0.2) for a in (0.3, 0.9, 1.1)]
+    bs = find_branches(P, seeds, (-0.5, 0.5), ds=0.02, ds_max=0.05)
+    assert len(bs) == 1
+    for mu in (-0.24, -0.2, -0.1, -0.01):
+        assert coexisting_counts(bs, mu) == dict(stable=1, unstable=1, total=2)
+    assert coexisting_counts(bs, 0.1) == dict(stable=1, unstable=0, total=1)
+    assert coexisting_counts(bs, -0.26)["total"] == 0
+    m = max_coexisting(bs, lam_max=0.0)
+    assert (m["total"], m["stable"], m["unstable"]) == (2, 1, 1) and -0.25 < m["lam"] < 0
+
+
+def test_tables():
+    P = bautin()
+    P.names = ("a1",)
+    bs = find_branches(P, [small_seed(0.3)], (-0.5, 0.5), ds=0.02)
+    rows = branches_table(bs, lam_name="v_kmh", monitor_name="y_max_m")
+    assert list(rows[0]) == ["v_kmh", "a1", "y_max_m", "stable", "branch", "point_type"]
+    assert {r["branch"] for r in rows} == {1}
+    assert [r["point_type"] for r in rows].count("fold") == 1
+    assert all(np.isfinite(r["y_max_m"]) for r in rows)
+    sp = special_points_table(bs, lam_name="v_kmh")
+    assert [s["kind"] for s in sp] == ["fold"]
+    assert sp[0]["v_kmh"] == pytest.approx(-0.25, abs=1e-12) and sp[0]["turn"] == "min"
+    assert isinstance(bs[0].special[0], SpecialPoint)
+
+
+def test_branch_pieces_join_without_gap_or_overlap():
+    """A second seed on a branch whose first piece stopped early (max_steps) continues it to its end row."""
+    P = bautin()
+    seeds = [small_seed(0.3), (np.array([1.1]), 0.2)]
+    bs = find_branches(P, seeds, (-0.5, 0.5), ds=0.02, ds_max=0.05, max_steps=20)
+    assert len(bs) == 2 and bs[0].info["stop"]["backward"] == "max_steps"
+    (joined,) = [sp for sp in bs[1].specials("end") if sp.info["reason"] == "joined"]
+    assert joined.info["branch"] == 0
+    first_end = bs[0].specials("end")[0]
+    assert joined.lam == pytest.approx(first_end.lam, abs=1e-10)
+    assert joined.u == pytest.approx(first_end.u, abs=1e-10)
+    # the pieces cover the curve once: counts as for one branch
+    for mu in (-0.2, -0.05, first_end.lam - 1e-3, first_end.lam + 1e-3, 0.3):
+        exact = dict(stable=1, unstable=int(mu < 0), total=1 + int(mu < 0))
+        assert coexisting_counts(bs, mu) == exact
+
+
+def test_scaled_problem_like_the_vehicle():
+    """Bautin in vehicle-like units: amplitude a = 1e-3 m * a_hat, speed v = 377 + 100 mu km/h.
+
+    Fold at v = 377 - 25 = 352 km/h, a = 1e-3 / sqrt(2) m; u_scale and lam_scale make the
+    arclength dimensionless, so the same steps as in the unit problem suffice.
+    """
+    A, V0, DV = 1e-3, 377.0, 100.0
+    G = lambda u, v: np.array([u[0] * ((v - V0) / DV + (u[0] / A) ** 2 - (u[0] / A) ** 4)])  # noqa: E731
+    P = Problem(G, names=("a1",), valid=lambda u, v: u[0] > 0, u_scale=A, lam_scale=DV,
+                monitor=lambda u, v: 2.0 * u[0])
+    bs = find_branches(P, [(np.array([0.3 * A]), V0 - 0.09 * DV)], (250.0, 450.0))
+    (br,) = bs
+    (f,) = br.specials("fold")
+    assert f.lam == pytest.approx(V0 - DV / 4, rel=1e-8)
+    assert f.u[0] == pytest.approx(A / np.sqrt(2), rel=1e-7)
+    assert br.monitor == pytest.approx(2 * br.u[:, 0])
+    assert 20 < len(br) < 200
+    assert hopf_criticality(br, V0) == "subcritical"
+    m = max_coexisting(bs, lam_max=V0)
+    assert (m["total"], m["stable"], m["unstable"]) == (2, 1, 1)
