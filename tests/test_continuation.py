@@ -18,6 +18,7 @@ from railhunt.continuation import (
     hopf_criticality,
     max_coexisting,
     newton,
+    on_branch,
     special_points_table,
 )
 
@@ -87,6 +88,31 @@ def test_bautin_fold_stability_and_criticality(c):
     np.testing.assert_allclose(br.lam, -c * a**2 + a**4, atol=1e-10)
     assert br.info["stop"] == "lam_range" and br.lam[-1] == 0.5 and br.point_type[-1] == "end"
     assert hopf_criticality(br, 0.0) == "subcritical"
+
+
+def test_bautin_oscillator_hopf_then_amplitude_branch():
+    """The oscillator dz/dt = (mu + i w) z + |z|^2 z - |z|^4 z: Hopf of its equilibrium at mu = 0 (omega = w),
+    then the amplitude equation's branch from that Hopf point: subcritical, with its fold at mu = -1/4."""
+    w = 2.0
+
+    def osc(u, mu):
+        x, y = u
+        g = mu + (x * x + y * y) - (x * x + y * y) ** 2
+        return np.array([g * x - w * y, w * x + g * y])
+
+    eq = follow(Problem(osc), [0.0, 0.0], -0.5, (-0.5, 0.5), ds=0.05, ds_max=0.2)
+    (h,) = eq.specials("hopf")
+    assert h.lam == pytest.approx(0.0, abs=1e-9) and h.info["omega"] == pytest.approx(w, rel=1e-9)
+    assert h.info["to_unstable"] is True
+    assert np.all(eq.stable[eq.lam < -1e-6]) and not np.any(eq.stable[eq.lam > 1e-6])
+    (amp,) = find_branches(bautin(), [small_seed(0.1)], (-0.5, 0.5), ds=0.02)
+    assert amp.info["stop"] == dict(backward="lam_range", forward="valid")
+    assert hopf_criticality(amp, h.lam) == "subcritical"
+    (f,) = amp.specials("fold")
+    assert f.lam == pytest.approx(-0.25, rel=1e-8) and f.u[0] ** 2 == pytest.approx(0.5, rel=1e-8)
+    # the small-amplitude end of the branch is the Hopf point
+    i0 = int(np.argmin(amp.monitor))
+    assert amp.monitor[i0] < 1e-3 and amp.lam[i0] == pytest.approx(h.lam, abs=1e-6)
 
 
 def test_bautin_finite_difference_derivatives():
@@ -351,3 +377,51 @@ def test_scaled_problem_like_the_vehicle():
     assert hopf_criticality(br, V0) == "subcritical"
     m = max_coexisting(bs, lam_max=V0)
     assert (m["total"], m["stable"], m["unstable"]) == (2, 1, 1)
+
+
+def two_mode_problem() -> Problem:
+    """Two coupled amplitude equations with a phase difference, shaped like Eqs. (39a)-(39c) (1/a terms)."""
+    k, d = 0.05, 0.1
+
+    def G(u, mu):
+        a1, a2, th = u
+        return np.array([a1 * (mu + a1**2 - a1**4) + k * a2 * np.cos(th),
+                         a2 * (mu - 0.3 + 2 * a2**2 - a2**4) + k * a1 * np.cos(th),
+                         d + a1**2 - a2**2 - k * (a2 / a1 + a1 / a2) * np.sin(th)])
+
+    return Problem(G, names=("a1", "a2", "theta"), periodic=(2,), monitor=lambda u, mu: u[0] + u[1],
+                   valid=lambda u, mu: u[0] > 1e-3 and u[1] > 1e-3)
+
+
+def test_branches_agree_with_independent_root_counts():
+    """Every steady state found by Newton from random starts lies on a found branch, and the
+    counts (total and stable) of coexisting_counts equal the independent counts."""
+    P = two_mode_problem()
+    rng = np.random.default_rng(1)
+    roots = {}
+    for mu in (-0.5, -0.2, -0.05, 0.3):
+        sols = []
+        for _ in range(300):
+            u0 = np.array([rng.uniform(0.01, 1.6), rng.uniform(0.01, 1.6), rng.uniform(-np.pi, np.pi)])
+            try:
+                u, _ = newton(P, u0, mu)
+            except ContinuationError:
+                continue
+            if P.is_valid(u, mu) and all(np.linalg.norm(np.r_[u[:2] - s[:2], np.sin((u[2] - s[2]) / 2)]) > 1e-6
+                                         for s in sols):
+                sols.append(u)
+        roots[mu] = sols
+    seeds = [(u, mu) for mu in (-0.2, 0.3) for u in roots[mu]]
+    bs = find_branches(P, seeds, (-1.5, 1.0), ds=0.02, ds_max=0.1)
+    assert len(bs) == 2
+    assert sum(e["status"] == "duplicate" for e in bs.seed_log) == len(seeds) - 2
+    for mu, sols in roots.items():
+        assert all(any(on_branch(P, b, u, mu) for b in bs) for u in sols)
+        n_stable = sum(bool(np.all(np.linalg.eigvals(P.G_u(u, mu)).real < 0)) for u in sols)
+        assert coexisting_counts(bs, mu) == dict(stable=n_stable, unstable=len(sols) - n_stable, total=len(sols))
+    # each located fold creates two solutions on the side it turns towards
+    folds = [sp for b in bs for sp in b.specials("fold")]
+    assert len(folds) >= 3
+    for f in folds:
+        below, above = (coexisting_counts(bs, f.lam + e)["total"] for e in (-1e-5, 1e-5))
+        assert above - below == (2 if f.info["turn"] == "min" else -2)

@@ -122,7 +122,7 @@ class Branch:
         rev = lambda a: None if a is None else a[::-1].copy()  # noqa: E731
         special = [SpecialPoint(sp.kind, N - 1 - sp.index, sp.lam, sp.u, dict(sp.info)) for sp in self.special]
         for sp in special:
-            if sp.kind == "fold" and "stable_before" in sp.info:
+            if "stable_before" in sp.info and "stable_after" in sp.info:
                 sp.info["stable_before"], sp.info["stable_after"] = sp.info["stable_after"], sp.info["stable_before"]
             if sp.kind == "hopf" and "to_unstable" in sp.info:
                 sp.info["to_unstable"] = not sp.info["to_unstable"]
