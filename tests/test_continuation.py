@@ -128,13 +128,13 @@ def test_bautin_ends_at_zero_amplitude_and_supercritical_counterpart():
     """Towards a -> 0 the branch ends on the domain boundary near the Hopf point (0, 0)."""
     br = follow(bautin(), *small_seed(0.05), (-1, 0.5), direction=+1, ds=0.01)
     assert br.info["stop"] == "valid" and br.point_type[-1] == "end"
-    assert 0 < br.u[-1, 0] < 1e-3 and -1e-6 < br.lam[-1] < 0
+    assert 0 < br.u[-1, 0] < 1e-3 and abs(br.lam[-1]) < 1e-6
     assert hopf_criticality(br, 0.0) == "subcritical"
     assert hopf_criticality(br, 0.0, equilibrium_stable="above") == "supercritical"
     # da/dt = a (mu - a^2): the cycles exist above mu = 0 -> supercritical
     sup = Problem(lambda u, mu: np.array([u[0] * (mu - u[0] ** 2)]), valid=lambda u, mu: u[0] > 0)
     bs = follow(sup, [0.1], 0.01, (-0.5, 0.5), direction=-1, ds=0.01)
-    assert np.all(bs.lam[bs.ok] > 0)
+    assert np.all(bs.lam[bs.ok] > -1e-10)  # (the end at a ~ 0 is only determined to rounding)
     assert hopf_criticality(bs, 0.0) == "supercritical"
     assert not bs.specials("fold")
     assert np.all(bs.stable[bs.point_type == "regular"])  # supercritical cycles are stable

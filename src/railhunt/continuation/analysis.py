@@ -153,7 +153,7 @@ def special_points_table(branches, *, lam_name: str = "lam", monitor_name: str =
 
 
 def hopf_criticality(branch: Branch, lam_hopf: float, *, amplitude=None, n_points: int = 3,
-                     equilibrium_stable: str = "below") -> str:
+                     equilibrium_stable: str = "below", lam_tol: float | None = None) -> str:
     """Criticality of a Hopf bifurcation of the ORIGINAL system at lam_hopf.
 
     The branch is a branch of steady states of amplitude equations (limit cycles
@@ -169,7 +169,8 @@ def hopf_criticality(branch: Branch, lam_hopf: float, *, amplitude=None, n_point
 
     With ``equilibrium_stable="above"`` the sides are exchanged. The decision is
     the majority sign of lam - lam_hopf over the ``n_points`` rows of smallest
-    amplitude (rows at lam_hopf itself to 1e-12 are skipped).
+    amplitude with |lam - lam_hopf| > lam_tol (default 1e-9 max(1, |lam_hopf|)):
+    at amplitudes near zero lam is only determined to rounding.
 
     Parameters
     ----------
@@ -179,6 +180,7 @@ def hopf_criticality(branch: Branch, lam_hopf: float, *, amplitude=None, n_point
         Amplitude per row; default ``branch.monitor``.
     n_points : int
     equilibrium_stable : {"below", "above"}
+    lam_tol : float, optional
 
     Raises
     ------
@@ -198,7 +200,8 @@ def hopf_criticality(branch: Branch, lam_hopf: float, *, amplitude=None, n_point
         raise ContinuationError(f"hopf_criticality at lam = {lam_hopf}: branch does not approach zero amplitude "
                                 f"(smallest {m_min:.3e}, largest {m_max:.3e})")
     d = branch.lam[order] - lam_hopf
-    d = d[np.abs(d) > 1e-12 * max(1.0, abs(lam_hopf))][:n_points]
+    lam_tol = 1e-9 * max(1.0, abs(lam_hopf)) if lam_tol is None else lam_tol
+    d = d[np.abs(d) > lam_tol][:n_points]
     vote = int(np.sum(np.sign(d)))
     if vote == 0:
         raise ContinuationError(f"hopf_criticality at lam = {lam_hopf}: undecided, small-amplitude rows at "

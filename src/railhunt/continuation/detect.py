@@ -195,8 +195,11 @@ class LocalChart:
         except (_LocateFailed, ValueError, RuntimeError):
             return float(s_b * f_a / (f_a - f_b)), False
 
-    def bisect(self, ok, s_b: float, s_tol: float) -> float:
-        """Largest s in [0, s_b] (to s_tol) with ok(s, X(s)) true, given ok at 0 and not at s_b."""
+    def bisect(self, ok, s_b: float, s_tol: float) -> tuple[float, float]:
+        """Bracket (lo, hi), hi - lo <= s_tol, with ok(s, X(s)) true at lo and false at hi.
+
+        Given ok at 0 and not at s_b.
+        """
         lo, hi = 0.0, s_b
         while hi - lo > s_tol:
             mid = 0.5 * (lo + hi)
@@ -205,7 +208,7 @@ class LocalChart:
                 lo = mid
             else:
                 hi = mid
-        return lo
+        return lo, hi
 
 
 class _LocateFailed(Exception):

@@ -225,13 +225,20 @@ def follow(problem: Problem, u0, lam0: float, lam_range, ds: float = 0.01, ds_mi
         chart = LocalChart(sc, cur, tol, xtol, max_corr_iter, stab_tol)
         s_end, end, end_reason = ds, new, None
         if leaves_domain:
-            # a point counts as inside only if it also passes the step acceptance test, so that
-            # the bisection cannot slide onto another branch that crosses near the boundary
-            def inside(s, X):
+            # A point counts as on the curve only if it passes the step acceptance test, so the
+            # bisection cannot slide onto another branch that crosses near the boundary.
+            def on_curve(s, X):
                 pd = chart.point(s)
-                return (pd is not None and sc.valid(X) and pd.tau @ cur.tau >= cos_max
+                return (pd is not None and pd.tau @ cur.tau >= cos_max
                         and np.linalg.norm(X - cur.X - s * cur.tau) <= s)
-            s_end = chart.bisect(inside, ds, max(ds_min, 1e-6 * ds))
+
+            s_end, s_out = chart.bisect(lambda s, X: sc.valid(X) and on_curve(s, X), ds, max(ds_min, 1e-6 * ds))
+            X_out = chart.X(s_out)
+            genuine = X_out is not None and not sc.valid(X_out) and on_curve(s_out, X_out)
+            if not genuine and ds > ds_min:
+                # the step failed (corrector jump or divergence), the curve did not leave the domain
+                ds = max(0.5 * ds, ds_min)
+                continue
             end = chart.point(s_end) if s_end > 1e-12 * ds else None
             end_reason = "valid"
             if end is None:
@@ -259,7 +266,6 @@ def follow(problem: Problem, u0, lam0: float, lam_range, ds: float = 0.01, ds_mi
                 closing = PointData(**{**P0.__dict__, "X": X0img})
                 s_end, end = float(cur.tau @ (X0img - cur.X)), closing
 
-        # joining a known branch
         # joining a known branch: end exactly at that branch's end row (no gap, no overlap)
         joined = None
         if end is not None and closing is None:
