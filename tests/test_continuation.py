@@ -19,6 +19,7 @@ from railhunt.continuation import (
     max_coexisting,
     newton,
     on_branch,
+    seed_grid,
     special_points_table,
 )
 
@@ -217,7 +218,8 @@ def isola_problem():
 
 def test_find_branches_isola_and_main_branch():
     P = isola_problem()
-    seeds = [(np.array([x, 0.0]), lam) for lam in (-0.6, 0.0, 0.6) for x in np.linspace(-1.5, 5.5, 15)]
+    seeds = seed_grid([np.linspace(-1.5, 5.5, 15), [0.0]], (-0.6, 0.0, 0.6))
+    assert len(seeds) == 45 and seeds[16][0] == pytest.approx([-1.0, 0.0]) and seeds[16][1] == 0.0
     bs = find_branches(P, seeds, (-2.0, 2.0), ds=0.05, ds_max=0.2)
     assert len(bs) == 2
     statuses = [e["status"] for e in bs.seed_log]

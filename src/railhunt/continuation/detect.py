@@ -130,25 +130,20 @@ class LocalChart:
         self.sc, self.base = sc, base
         self.tol, self.xtol, self.max_iter, self.stab_tol = tol, xtol, max_iter, stab_tol
         self._cache: dict[float, PointData | None] = {0.0: base}
-        self._last_X = base.X
 
     def X(self, s: float) -> np.ndarray | None:
-        pd = self.point(s, full=False)
+        pd = self.point(s)
         return None if pd is None else pd.X
 
-    def point(self, s: float, full: bool = True) -> PointData | None:
+    def point(self, s: float) -> PointData | None:
+        """The solution on the hyperplane at s with its point data (None if the corrector fails)."""
         s = float(s)
-        if s in self._cache and (self._cache[s] is None or not full or not np.isnan(self._cache[s].psi)):
+        if s in self._cache:
             return self._cache[s]
         b = self.base
         X, info = correct(self.sc, b.X + s * b.tau, b.tau, b.X, s, self.tol, self.xtol, self.max_iter)
-        if X is None:
-            self._cache[s] = None
-            return None
-        if not full:
-            pd = PointData(X=X, tau=b.tau, eig=np.zeros(0, complex), stable=False, n_unstable=0,
-                           psi=np.nan, bp=np.nan, residual=info["residual"])
-        else:
+        pd = None
+        if X is not None:
             try:
                 pd = point_data(self.sc, X, b.tau, self.stab_tol, info["residual"])
             except NUMERIC_ERRORS:
@@ -168,7 +163,7 @@ class LocalChart:
         pd = self.point(s)
         if pd is None:
             near = [(abs(t - s), t) for t, p in self._cache.items()
-                    if p is not None and not np.isnan(p.psi) and 0 < t < s_b and abs(t - s) <= 1e-6 * s_b]
+                    if p is not None and 0 < t < s_b and abs(t - s) <= 1e-6 * s_b]
             if near:
                 s = min(near)[1]
                 pd = self._cache[s]

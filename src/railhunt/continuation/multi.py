@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import logging
 
 import numpy as np
@@ -120,6 +121,11 @@ def follow_both(problem: Problem, u0, lam0: float, lam_range, known=(), **follow
         return fwd
     bwd = follow(problem, fwd.u[0], fwd.lam[0], lam_range, direction=-1, known=known, **follow_kw)
     return merge_halves(bwd, fwd)
+
+
+def seed_grid(axes, lams) -> list[tuple[np.ndarray, float]]:
+    """Seeds (u, lam) on the product grid of ``axes`` (one 1-D array per component of u) at each lam."""
+    return [(np.array(u, dtype=float), float(lam)) for lam in lams for u in itertools.product(*axes)]
 
 
 def find_branches(problem: Problem, seeds, lam_range, dedup_tol: float = 1e-5, *,

@@ -62,7 +62,7 @@ def newton(problem: Problem, u0, lam: float, tol: float = 1e-10, max_iter: int =
     su = problem.scales(len(u))
     hist: list[float] = []
     step = np.inf
-    why = f"no convergence in {max_iter} iterations"
+    why = "no convergence"
     with np.errstate(all="ignore"):
         try:
             g = problem.G(u, lam)
@@ -103,12 +103,13 @@ def newton(problem: Problem, u0, lam: float, tol: float = 1e-10, max_iter: int =
                 break
             u, g = u_try, g_try
             step = float(np.max(np.abs(t * du / su)))
-    stagn = ""
-    if len(hist) > 3 and np.isfinite(hist[-1]) and hist[-1] > tol and hist[-1] >= 0.3 * hist[-3]:
-        stagn = " (the residual stagnates: is tol below the residual's rounding floor?)"
+    hint = ""
+    if len(hist) > 3 and np.isfinite(hist[-1]) and hist[-1] >= 0.3 * hist[-3]:
+        hint = (" (the residual stagnates near tol: is tol below its rounding floor?)" if hist[-1] <= 1e4 * tol
+                else " (the residual stagnates far from zero: no root near the guess?)")
     raise ContinuationError(
-        f"Newton at lam = {lam!r} failed: {why}; {len(hist) - 1} iterations, "
-        f"residual max|G| history {_fmt_hist(hist)} (tol {tol:.1e}){stagn}"
+        f"Newton at lam = {lam!r} failed after {len(hist) - 1} iterations ({why}); "
+        f"residual max|G| history {_fmt_hist(hist)}, tol {tol:.1e}{hint}"
     )
 
 
