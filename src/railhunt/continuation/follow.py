@@ -258,28 +258,14 @@ def follow(problem: Problem, u0, lam0: float, lam_range, ds: float = 0.01, ds_mi
         # closed loop: the new chord passes the start (angles mod 2 pi)
         closing = None
         if end is not None and end_reason is None and steps >= 2:
-            dist, _, L = segment_distance(sc, X0, cur.X[None, :], end.X[None, :])
-            tolc = max(join_tol, 0.1 * L[0])
-            if (dist[0] < tolc and far > 4 * tolc and end.tau @ P0.tau > 0
-                    and same_curve(sc, cur.X, end.X, X0, join_tol, tol, xtol)):
-                X0img = cur.X + sc.diff(X0, cur.X)
-                closing = PointData(**{**P0.__dict__, "X": X0img})
-                s_end, end = float(cur.tau @ (X0img - cur.X)), closing
+            closing = _closes(sc, cur, end, P0, far, join_tol, tol, xtol)
+            if closing is not None:
+                s_end, end = float(cur.tau @ (closing.X - cur.X)), closing
 
         # joining a known branch: end exactly at that branch's end row (no gap, no overlap)
         joined = None
         if end is not None and closing is None:
-            for j, (A, B, E) in enumerate(kn):
-                if len(A) == 0:
-                    continue
-                dist, dirs, L = segment_distance(sc, end.X, A, B)
-                tolj = np.maximum(join_tol, 0.1 * np.maximum(L, s_end))
-                hit = np.flatnonzero((dist < tolj) & (np.abs(dirs @ end.tau) > 0.9))
-                if hit.size:
-                    k = hit[np.argmin(dist[hit])]
-                    if same_curve(sc, A[k], B[k], end.X, join_tol, tol, xtol):
-                        joined = j
-                        break
+            joined = _joins(sc, kn, end, s_end, join_tol, tol, xtol)
             if joined is not None:
                 end, end_reason = None, "joined"
                 for Xe in kn[joined][2]:
@@ -334,6 +320,31 @@ def follow(problem: Problem, u0, lam0: float, lam_range, ds: float = 0.01, ds_mi
         rec.special = [s for s in rec.special if not (s[0] == "end" and s[1] == 0)]
     info["stop"] = stop
     return _build(problem, sc, rec, closed, info)
+
+
+def _closes(sc, cur: PointData, end: PointData, P0: PointData, far: float, join_tol, tol, xtol):
+    """The start point (its image nearest cur) if the chord cur -> end passes it on the same curve, else None."""
+    dist, _, L = segment_distance(sc, P0.X, cur.X[None, :], end.X[None, :])
+    tolc = max(join_tol, 0.1 * L[0])
+    if (dist[0] < tolc and far > 4 * tolc and end.tau @ P0.tau > 0
+            and same_curve(sc, cur.X, end.X, P0.X, join_tol, tol, xtol)):
+        return PointData(**{**P0.__dict__, "X": cur.X + sc.diff(P0.X, cur.X)})
+    return None
+
+
+def _joins(sc, kn, end: PointData, s_end: float, join_tol, tol, xtol) -> int | None:
+    """Index of the first known branch that the new point lies on (parallel chord, same curve), else None."""
+    for j, (A, B, _) in enumerate(kn):
+        if len(A) == 0:
+            continue
+        dist, dirs, L = segment_distance(sc, end.X, A, B)
+        tolj = np.maximum(join_tol, 0.1 * np.maximum(L, s_end))
+        hit = np.flatnonzero((dist < tolj) & (np.abs(dirs @ end.tau) > 0.9))
+        if hit.size:
+            k = hit[np.argmin(dist[hit])]
+            if same_curve(sc, A[k], B[k], end.X, join_tol, tol, xtol):
+                return j
+    return None
 
 
 def _on_bound(problem, sc, pd: PointData, bound: float, tau_ref, tol, xtol, stab_tol) -> PointData:
