@@ -133,6 +133,9 @@ def main(argv=None) -> int:
     except ConvergenceError as e:
         print(f"error: {e}", file=sys.stderr)
         return 3
+    except BrokenPipeError:  # e.g. `railhunt linear ... | head -1`
+        sys.stderr.close()
+        return 0
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -1,0 +1,48 @@
+"""The report: published numbers paired with ours, withheld ones marked, TeX macros."""
+
+from __future__ import annotations
+
+import json
+
+from railhunt import report
+
+
+def _write(d, case, creep, name, data):
+    p = d / case / creep / f"{name}.json"
+    p.parent.mkdir(parents=True, exist_ok=True)
+    p.write_text(json.dumps(data))
+
+
+def _lin(v, f):
+    return {"v_cr_kmh": v, "f_hopf_hz": f, "shadow_pair": [-0.7, 9.4], "kappa": [-0.001, 0.08]}
+
+
+def test_comparison_rows_pair_published_and_computed(tmp_path):
+    run = tmp_path / "paper"
+    _write(run, "I", "linear", "linear", _lin(377.004, 1.4974))
+    _write(run, "I", "heuristic", "linear", _lin(368.18, 1.469))
+    _write(run, "I", "linear", "bifurcation_order2", {"v_nl_kmh": 301.5, "n_branches": 2,
+                                                      "max_coexisting_below_v_cr": {"stable": 1, "unstable": 2}})
+    res = report.collect(run)
+    rows = {r["key"]: r for r in report.comparison_rows(res)}
+    assert rows["v_cr/I/linear"]["paper"] == "377" and rows["v_cr/I/linear"]["ours"] == "377.00"
+    assert rows["v_cr/I/heuristic"]["difference"] == "-7.82"
+    assert rows["v_nl/I/linear"]["paper"] == "withheld" and rows["v_nl/I/linear"]["ours"] == "301.50"
+    assert "checked independently" in rows["v_nl/I/linear"]["note"]
+    assert rows["branches/I/linear"]["difference"] == "-1"
+    assert rows["coexist/I/linear"]["ours"] == "3" and rows["coexist_stable/I/linear"]["ours"] == "1"
+    assert "not computed" in rows["v_cr/II/linear"]["note"]
+    tex = report.render_tex(res, list(rows.values()))
+    assert "\\newcommand{\\rhvcrIlinear}{377.00}" in tex
+    assert "\\newcommand{\\rhvcrIIlinear}{n/a}" in tex
+    md = report.render_markdown(res, list(rows.values()), [("Root locus", "figures/rootlocus_I_linear.png")],
+                                {"counts": {"paper": 2}, "not_from_paper": {"K_px": (1e7, "zhai")}})
+    assert "| linear critical (hunting) speed, Case I, linear creep (km/h) |" in md
+    assert "![Root locus](figures/rootlocus_I_linear.png)" in md and "| `K_px` | 10000000.0 | zhai |" in md
+
+
+def test_macro_names_are_letters_only():
+    for p in report.PUBLISHED:
+        name = report._macro_name(p.key)
+        assert name.isalpha(), name
+    assert len({report._macro_name(p.key) for p in report.PUBLISHED}) == len(report.PUBLISHED)
