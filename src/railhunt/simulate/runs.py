@@ -1,0 +1,115 @@
+"""Named simulation runs from the config: speed, initial state, outputs (.npz, .rrd, .json).
+
+A run spec (``config["simulate"]["runs"][name]``)::
+
+    speed_kmh: 420.0            # or "hopf": the linear critical speed of the case and creep law
+    offset_kmh: 0.0             # added to the speed (useful with "hopf")
+    initial: {kind: perturb, y_w11: 0.001}   # equilibrium plus offsets by state name (SI)
+    initial: {kind: cycle}                   # on the large cycle, reached from above (start_on_cycle)
+    initial: {kind: file, path: x.npz, key: x0}   # a 62-state vector from a file
+"""
+
+from __future__ import annotations
+
+import io as _io
+from pathlib import Path
+
+import numpy as np
+
+from .. import dofs
+from ..io import atomic_write_bytes, write_json
+from .limitcycle import CycleResult, Settings, perturbed_state, run_to_cycle, start_on_cycle
+
+
+def resolve_speed(spec: dict, v_cr_kmh: float | None) -> float:
+    """The run's speed (km/h): ``speed_kmh`` (a number or ``"hopf"``) plus ``offset_kmh``."""
+    v = spec["speed_kmh"]
+    if v == "hopf":
+        if v_cr_kmh is None:
+            raise ValueError("run speed 'hopf' needs the linear critical speed (the linear stage's v_cr_kmh)")
+        v = v_cr_kmh
+    return float(v) + float(spec.get("offset_kmh", 0.0))
+
+
+def needs_linear(spec: dict) -> bool:
+    """Whether a run needs the linear stage's v_cr (speed "hopf" or a start on the cycle)."""
+    return spec["speed_kmh"] == "hopf" or spec.get("initial", {}).get("kind") == "cycle"
+
+
+def state_from_file(path, key: str = "x0") -> np.ndarray:
+    """A 62-state vector stored under ``key`` in an .npz file."""
+    with np.load(path) as d:
+        if key not in d:
+            raise KeyError(f"initial state file {path}: no array {key!r} (has {', '.join(d.files)})")
+        x = np.asarray(d[key], dtype=float)
+    if x.shape != (dofs.N_STATES,) or not np.all(np.isfinite(x)):
+        raise ValueError(f"initial state file {path}[{key!r}]: expected 62 finite values, got shape {x.shape}")
+    return x
+
+
+def simulate_run(model, p, spec: dict, settings: Settings, *, v_cr_kmh: float | None = None,
+                 start_above_kmh: float = 50.0, step_down_kmh: float = 10.0, label: str = "",
+                 base_dir: Path | str = ".") -> tuple[CycleResult, dict]:
+    """Run one named simulation; returns the result at the run's speed and a JSON-able description of how it started."""
+    c = model.coefficients(p)
+    v = resolve_speed(spec, v_cr_kmh)
+    init = dict(spec.get("initial", {"kind": "perturb", "y_w11": 1e-3}))
+    kind = init.pop("kind")
+    info = {"v_kmh": v, "initial": {"kind": kind, **init}, "v_cr_kmh": v_cr_kmh, "path": []}
+    if kind == "perturb":
+        x0 = perturbed_state(model, p, v, init, c)
+        res = run_to_cycle(model, p, v, x0, settings, c=c, label=label)
+    elif kind == "file":
+        x0 = state_from_file(Path(base_dir) / init["path"], init.get("key", "x0"))
+        res = run_to_cycle(model, p, v, x0, settings, c=c, label=label)
+    elif kind == "cycle":
+        if v_cr_kmh is None:
+            raise ValueError("initial kind 'cycle' needs the linear critical speed")
+        v_start = max(v, v_cr_kmh + start_above_kmh)
+        res, path = start_on_cycle(model, p, v, v_start, step_down_kmh, settings, c=c, label=label,
+                                   perturb_m=float(init.get("perturb_m", 0.01)))
+        info["path"] = [{"v_kmh": r.v_kmh, "status": r.status, "y_w11_max_m": r.y_w11_max_m,
+                         "period_s": r.period_s, "t_end_s": r.t_end} for r in path]
+    else:
+        raise ValueError(f"initial state kind {kind!r}: expected perturb, cycle or file")
+    return res, info
+
+
+def last_cycle(res: CycleResult) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(t, y_w11, dy_w11) over the last complete cycle of the tail (the whole tail if none)."""
+    from .cycles import upward_crossings
+
+    t, y, dy = res.tail_t, res.tail_x[:, dofs.Y_W11], res.tail_x[:, dofs.DY_W11]
+    tc = upward_crossings(t, y, dy, res.y_ref)
+    if tc.size >= 2:
+        sel = (t >= tc[-2]) & (t <= tc[-1])
+        return t[sel], y[sel], dy[sel]
+    return t, y, dy
+
+
+def write_outputs(res: CycleResult, info: dict, *, npz, rrd, summary, meta: dict, param_hash: str,
+                  rrd_every: int = 1) -> None:
+    """Write the .npz (arrays), the .rrd (rerun recording) and the .json summary of one run."""
+    from .. import rrlog
+
+    tr = res.traj
+    arrays = {
+        "t": tr.t, "v_ms": tr.v, "rec": tr.rec, "rec_names": np.array(tr.names),
+        "tail_t": res.tail_t, "tail_x": res.tail_x, "x_final": res.x_final,
+        "cycle_t_start": res.cycles.t_start, "cycle_period_s": res.cycles.period,
+        "cycle_amp_m": res.cycles.amplitude, "y_ref_m": res.y_ref, "v_kmh": res.v_kmh,
+        "state_names": np.array(dofs.STATE_NAMES), "param_hash": param_hash,
+    }
+    if res.spectrum is not None:
+        arrays.update(spec_f_hz=res.spectrum.f_hz, spec_db=res.spectrum.db)
+    buf = _io.BytesIO()
+    np.savez_compressed(buf, **arrays)
+    atomic_write_bytes(npz, buf.getvalue())
+    _, yc, dyc = last_cycle(res)
+    series = {b: tr[f"y_{b}"] for b in ("w11", "w12", "w21", "w22", "t1", "t2", "c") if f"y_{b}" in tr.names}
+    rrlog.write_simulation_rrd(
+        rrd, tr.t, tr["y_w11"], tr["d_y_w11"], series, cycle=(yc, dyc), every=rrd_every,
+        recording_name=f"{meta.get('case', '')}/{meta.get('creep', '')}/{meta.get('name', '')}",
+        properties={**meta, "v_kmh": res.v_kmh, "status": res.status},
+    )
+    write_json(summary, {**meta, **res.summary(), "start": info}, param_hash=param_hash)
