@@ -99,3 +99,54 @@ calibration:
   target_kmh: 377.0          # the paper's linear critical speed, Case I, linear creep
   k_bracket: [0.5, 1.0]      # search interval of k_creep
   tol: 1.0e-6                # tolerance on k_creep
+
+simulate:                    # direct integration of the full 62-state model (railhunt.simulate)
+  dt_s: 1.0e-3               # RK4 step (s); the wheel-rail contact modes (~1300 rad/s) need dt <= ~2e-3 for stability
+  save_every: 2              # record every 2nd step (2 ms)
+  y_limit_delta: 3.0         # |y| of any wheelset beyond 3 flange clearances stops the run (flange force 4.8 x wheel load)
+  start_above_kmh: 50.0      # initial kind "cycle": converge at v_cr + 50 km/h, then step the speed down
+  step_down_kmh: 10.0        # largest speed step on the way down (km/h)
+  rrd_every: 2               # .rrd time series and moving point: every 2nd recorded sample
+  cycle:
+    tol_amp_rel: 1.0e-4      # converged: relative change of amplitude between successive cycles below this ...
+    tol_period_rel: 1.0e-4   # ... and of period below this ...
+    n_confirm: 3             # ... for 3 cycles in a row
+    eq_amp_m: 1.0e-6         # settled to equilibrium: all wheelsets within 1 um of it over window_s, not growing
+    t_max_s: 300.0           # time budget of one run (s)
+    chunk_s: 10.0            # convergence checked every 10 s of simulated time
+    hyst_frac: 0.1           # crossing hysteresis (fraction of the local amplitude)
+    window_s: 2.0            # local-amplitude and settling window (s)
+    n_out_cycles: 16         # converged cycles recorded in full (and the FFT window)
+  figure04: {run: hopf, case: I}   # Fig. 4: phase portraits of this run and case, both creep laws
+  runs:
+    hopf:                    # Fig. 4: the limit cycle at the linear critical speed, reached from above
+      speed_kmh: hopf
+      initial: {kind: cycle}
+    above20_small:           # 20 km/h above v_cr: a small start grows onto the cycle
+      speed_kmh: hopf
+      offset_kmh: 20.0
+      initial: {kind: perturb, y_w11: 1.0e-3}
+    below20_small:           # 20 km/h below v_cr: a small start decays to equilibrium ...
+      speed_kmh: hopf
+      offset_kmh: -20.0
+      initial: {kind: perturb, y_w11: 1.0e-3}
+    below20_cycle:           # ... while the large cycle, reached from above, coexists
+      speed_kmh: hopf
+      offset_kmh: -20.0
+      initial: {kind: cycle}
+    v525:                    # the speeds of the paper's Table 1
+      speed_kmh: 525.5
+      initial: {kind: perturb, y_w11: 0.01}
+    v550:
+      speed_kmh: 550.0
+      initial: {kind: perturb, y_w11: 0.01}
+
+ramp:                        # nonlinear critical speed: speed ramp down from the large cycle, and bisection
+  start_above_kmh: 50.0      # start on the converged cycle at v_cr + 50 km/h
+  rate_kmh_per_s: 0.05       # deceleration (km/h per s); also run at half this rate
+  collapse_amp_m: 1.0e-3     # collapsed: a cycle's max |y_w11 - y_eq| below 1 mm
+  v_floor_kmh: 100.0         # no collapse above this speed is an error
+  bisect_tol_kmh: 0.25       # bisection bracket width (km/h)
+  bisect_margin_kmh: 10.0    # upper bracket: this far above the slow ramp's collapse speed
+  hold_s: 120.0              # each bisection hold runs at most this long (s)
+  perturb_m: 0.01            # ramp start: equilibrium with y_w11 += 10 mm

@@ -12,6 +12,8 @@ required:
 - analysis
 - linear
 - calibration
+- simulate
+- ramp
 $defs:
   source:
     enum:
@@ -77,6 +79,56 @@ $defs:
         $ref: '#/$defs/source'
       note:
         type: string
+  sim_run:
+    type: object
+    additionalProperties: false
+    required:
+    - speed_kmh
+    description: a named simulation run (railhunt.simulate.runs)
+    properties:
+      speed_kmh:
+        description: run speed (km/h), or "hopf" for the linear critical speed of the case and creep law
+        anyOf:
+        - type: number
+          exclusiveMinimum: 0
+          maximum: 2000
+        - const: hopf
+      offset_kmh:
+        type: number
+        minimum: -1000
+        maximum: 1000
+        default: 0.0
+        description: added to speed_kmh (km/h)
+      initial:
+        type: object
+        required:
+        - kind
+        description: 'initial state: perturb (equilibrium plus offsets by state name, SI: m, rad, m/s, rad/s),
+          cycle (on the large cycle, reached from v_cr + simulate.start_above_kmh), file (a 62-vector in an .npz)'
+        propertyNames:
+          pattern: ^(kind|path|key|perturb_m|(d_)?(y|z|psi|phi|gamma)_(c|t[12]|w[12][12]))$
+        properties:
+          kind:
+            enum:
+            - perturb
+            - cycle
+            - file
+          path:
+            type: string
+            description: kind file - .npz path relative to the working directory
+          key:
+            type: string
+            description: kind file - array name in the .npz
+          perturb_m:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.05
+            description: kind cycle - lateral offset of y_w11 at the start speed (m)
+        additionalProperties:
+          type: number
+          minimum: -1
+          maximum: 1
+          description: offset of a state from equilibrium (m, rad, m/s or rad/s)
 properties:
   run:
     type: string
@@ -635,3 +687,179 @@ properties:
         maximum: 0.1
         default: 1.0e-06
         description: tolerance on k_creep (1)
+  simulate:
+    type: object
+    additionalProperties: false
+    required:
+    - runs
+    description: direct integration of the full nonlinear model (railhunt.simulate)
+    properties:
+      dt_s:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.002
+        default: 0.001
+        description: RK4 step (s); the wheel-rail contact modes (~1300 rad/s) make RK4 unstable above ~2.1e-3 s
+      save_every:
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 2
+        description: record stride (RK4 steps)
+      y_limit_delta:
+        type: number
+        minimum: 1
+        maximum: 100
+        default: 3.0
+        description: a run stops with an error when any |y_w| exceeds this many flange clearances delta (1)
+      start_above_kmh:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 500
+        default: 50.0
+        description: initial kind cycle - converge at v_cr plus this before stepping down (km/h)
+      step_down_kmh:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 500
+        default: 10.0
+        description: initial kind cycle - largest speed step on the way down (km/h)
+      rrd_every:
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 2
+        description: decimation of the .rrd time series (recorded samples)
+      cycle:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: limit-cycle convergence
+        properties:
+          tol_amp_rel:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.1
+            default: 0.0001
+            description: largest relative amplitude change between successive cycles (1)
+          tol_period_rel:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.1
+            default: 0.0001
+            description: largest relative period change between successive cycles (1)
+          n_confirm:
+            type: integer
+            minimum: 1
+            maximum: 100
+            default: 3
+            description: cycles in a row that must meet the tolerances
+          eq_amp_m:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.001
+            default: 1.0e-06
+            description: settled to equilibrium when every wheelset stays this close to it over window_s (m)
+          t_max_s:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 10000
+            default: 300.0
+            description: time budget of one constant-speed run (s)
+          chunk_s:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1000
+            default: 10.0
+            description: interval between convergence checks (s)
+          hyst_frac:
+            type: number
+            minimum: 0
+            maximum: 0.9
+            default: 0.1
+            description: crossing hysteresis as a fraction of the local amplitude (1)
+          window_s:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 100
+            default: 2.0
+            description: window of the local amplitude and of the settling test (s)
+          n_out_cycles:
+            type: integer
+            minimum: 1
+            maximum: 1000
+            default: 16
+            description: converged cycles recorded in full after convergence (and the FFT window)
+      figure04:
+        type: object
+        additionalProperties: false
+        required:
+        - run
+        - case
+        description: Fig. 4 phase portraits - the named run and case shown for both creep laws
+        properties:
+          run:
+            type: string
+          case:
+            type: string
+      runs:
+        type: object
+        minProperties: 1
+        description: named simulation runs, each for every case and creep law
+        propertyNames:
+          pattern: ^[A-Za-z0-9_]+$
+        additionalProperties:
+          $ref: '#/$defs/sim_run'
+  ramp:
+    type: object
+    additionalProperties: false
+    description: nonlinear critical speed by a speed ramp down from the large cycle, and by bisection
+    properties:
+      start_above_kmh:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 500
+        default: 50.0
+        description: the ramp starts on the converged cycle at v_cr plus this (km/h)
+      rate_kmh_per_s:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 0.05
+        description: deceleration of the ramp (km/h per s); the ramp is repeated at half this rate
+      collapse_amp_m:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.05
+        default: 0.001
+        description: collapsed when a cycle's max |y_w11 - y_eq| falls below this (m)
+      v_floor_kmh:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 2000
+        default: 100.0
+        description: no collapse above this speed is an error (km/h)
+      bisect_tol_kmh:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 0.25
+        description: width of the final bisection bracket (km/h)
+      bisect_margin_kmh:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 200
+        default: 10.0
+        description: upper bisection bracket above the slow ramp's collapse speed (km/h)
+      hold_s:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10000
+        default: 120.0
+        description: longest constant-speed hold of one bisection test (s)
+      perturb_m:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.05
+        default: 0.01
+        description: lateral offset of y_w11 at the ramp start (m)

@@ -1,0 +1,89 @@
+# Stages `simulate` (named runs of the full nonlinear model), `ramp` (nonlinear critical speed) and Fig. 4.
+from railhunt.simulate import runs as rh_runs
+
+SIM_RUNS = list(config["simulate"]["runs"])
+SIM_LIB = lib(
+    "simulate/__init__.py", "simulate/integrate.py", "simulate/cycles.py", "simulate/spectrum.py",
+    "simulate/limitcycle.py", "simulate/runs.py", "simulate/ramp.py", "rrlog.py", "linear.py", "io.py",
+) + MODEL_LIB
+FIG04 = config["simulate"].get("figure04", {"run": SIM_RUNS[0], "case": CASES[0]})
+if FIG04["run"] not in SIM_RUNS or FIG04["case"] not in CASES:
+    sys.stderr.write(f"config error: simulate.figure04 = {FIG04!r}: run must be one of {SIM_RUNS}, case one of {CASES}\n")
+    raise SystemExit(1)
+
+
+wildcard_constraints:
+    name="|".join(SIM_RUNS),
+
+
+def sim_settings(wc=None):
+    """The integration settings (everything in `simulate` but the runs and the figure choice)."""
+    return {k: v for k, v in config["simulate"].items() if k not in ("runs", "figure04")}
+
+
+def sim_linear_input(wc):
+    """linear.json, only for runs that need the linear critical speed."""
+    spec = config["simulate"]["runs"][wc.name]
+    return [f"results/{wc.run}/{wc.case}/{wc.creep}/linear.json"] if rh_runs.needs_linear(spec) else []
+
+
+def sim_file_input(wc):
+    init = config["simulate"]["runs"][wc.name].get("initial", {})
+    return [init["path"]] if init.get("kind") == "file" else []
+
+
+rule simulate:
+    input:
+        manifest="results/{run}/model/{creep}/manifest.json",
+        linear=sim_linear_input,
+        initial=sim_file_input,
+        lib=SIM_LIB,
+    output:
+        npz="results/{run}/{case}/{creep}/sim/{name}.npz",
+        rrd="results/{run}/{case}/{creep}/sim/{name}.rrd",
+        summary="results/{run}/{case}/{creep}/sim/{name}.json",
+    params:
+        parameters=case_parameters,
+        settings=sim_settings,
+        spec=lambda wc: config["simulate"]["runs"][wc.name],
+    log:
+        "logs/{run}/simulate_{case}_{creep}_{name}.log",
+    script:
+        "../scripts/simulate.py"
+
+
+rule ramp:
+    input:
+        manifest="results/{run}/model/{creep}/manifest.json",
+        linear="results/{run}/{case}/{creep}/linear.json",
+        lib=SIM_LIB,
+    output:
+        "results/{run}/{case}/{creep}/ramp.json",
+    params:
+        parameters=case_parameters,
+        settings=sim_settings,
+        ramp=lambda wc: config["ramp"],
+    log:
+        "logs/{run}/ramp_{case}_{creep}.log",
+    script:
+        "../scripts/ramp.py"
+
+
+rule fig04:
+    """Fig. 4: phase portraits of the limit cycle at the hunting speed, both creep laws."""
+    input:
+        npz=expand("results/{{run}}/{case}/{creep}/sim/{name}.npz", case=FIG04["case"], creep=CREEPS,
+                   name=FIG04["run"]),
+        summary=expand("results/{{run}}/{case}/{creep}/sim/{name}.json", case=FIG04["case"], creep=CREEPS,
+                       name=FIG04["run"]),
+        lib=lib("figures/__init__.py", "figures/phase.py", "simulate/runs.py"),
+    output:
+        pdf=report("results/{run}/figures/fig04.pdf", category="Simulation"),
+        png="results/{run}/figures/fig04.png",
+    params:
+        creeps=CREEPS,
+        case=FIG04["case"],
+    log:
+        "logs/{run}/fig04.log",
+    script:
+        "../scripts/simulate_fig04.py"
