@@ -66,8 +66,9 @@ def test_rk4_agrees_with_radau_in_flange_contact(model_linear, p_I):
 
 @pytest.fixture(scope="module")
 def hopf(model, p_I):
-    rl = linear.root_locus(model, p_I, np.arange(300.0, 451.0, 10.0))
-    return linear.hunting_speed(model, p_I, rl)
+    with np.errstate(invalid="ignore"):  # mode tracking divides by zero-length absent modes
+        rl = linear.root_locus(model, p_I, np.arange(300.0, 451.0, 10.0))
+        return linear.hunting_speed(model, p_I, rl)
 
 
 @pytest.mark.parametrize("side", [-1, 1])

@@ -14,7 +14,8 @@ Units are SI (m, m/s). A 2D space view draws its vertical axis pointing down
 (screen convention), so the phase portrait appears mirrored top to bottom in the
 viewer; the stored values are (y, dy/dt) unchanged.
 
-The file is written under a temporary name in the target directory and renamed
+Every call is strict (a malformed batch raises instead of warning and dropping
+data). The file is written under a temporary name in the target directory and renamed
 when complete. .rrd files are not byte-reproducible (recording ids, timestamps):
 compare content (:func:`read_rrd`), never bytes. Nothing here spawns a viewer.
 """
@@ -76,17 +77,17 @@ def write_simulation_rrd(path, t, y, dy, series: dict, *, cycle: tuple | None = 
             rec.send_recording_name(recording_name)
         if properties:
             rec.log("simulation", rr.TextDocument("\n".join(f"{k}: {v}" for k, v in properties.items())),
-                    static=True)
+                    static=True, strict=True)
         phase = np.column_stack([y, dy])
-        rec.log("phase/trajectory", rr.LineStrips2D([phase]), static=True)
+        rec.log("phase/trajectory", rr.LineStrips2D([phase]), static=True, strict=True)
         if cycle is not None:
             rec.log("phase/limit_cycle", rr.LineStrips2D([np.column_stack(cycle)], colors=[[220, 40, 40]]),
-                    static=True)
+                    static=True, strict=True)
         idx = [rr.TimeColumn("t", duration=t)]
-        rec.send_columns("phase/point", indexes=idx, columns=rr.Points2D.columns(positions=phase))
+        rec.send_columns("phase/point", indexes=idx, columns=rr.Points2D.columns(positions=phase), strict=True)
         for body, v in series.items():
             v = np.asarray(v, dtype=float)[sl]
-            rec.send_columns(f"lateral/y_{body}", indexes=idx, columns=rr.Scalars.columns(scalars=v))
+            rec.send_columns(f"lateral/y_{body}", indexes=idx, columns=rr.Scalars.columns(scalars=v), strict=True)
         rec.flush()
         rec.disconnect()
         os.replace(tmp, path)

@@ -25,6 +25,8 @@ with stage_log(sm.log[0], "simulate", case=case, creep=creep, run=name, param_ha
     for step in info["path"]:
         log.info("on the way down: %.2f km/h %s, y_w11 max %.5g m", step["v_kmh"], step["status"],
                  step["y_w11_max_m"])
+    if info.get("cycle_lost_at_kmh") is not None:
+        log.warning("the large cycle was lost at %.2f km/h on the way down", info["cycle_lost_at_kmh"])
     log.info("%.2f km/h: %s after %.1f s, period %.5f s, y_w11 max %.5g m, changes amp %.2g period %.2g",
              res.v_kmh, res.status, res.t_end, res.period_s, res.y_w11_max_m, res.amp_change_rel or float("nan"),
              res.period_change_rel or float("nan"))

@@ -4,7 +4,7 @@ Two integrators take the generated right-hand side of :mod:`railhunt.model`:
 
 * :func:`rk4`: fixed-step classical fourth-order Runge-Kutta (the paper's method,
   Sec. 6.1), compiled end to end with numba (:func:`_rk4_kernel`; no Python call
-  per step). The speed may vary linearly in time, ``V(t) = V0 + a (t - t0)``, for
+  per step; the right-hand side is a first-class function argument). The speed may vary linearly in time, ``V(t) = V0 + a (t - t0)``, for
   speed ramps; the stage speeds follow the stage times. Non-finite states and
   lateral wheelset displacements beyond a physical limit stop the loop inside the
   compiled code; Python then raises :class:`SimulationError`.
@@ -22,9 +22,10 @@ therefore ``3 delta`` (config ``simulate.y_limit_delta``).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
-from numba import njit
+from numba import njit, types
 
 from .. import dofs
 from ..params import P_INDEX, ms_to_kmh
@@ -55,7 +56,6 @@ class SimulationError(RuntimeError):
         self.v_kmh, self.t, self.reason = v_kmh, t, reason
 
 
-@njit(cache=False)
 def _rk4_kernel(rhs, x0, c, V0, dVdt, dt, n_steps, save_every, rec_idx, y_idx, y_limit, rec):
     """Classical RK4 with ``n_steps`` steps of ``dt`` from ``x0`` (time measured from the start).
 
@@ -105,6 +105,26 @@ def _rk4_kernel(rhs, x0, c, V0, dVdt, dt, n_steps, save_every, rec_idx, y_idx, y
             for j in range(nr):
                 rec[r, j] = x[rec_idx[j]]
     return x, OK, 0
+
+
+_ARR = types.float64[::1]
+#: signature of the generated ``rhs(x, c, V, out)``
+RHS_SIGNATURE = types.void(_ARR, _ARR, types.float64, _ARR)
+
+
+@lru_cache(maxsize=None)
+def _compiled_kernel():
+    """:func:`_rk4_kernel` compiled for a first-class function argument of :data:`RHS_SIGNATURE`.
+
+    Typing ``rhs`` as a function type (not as the dispatcher of one particular generated
+    module) makes the compiled loop independent of the model, so numba caches it on
+    disk once for every model and process.
+    """
+    i64 = types.int64
+    sig = types.Tuple((_ARR, i64, i64))(
+        types.FunctionType(RHS_SIGNATURE), _ARR, _ARR, types.float64, types.float64, types.float64, i64, i64,
+        i64[::1], i64[::1], types.float64, types.float64[:, ::1])
+    return njit(sig, cache=True)(_rk4_kernel)
 
 
 @dataclass
@@ -166,8 +186,10 @@ def rk4(model, c, x0, V, dt: float, n_steps: int, *, save_every: int = 1, dVdt: 
     record = np.ascontiguousarray(record, dtype=np.int64)
     n_rec = n_steps // save_every + 1
     rec = np.empty((n_rec, record.size))
-    x, status, bad = _rk4_kernel(model.rhs, x0, np.ascontiguousarray(c, dtype=np.float64), float(V), float(dVdt),
-                                 float(dt), int(n_steps), int(save_every), record, WHEELSET_Y, float(y_limit), rec)
+    model.rhs.compile(RHS_SIGNATURE)  # a no-op once the model's cache holds this overload
+    x, status, bad = _compiled_kernel()(model.rhs, x0, np.ascontiguousarray(c, dtype=np.float64), float(V),
+                                        float(dVdt), float(dt), int(n_steps), int(save_every), record, WHEELSET_Y,
+                                        float(y_limit), rec)
     if status != OK:
         t_bad = t0 + bad * dt
         v_bad = ms_to_kmh(V + dVdt * bad * dt)

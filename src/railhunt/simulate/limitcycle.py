@@ -266,7 +266,7 @@ class CycleLost(RuntimeError):
 
 def start_on_cycle(model, p, v_target_kmh: float, v_start_kmh: float, step_kmh: float, settings: Settings,
                    x0=None, *, c=None, label: str = "", perturb_m: float = 0.01,
-                   min_amp_m: float = 1e-3) -> tuple[CycleResult, list]:
+                   min_amp_m: float = 1e-3, raise_on_loss: bool = True) -> tuple[CycleResult, list]:
     """Reach the large hunting cycle at ``v_target_kmh`` from above.
 
     Runs at ``v_start_kmh`` (above the linear critical speed, where the equilibrium
@@ -280,7 +280,9 @@ def start_on_cycle(model, p, v_target_kmh: float, v_start_kmh: float, step_kmh: 
     Raises
     ------
     CycleLost
-        On the way the motion settled, or its ``y_w11`` amplitude fell below ``min_amp_m``.
+        On the way the motion settled, or its ``y_w11`` amplitude fell below ``min_amp_m``
+        (with ``raise_on_loss=False`` the stepping continues instead, and the result at
+        the target says where the motion ended up).
     """
     c = model.coefficients(p) if c is None else c
     if x0 is None:
@@ -295,7 +297,7 @@ def start_on_cycle(model, p, v_target_kmh: float, v_start_kmh: float, step_kmh: 
     for v in speeds:
         r = run_to_cycle(model, p, float(v), x, settings, c=c, label=label)
         path.append(r)
-        if r.status == "equilibrium" or r.amp_m["w11"] < min_amp_m:
+        if (r.status == "equilibrium" or r.amp_m["w11"] < min_amp_m) and raise_on_loss:
             raise CycleLost(f"{label + ': ' if label else ''}the cycle was lost at {v:.2f} km/h "
                             f"(status {r.status}, amplitude y_w11 {r.amp_m['w11']:.3g} m) while stepping "
                             f"down from {v_start_kmh:.2f} km/h to {v_target_kmh:.2f} km/h")

@@ -5,7 +5,8 @@ A run spec (``config["simulate"]["runs"][name]``)::
     speed_kmh: 420.0            # or "hopf": the linear critical speed of the case and creep law
     offset_kmh: 0.0             # added to the speed (useful with "hopf")
     initial: {kind: perturb, y_w11: 0.001}   # equilibrium plus offsets by state name (SI)
-    initial: {kind: cycle}                   # on the large cycle, reached from above (start_on_cycle)
+    initial: {kind: cycle}                   # on the large cycle, reached from above (start_on_cycle);
+                                             # if it is lost on the way, the run says where (cycle_lost_at_kmh)
     initial: {kind: file, path: x.npz, key: x0}   # a 62-state vector from a file
 """
 
@@ -67,9 +68,11 @@ def simulate_run(model, p, spec: dict, settings: Settings, *, v_cr_kmh: float | 
             raise ValueError("initial kind 'cycle' needs the linear critical speed")
         v_start = max(v, v_cr_kmh + start_above_kmh)
         res, path = start_on_cycle(model, p, v, v_start, step_down_kmh, settings, c=c, label=label,
-                                   perturb_m=float(init.get("perturb_m", 0.01)))
-        info["path"] = [{"v_kmh": r.v_kmh, "status": r.status, "y_w11_max_m": r.y_w11_max_m,
-                         "period_s": r.period_s, "t_end_s": r.t_end} for r in path]
+                                   perturb_m=float(init.get("perturb_m", 0.01)), raise_on_loss=False)
+        info["path"] = [r.summary() for r in path]
+        # where the large cycle was lost on the way down (None: it survived to the run's speed)
+        lost = [r.v_kmh for r in path + [res] if r.status == "equilibrium" or r.y_w11_max_m < 1e-3]
+        info["cycle_lost_at_kmh"] = lost[0] if lost else None
     else:
         raise ValueError(f"initial state kind {kind!r}: expected perturb, cycle or file")
     return res, info
