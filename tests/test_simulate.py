@@ -174,3 +174,28 @@ def test_start_on_cycle_reports_a_lost_cycle(model_linear, p_I):
     """Stepping down by 9.77 km/h from 427 km/h: the first speed below the fold (~312 km/h) loses the cycle."""
     with pytest.raises(CycleLost, match=r"cycle was lost at 309\.77 km/h .* from 427\.00 km/h to 300\.00 km/h"):
         start_on_cycle(model_linear, p_I, 300.0, 427.0, 10.0, Settings())
+
+
+def test_settings_from_config(cfg):
+    s = Settings.from_config(cfg["simulate"])
+    assert (s.dt, s.save_every, s.y_limit_delta) == (cfg["simulate"]["dt_s"], cfg["simulate"]["save_every"],
+                                                      cfg["simulate"]["y_limit_delta"])
+    assert s.tol_amp_rel == cfg["simulate"]["cycle"]["tol_amp_rel"]
+    with pytest.raises(KeyError, match="simulate.cycle.tol_amp"):
+        Settings.from_config({"cycle": {"tol_amp": 1e-3}})
+
+
+def test_initial_state_from_file(model_linear, p_I, tmp_path):
+    from railhunt.simulate.runs import simulate_run
+
+    x0 = perturbed_state(model_linear, p_I, 400.0, {"y_w11": 3e-3, "d_psi_w22": 0.01})
+    np.savez(tmp_path / "start.npz", x0=x0)
+    spec = {"speed_kmh": 400.0, "initial": {"kind": "file", "path": "start.npz", "key": "x0"}}
+    res, info = simulate_run(model_linear, p_I, spec, Settings(t_max_s=1.0, chunk_s=1.0, n_out_cycles=1),
+                             base_dir=tmp_path)
+    assert info["initial"]["kind"] == "file" and res.traj.t[0] == 0.0
+    assert res.traj["y_w11"][0] == x0[dofs.Y_W11] and res.traj["d_y_w11"][0] == x0[dofs.DY_W11]
+    np.savez(tmp_path / "short.npz", x0=x0[:10])
+    with pytest.raises(ValueError, match="expected 62 finite values"):
+        simulate_run(model_linear, p_I, {**spec, "initial": {"kind": "file", "path": "short.npz"}}, Settings(),
+                     base_dir=tmp_path)
