@@ -150,3 +150,11 @@ ramp:                        # nonlinear critical speed: speed ramp down from th
   bisect_margin_kmh: 10.0    # upper bracket: this far above the slow ramp's collapse speed
   hold_s: 120.0              # each bisection hold runs at most this long (s)
   perturb_m: 0.01            # ramp start: equilibrium with y_w11 += 10 mm
+  bisect_max_jump_kmh: 10.0  # bisection tests are approached from above in steps of at most 10 km/h (thin basin)
+
+study:                       # parameter study (target `study`): critical speeds over a grid of two parameters
+  case: I
+  creep: linear
+  nonlinear: true            # also the nonlinear critical speed (speed ramp + bisection, settings of `ramp`)
+  x: {key: conicity, values: [0.02, 0.025, 0.03, 0.035, 0.04]}
+  y: {key: C_sx, values: [50.0e+3, 100.0e+3, 200.0e+3, 300.0e+3, 400.0e+3]}

@@ -16,3 +16,6 @@ ramp:                        # a fast ramp and a coarse bisection (~1 s of wall 
   rate_kmh_per_s: 2.0
   bisect_tol_kmh: 2.0
   hold_s: 60.0
+study:                       # a 2 x 2 grid
+  x: {key: conicity, values: [0.025, 0.03]}
+  y: {key: C_sx, values: [100.0e+3, 200.0e+3]}

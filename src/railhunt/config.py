@@ -169,6 +169,18 @@ def _semantic_checks(cfg: dict) -> None:
     for name in cfg.get("analysis", {}).get("cases", []):
         if name not in cfg.get("cases", {}):
             raise ConfigError(f"config error: analysis.cases: case {name!r} is not defined under 'cases'")
+    st = cfg.get("study")
+    if st:
+        if st["case"] not in cfg.get("cases", {}):
+            raise ConfigError(f"config error: study.case = {st['case']!r}: not defined under 'cases'")
+        for axis in ("x", "y"):
+            key = st[axis]["key"]
+            if key not in cfg["parameters"] and key not in cfg["cases"][st["case"]]:
+                raise ConfigError(f"config error: study.{axis}.key = {key!r}: not a parameter of the config")
+            if cfg["parameters"].get(key, {}).get("value") == "derived":
+                raise ConfigError(f"config error: study.{axis}.key = {key!r}: a derived value cannot be varied")
+        if st["x"]["key"] == st["y"]["key"]:
+            raise ConfigError(f"config error: study: x and y vary the same key {st['x']['key']!r}")
     cal = cfg.get("calibration", {})
     if cal and cal.get("case") not in cfg.get("cases", {}):
         raise ConfigError(f"config error: calibration.case = {cal.get('case')!r}: not defined under 'cases'")

@@ -14,7 +14,20 @@ required:
 - calibration
 - simulate
 - ramp
+- study
 $defs:
+  study_axis:
+    type: object
+    additionalProperties: false
+    required: [key, values]
+    properties:
+      key: {type: string, pattern: '^[A-Za-z_][A-Za-z0-9_]*$', description: parameter key (from `parameters` or the case)}
+      values:
+        type: array
+        minItems: 1
+        maxItems: 100
+        items: {type: number}
+        description: values of the parameter (SI units of that parameter)
   source:
     enum:
     - paper
@@ -863,3 +876,23 @@ properties:
         maximum: 0.05
         default: 0.01
         description: lateral offset of y_w11 at the ramp start (m)
+      bisect_max_jump_kmh:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 200
+        default: 10.0
+        description: a bisection test speed is reached from the lowest surviving speed in steps of at most this (km/h)
+  study:
+    type: object
+    additionalProperties: false
+    required: [case, creep, x, y]
+    description: parameter study (target `study`) of the critical speeds over a grid of two parameters
+    properties:
+      case: {type: string, description: case whose parameters are varied}
+      creep: {enum: [linear, heuristic], description: creep law of the study}
+      nonlinear:
+        type: boolean
+        default: true
+        description: also compute the nonlinear critical speed (speed ramp and bisection, settings of `ramp`)
+      x: {$ref: '#/$defs/study_axis', description: first axis (a parameter or case key and its values, SI)}
+      y: {$ref: '#/$defs/study_axis', description: second axis (a parameter or case key and its values, SI)}

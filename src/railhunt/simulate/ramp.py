@@ -47,6 +47,7 @@ class RampSettings:
     bisect_margin_kmh: float = 10.0
     hold_s: float = 120.0
     perturb_m: float = 0.01
+    bisect_max_jump_kmh: float = 10.0
 
     @classmethod
     def from_config(cls, section: dict) -> "RampSettings":
@@ -203,7 +204,7 @@ class BisectResult:
 
 def bisect_nl(model, p, v_lo_kmh: float, v_hi_kmh: float, x_hi, settings: Settings, collapse_amp_m: float,
               hold_s: float, tol_kmh: float, *, margin_kmh: float = 10.0, v_floor_kmh: float = 100.0, c=None,
-              label: str = "", log=None) -> BisectResult:
+              label: str = "", log=None, max_jump_kmh: float = 10.0) -> BisectResult:
     """Bisect for the lowest speed at which the held cycle survives.
 
     ``x_hi`` is a state on the cycle at ``v_hi_kmh`` (verified here: it must survive);
@@ -211,17 +212,37 @@ def bisect_nl(model, p, v_lo_kmh: float, v_hi_kmh: float, x_hi, settings: Settin
     collapses (not below ``v_floor_kmh``). A hold that neither converges nor collapses within
     ``hold_s`` counts as surviving (the motion stayed on the cycle for the whole hold)
     and is flagged ``"unresolved"`` in ``tests``.
+
+    Each test speed is reached from the lowest surviving speed in steps of at most
+    ``max_jump_kmh`` (intermediate holds): the large cycle's basin is thin, and a
+    jump of tens of km/h onto a speed where the cycle exists can still lose it,
+    which would bias the bisection upward. If an intermediate speed collapses, so
+    does the test speed (it lies below).
     """
     c = model.coefficients(p) if c is None else c
     tests = []
 
-    def classify(v, x):
+    def hold_logged(v, x):
         r = hold(model, p, v, x, settings, collapse_amp_m, hold_s, c=c, label=label)
+        if log:
+            log(f"hold {v:.3f} km/h: {r.status} (y_w11 amplitude {r.amp_m['w11']:.4g} m, t = {r.t_end:.1f} s)")
+        return r
+
+    def classify(v, x, v_from=None):
+        if v_from is not None and v_from - v > max_jump_kmh:
+            n = int(np.ceil((v_from - v) / max_jump_kmh - 1e-9))
+            for vv in np.linspace(v_from, v, n + 1)[1:-1]:
+                r = hold_logged(float(vv), x)
+                if r.status == "collapsed":
+                    tests.append({"v_kmh": float(v), "status": "collapsed", "survives": False, "t_s": r.t_end,
+                                  "y_w11_amp_m": r.amp_m["w11"], "unresolved": False,
+                                  "collapsed_on_the_way_at_kmh": float(vv)})
+                    return False, r
+                x = r.x_final
+        r = hold_logged(v, x)
         ok = r.status != "collapsed"
         tests.append({"v_kmh": float(v), "status": r.status, "survives": ok, "t_s": r.t_end,
                       "y_w11_amp_m": r.amp_m["w11"], "unresolved": r.status == "not_converged"})
-        if log:
-            log(f"hold {v:.3f} km/h: {r.status} (y_w11 amplitude {r.amp_m['w11']:.4g} m, t = {r.t_end:.1f} s)")
         return ok, r
 
     ok, r_hi = classify(v_hi_kmh, x_hi)
@@ -230,7 +251,7 @@ def bisect_nl(model, p, v_lo_kmh: float, v_hi_kmh: float, x_hi, settings: Settin
                         f"bracket {v_hi_kmh:.2f} km/h")
     x_hi, amp_hi = r_hi.x_final, r_hi.amp_m["w11"]
     lo, hi = v_lo_kmh, v_hi_kmh
-    ok, r = classify(lo, x_hi)
+    ok, r = classify(lo, x_hi, hi)
     while ok:
         # the lower bracket survives too (the ramp's lag was small): move the bracket down
         if lo - margin_kmh < v_floor_kmh:
@@ -238,10 +259,10 @@ def bisect_nl(model, p, v_lo_kmh: float, v_hi_kmh: float, x_hi, settings: Settin
                             f"(floor {v_floor_kmh:.1f} km/h)")
         hi, x_hi, amp_hi = lo, r.x_final, r.amp_m["w11"]
         lo -= margin_kmh
-        ok, r = classify(lo, x_hi)
+        ok, r = classify(lo, x_hi, hi)
     while hi - lo > tol_kmh:
         mid = 0.5 * (lo + hi)
-        ok, r = classify(mid, x_hi)
+        ok, r = classify(mid, x_hi, hi)
         if ok:
             hi, x_hi, amp_hi = mid, r.x_final, r.amp_m["w11"]
         else:
@@ -281,12 +302,13 @@ def run_ramp(model, p, v_cr_kmh: float, settings: Settings, rs: RampSettings, *,
     v_hi, x_hi = r2.state_above(min(v0, v_lo + rs.bisect_margin_kmh))
     try:
         bis = bisect_nl(model, p, v_lo, v_hi, x_hi, settings, rs.collapse_amp_m, rs.hold_s, rs.bisect_tol_kmh,
-                        margin_kmh=rs.bisect_margin_kmh, v_floor_kmh=rs.v_floor_kmh, c=c, label=label, log=log)
+                        margin_kmh=rs.bisect_margin_kmh, v_floor_kmh=rs.v_floor_kmh, c=c, label=label, log=log,
+                        max_jump_kmh=rs.bisect_max_jump_kmh)
     except CycleLost:
         # the margin was not enough above the fold: restart the bracket from the start cycle
         bis = bisect_nl(model, p, v_lo, v0, start.x_final, settings, rs.collapse_amp_m, rs.hold_s,
                         rs.bisect_tol_kmh, margin_kmh=rs.bisect_margin_kmh, v_floor_kmh=rs.v_floor_kmh, c=c,
-                        label=label, log=log)
+                        label=label, log=log, max_jump_kmh=rs.bisect_max_jump_kmh)
     return {
         "v_cr_kmh": v_cr_kmh,
         "v_start_kmh": v0,

@@ -1,0 +1,71 @@
+"""Parameter study: grid points as separate jobs, gathered; the SLURM profile checked by a dry run."""
+
+from __future__ import annotations
+
+import copy
+import csv
+
+import pytest
+
+from railhunt import config, paths, study
+from railhunt.params import ConfigError
+
+from .workflow_utils import scheduled_jobs, snakemake
+
+
+@pytest.fixture(scope="module")
+def smoke_cfg():
+    return config.load(overlays=[paths.CONFIG_DIR / "smoke.yaml"])
+
+
+def test_point_parameters_vary_exactly_the_two_keys(smoke_cfg):
+    base = study.point_parameters(smoke_cfg, 0, 0)
+    pt = study.point_parameters(smoke_cfg, 1, 1)
+    assert (base["conicity"], base["C_sx"]) == (0.025, 100e3)
+    assert (pt["conicity"], pt["C_sx"]) == (0.03, 200e3)
+    changed = {k for k in base if base[k] != pt[k]}
+    assert changed == {"conicity", "C_sx", "delta_0"}  # delta_0 = arctan(conicity) follows
+
+
+def test_point_values_get_the_config_range_checks(smoke_cfg):
+    bad = copy.deepcopy(smoke_cfg)
+    bad["study"]["x"]["values"] = [0.025, 1.5]
+    with pytest.raises(ConfigError, match=r"parameters.conicity.value = 1.5: must be < 1"):
+        study.point_parameters(bad, 1, 0)
+
+
+@pytest.mark.parametrize(
+    "mutate, message",
+    [
+        (lambda s: s["x"].__setitem__("key", "m_cx"), "study.x.key = 'm_cx': not a parameter of the config"),
+        (lambda s: s["y"].__setitem__("key", "conicity"), "x and y vary the same key 'conicity'"),
+        (lambda s: s.__setitem__("case", "III"), "study.case = 'III': not defined"),
+        (lambda s: s["x"].__setitem__("key", "delta_0"), "a derived value cannot be varied"),
+    ],
+)
+def test_bad_study_configs(smoke_cfg, mutate, message):
+    bad = copy.deepcopy(smoke_cfg)
+    mutate(bad["study"])
+    with pytest.raises(ConfigError, match=message):
+        config.validate(bad)
+
+
+@pytest.mark.workflow
+def test_smoke_study_runs_a_2x2_grid(smoke_linear_dir):
+    snakemake(smoke_linear_dir, "study")
+    table = smoke_linear_dir / "results/smoke/study/I_linear/study.csv"
+    rows = list(csv.DictReader(open(table)))
+    assert len(rows) == 4 and all(r["status"] == "ok" for r in rows)
+    by = {(float(r["conicity"]), float(r["C_sx"])): r for r in rows}
+    assert float(by[(0.025, 200e3)]["v_cr_kmh"]) == pytest.approx(377.0, abs=0.5)  # the calibrated point
+    for r in rows:
+        assert 100 < float(r["v_nl_kmh"]) <= float(r["v_cr_kmh"]) + 1e-6  # subcritical: v_nl below v_cr
+    assert (smoke_linear_dir / "results/smoke/figures/study_I_linear.png").stat().st_size > 1000
+
+
+@pytest.mark.workflow
+def test_slurm_profile_dry_run(tmp_path):
+    r = snakemake(tmp_path, "-n", "--profile", str(paths.REPO / "profiles" / "slurm"), "study")
+    jobs = scheduled_jobs(r.output)
+    assert sum(rule == "study_point" for rule, _ in jobs) == 4
+    assert "slurm_partition=compute" in r.output and "runtime=30" in r.output
