@@ -99,3 +99,17 @@ calibration:
   target_kmh: 377.0          # the paper's linear critical speed, Case I, linear creep
   k_bracket: [0.5, 1.0]      # search interval of k_creep
   tol: 1.0e-6                # tolerance on k_creep
+
+orbits:                      # periodic orbits of the full model (railhunt.orbits): shooting + continuation
+  dt_max_s: 1.0e-3           # largest RK4 step on a cycle (the contact modes at ~1300 rad/s need <= ~1e-3 s)
+  contact_substeps: 1        # RK4 sub-steps per step while a wheelset is on its flange (1: none)
+  speed_window_kmh: [-200.0, 100.0]   # continuation window relative to the linear critical speed
+  hopf_amplitude_m: 5.0e-4   # y_w11 amplitude of the first cycle from the Hopf point
+  amplitude_min_m: 2.0e-4    # a branch ends when its y_w11 amplitude falls below this
+  amplitude_max_m: 0.025     # ... or rises above this (the flange force there is far past derailment)
+  neutral_tol: 1.0e-6        # |  |mu| - 1 | below this: a multiplier on the unit circle (neutral)
+  scales: {position_m: 1.0e-3, speed_kmh: 100.0, period_s: 0.1}   # units of the scaled unknowns
+  continuation: {ds: 0.1, ds_min: 1.0e-4, ds_max: 2.0, max_points: 250, max_turn: 0.5, tol: 1.0e-9, max_iter: 12}
+  simulation: {offset_kmh: 20.0, start_amplitude_m: 1.0e-3, t_max_s: 120.0, tol_rel: 1.0e-4}
+  multiplier_check_periods: 10   # periods of direct simulation that check the leading multiplier
+  dt_check: true             # relocate the lowest fold with half the step (discretisation check)

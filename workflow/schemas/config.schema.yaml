@@ -12,6 +12,7 @@ required:
 - analysis
 - linear
 - calibration
+- orbits
 $defs:
   source:
     enum:
@@ -635,3 +636,170 @@ properties:
         maximum: 0.1
         default: 1.0e-06
         description: tolerance on k_creep (1)
+  orbits:
+    type: object
+    additionalProperties: false
+    description: periodic-orbit continuation of the full model (railhunt.orbits)
+    required:
+    - dt_max_s
+    - speed_window_kmh
+    - hopf_amplitude_m
+    - amplitude_min_m
+    - amplitude_max_m
+    - scales
+    - continuation
+    - simulation
+    properties:
+      dt_max_s:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.002
+        description: largest RK4 step on a cycle; explicit RK4 is unstable above ~2e-3 s for the wheel-rail contact modes (s)
+      contact_substeps:
+        type: integer
+        minimum: 1
+        maximum: 64
+        default: 1
+        description: RK4 sub-steps per step while a wheelset is on its flange (1)
+      speed_window_kmh:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+          minimum: -1000
+          maximum: 1000
+        description: continuation window [lower, upper] relative to the linear critical speed (km/h)
+      hopf_amplitude_m:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.009
+        description: y_w11 amplitude of the first cycle from the Hopf point, inside the flange clearance (m)
+      amplitude_min_m:
+        type: number
+        minimum: 0
+        maximum: 0.009
+        description: a branch ends when its y_w11 amplitude falls below this (m)
+      amplitude_max_m:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.1
+        description: a branch ends when its y_w11 amplitude exceeds this (m)
+      neutral_tol:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.01
+        default: 1.0e-06
+        description: a Floquet multiplier with ||mu| - 1| below this counts as on the unit circle (1)
+      scales:
+        type: object
+        additionalProperties: false
+        required:
+        - position_m
+        - speed_kmh
+        - period_s
+        description: units of the scaled unknowns of the continuation
+        properties:
+          position_m:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            description: unit of positions and angles; rates use it times the hunting frequency (m, rad)
+          speed_kmh:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1000
+            description: unit of the speed (km/h)
+          period_s:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 10
+            description: unit of the period (s)
+      continuation:
+        type: object
+        additionalProperties: false
+        required:
+        - ds
+        - ds_min
+        - ds_max
+        - max_points
+        - max_turn
+        - tol
+        - max_iter
+        description: pseudo-arclength step control and Newton settings (arclengths in scaled units)
+        properties:
+          ds:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 100
+            description: first arclength step (scaled, 1)
+          ds_min:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            description: smallest arclength step (scaled, 1)
+          ds_max:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 100
+            description: largest arclength step (scaled, 1)
+          max_points:
+            type: integer
+            minimum: 2
+            maximum: 5000
+            description: largest number of regular points per branch (1)
+          max_turn:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 3.2
+            description: largest turn of the tangent per step before the step is halved (rad)
+          tol:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.001
+            description: Newton tolerance on the scaled periodicity residual, max|x(T) - x0| / scale (1)
+          max_iter:
+            type: integer
+            minimum: 1
+            maximum: 200
+            description: Newton iterations per corrector (1)
+      simulation:
+        type: object
+        additionalProperties: false
+        required:
+        - offset_kmh
+        - start_amplitude_m
+        - t_max_s
+        - tol_rel
+        description: the cycle found by simulation that starts the second branch
+        properties:
+          offset_kmh:
+            type: number
+            minimum: -500
+            maximum: 500
+            description: speed of the simulation relative to the linear critical speed (km/h)
+          start_amplitude_m:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.05
+            description: y_w11 amplitude of the initial perturbation along the critical mode (m)
+          t_max_s:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 10000
+            description: longest simulated time before giving up (s)
+          tol_rel:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.1
+            description: relative change of successive maxima and periods that counts as settled (1)
+      multiplier_check_periods:
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 10
+        description: periods of direct simulation that check the leading Floquet multiplier (1)
+      dt_check:
+        type: boolean
+        default: true
+        description: relocate the lowest fold with half the RK4 step (discretisation check)

@@ -1,0 +1,38 @@
+# Stage `orbits`: exact periodic orbits of the full 62-state model (shooting + pseudo-arclength continuation).
+
+ORBITS_LIB = lib(
+    "orbits/__init__.py", "orbits/_kernels.py", "orbits/integrator.py", "orbits/system.py", "orbits/shooting.py",
+    "orbits/branch.py", "orbits/start.py", "orbits/run.py", "orbits/table.py", "linear.py", "io.py", "stagelog.py",
+)
+
+
+rule orbits:
+    input:
+        manifest="results/{run}/model/{creep}/manifest.json",
+        modes="results/{run}/{case}/{creep}/linear_modes.npz",
+        lib=ORBITS_LIB + MODEL_LIB,
+    output:
+        csv="results/{run}/{case}/{creep}/orbits.csv",
+        json="results/{run}/{case}/{creep}/orbits.json",
+        npz="results/{run}/{case}/{creep}/orbits.npz",
+    params:
+        parameters=case_parameters,
+        settings=lambda wc: config["orbits"],
+    log:
+        "logs/{run}/orbits_{case}_{creep}.log",
+    script:
+        "../scripts/orbits.py"
+
+
+rule orbits_figure:
+    input:
+        csv="results/{run}/{case}/{creep}/orbits.csv",
+        json="results/{run}/{case}/{creep}/orbits.json",
+        lib=lib("figures/__init__.py", "figures/orbits.py", "orbits/table.py"),
+    output:
+        pdf=report("results/{run}/figures/orbits_{case}_{creep}.pdf", category="Periodic orbits"),
+        png="results/{run}/figures/orbits_{case}_{creep}.png",
+    log:
+        "logs/{run}/orbits_figure_{case}_{creep}.log",
+    script:
+        "../scripts/orbits_figure.py"
