@@ -108,6 +108,7 @@ class Settings:
     amp_max_m: float = np.inf
     locate_xtol: float = 1e-5
     fast_iter: int = 5
+    grazing_accept_tol: float = 1e-5
     slow_iter: int = 9
 
     @classmethod
@@ -127,12 +128,13 @@ def make_point(sys: OrbitSystem, cyc: sh.Cycle, r_orient: np.ndarray, kind: str 
                       contacts=sh.contact_max(sys, cyc), kind=kind, info=dict(info))
 
 
-def chart_point(sys, a: OrbitPoint, b: OrbitPoint, r: np.ndarray, sigma: float, st: Settings) -> OrbitPoint:
+def chart_point(sys, a: OrbitPoint, b: OrbitPoint, r: np.ndarray, sigma: float, st: Settings,
+                accept_tol: float | None = None) -> OrbitPoint:
     """The cycle with ``r . u = sigma`` between a and b (predictor: the secant), tangent oriented from a to b."""
     sa, sb = float(r @ a.u), float(r @ b.u)
     w = (sigma - sa) / (sb - sa) if sb != sa else 0.0
     cyc = sh.correct(sys, a.u + w * (b.u - a.u), r, sigma, N=a.cycle.N, Ju0=a.cycle.Ju, tol=st.tol,
-                     max_iter=st.max_iter)
+                     max_iter=3 * st.max_iter, accept_tol=accept_tol)
     return make_point(sys, cyc, r * (1.0 if sb >= sa else -1.0))
 
 
@@ -200,19 +202,23 @@ def detect(sys: OrbitSystem, a: OrbitPoint, b: OrbitPoint, st: Settings, r: np.n
         ga, gb = g(a), g(b)
         info = dict(info)
         cache = {}
+        # exactly at grazing the discrete map is not smooth and Newton may stall near 1e-6 (1 nm)
+        acc = st.grazing_accept_tol if kind == "grazing" else None
 
-        def gs(sig):
+        def gs(sig, acc=acc, cache=cache):
             if sig not in cache:
-                cache[sig] = chart_point(sys, a, b, r, sig, st)
+                cache[sig] = chart_point(sys, a, b, r, sig, st, accept_tol=acc)
             return g(cache[sig])
 
         pt = None
         if ga * gb < 0:
             try:
                 sig = brentq(gs, sa, sb, xtol=st.locate_xtol * max(abs(sb - sa), 1e-14), maxiter=40)
-                pt = cache.get(sig) or chart_point(sys, a, b, r, sig, st)
+                pt = cache.get(sig) or chart_point(sys, a, b, r, sig, st, accept_tol=acc)
                 info["located"] = True
                 info["g"] = float(g(pt))
+                if not pt.cycle.converged:
+                    info["residual"] = pt.cycle.residual
             except (ValueError, RuntimeError, np.linalg.LinAlgError, sh.ShootingError) as e:
                 info["located"] = False
                 info["reason"] = f"{type(e).__name__}: {e}"
@@ -222,7 +228,7 @@ def detect(sys: OrbitSystem, a: OrbitPoint, b: OrbitPoint, st: Settings, r: np.n
         if pt is None:  # linear interpolation between a and b; the row is marked unlocated
             w = ga / (ga - gb) if ga != gb else 0.5
             try:
-                pt = chart_point(sys, a, b, r, sa + w * (sb - sa), st)
+                pt = chart_point(sys, a, b, r, sa + w * (sb - sa), st, accept_tol=acc)
             except (sh.ShootingError, np.linalg.LinAlgError) as e:
                 if log:
                     log.warning("  %s between %.3f and %.3f km/h not located: %s", kind, a.v_kmh, b.v_kmh, e)

@@ -59,6 +59,8 @@ class Cycle:
         ``max |G|`` over the Newton iterations (the last is the converged residual).
     iterations, jac_evals : int
         Newton iterations and monodromy evaluations used.
+    converged : bool
+        False when accepted under ``accept_tol`` only (see :func:`correct`).
     """
 
     u: np.ndarray
@@ -73,6 +75,7 @@ class Cycle:
     history: list = field(default_factory=list)
     iterations: int = 0
     jac_evals: int = 0
+    converged: bool = True
 
     @property
     def residual(self) -> float:
@@ -122,7 +125,7 @@ def evaluate(sys: OrbitSystem, u: np.ndarray, N: int):
 # --------------------------------------------------------------------------- Newton
 def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N: int | None = None,
             Ju0: np.ndarray | None = None, tol: float = 1e-9, max_iter: int = 12,
-            contraction: float = 0.25, max_step: float | None = None) -> Cycle:
+            contraction: float = 0.25, max_step: float | None = None, accept_tol: float | None = None) -> Cycle:
     """Newton (chord) solution of periodicity + phase + ``r . u = sigma`` from ``u0``.
 
     Parameters
@@ -142,6 +145,10 @@ def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N:
         constraint holds to the same.
     max_step : float, optional
         Largest accepted scaled Newton step (guards against a jump to another branch).
+    accept_tol : float, optional
+        After ``max_iter`` iterations, accept an iterate with residual below this
+        (``Cycle.converged`` False) instead of raising: for cycles exactly at grazing
+        contact, where the discrete map is not smooth and Newton stalls near 1e-6.
 
     Raises
     ------
@@ -190,6 +197,8 @@ def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N:
         if res <= tol:
             break
         if it == max_iter:
+            if accept_tol is not None and res <= accept_tol:
+                break
             raise fail(f"no convergence in {max_iter} iterations")
         if len(hist) >= 2 and res > contraction * hist[-2] and not fresh:
             # the chord Jacobian is too old for this iterate: refresh it here
@@ -199,14 +208,16 @@ def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N:
         du = scipy.linalg.lu_solve(lu, -np.concatenate([G, [c_res]]), check_finite=False)
         if max_step is not None and np.max(np.abs(du)) > max_step:
             raise fail(f"Newton step {np.max(np.abs(du)):.3g} exceeds the limit {max_step:.3g}")
-        # damping: halve the step while the residual does not decrease (a stale chord Jacobian is
-        # refreshed first); the last halving is taken regardless
+        # damping: halve the step while the residual does not decrease (a stale chord Jacobian is refreshed
+        # first). Close to a solution (max|G| < 0.1, i.e. 0.1 mm) a growth up to 4-fold is allowed: the
+        # max-norm often rises once on the way in. The last halving is taken regardless.
+        grow = 4.0 if res < 0.1 else 1.0
         lam = 1.0
         while True:
             u_try = u + lam * du
             G_try = residual(sys, u_try, N)
             res_try = max(float(np.max(np.abs(G_try))), abs(float(r @ u_try - sigma)))
-            if (np.isfinite(res_try) and res_try < res) or lam <= 1.0 / 64:
+            if (np.isfinite(res_try) and res_try < grow * res) or lam <= 1.0 / 64:
                 break
             if not fresh:
                 G, Ju, Z, rec = full(u)
@@ -222,11 +233,12 @@ def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N:
     G, Ju, Z, rec = full(u)
     x0, T, V = sys.unpack(u)
     final = max(float(np.max(np.abs(G))), abs(float(r @ u - sigma)))
-    if final > 10 * tol:
-        raise fail(f"residual {final:.2e} at the variational re-evaluation exceeds 10 tol")
+    limit = 10 * max(tol, accept_tol or 0.0)
+    if final > limit:
+        raise fail(f"residual {final:.2e} at the variational re-evaluation exceeds {limit:.1e}")
     hist[-1] = final
     return Cycle(u=u, x0=x0, T=T, V=V, N=N, traj=rec, G=G, Ju=Ju, Z=Z, history=hist,
-                 iterations=len(hist) - 1, jac_evals=jac_evals)
+                 iterations=len(hist) - 1, jac_evals=jac_evals, converged=final <= tol)
 
 
 def tangent(Ju: np.ndarray, r: np.ndarray) -> np.ndarray:
