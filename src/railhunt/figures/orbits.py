@@ -48,20 +48,24 @@ def draw_branches(ax, table, quantity: str = "y_max_m", color="k", label: str | 
     scale, _ = QUANTITY[quantity]
     branches = t.get("branch", np.array(["branch"] * len(t["v_kmh"])))
     point_type = t.get("point_type", np.array(["regular"] * len(t["v_kmh"])))
-    first = True
-    for name in dict.fromkeys(branches.tolist()):
+    for ib, name in enumerate(dict.fromkeys(branches.tolist())):
         sel = branches == name
         v, y = np.asarray(t["v_kmh"])[sel], np.asarray(t[quantity])[sel] * scale
         stable = np.asarray(t["stable"])[sel].astype(bool)
+        # further branches of the same table: the same colour, lighter
+        alpha = 1.0 if ib == 0 else 0.55
+        first = True
         for vs, ys, s in _segments(v, y, stable):
-            ax.plot(vs, ys, color=color, ls="-" if s else "--", lw=lw, label=label if first else None)
+            lab = (f"{label}: {name}" if label else name) if first else None
+            ax.plot(vs, ys, color=color, alpha=alpha, ls="-" if s else "--", lw=lw, label=lab)
             first = False
         if markers:
             pt = point_type[sel]
             for kind, (m, _) in MARKERS.items():
                 k = pt == kind
                 if np.any(k):
-                    ax.plot(v[k], y[k], m, color=color, ms=5, mfc="none" if kind != "fold" else color, ls="none")
+                    ax.plot(v[k], y[k], m, color=color, alpha=alpha, ms=5, mfc="none" if kind != "fold" else color,
+                            ls="none")
 
 
 def orbit_branches(table, overlays=(), quantity: str = "y_max_m", title: str = "", v_nl_kmh=None, v_cr_kmh=None,
@@ -82,7 +86,7 @@ def orbit_branches(table, overlays=(), quantity: str = "y_max_m", title: str = "
         fig, ax = new_figure(layout="constrained")
     else:
         fig = ax.figure
-    draw_branches(ax, table, quantity, color="k", label="periodic orbits (shooting)")
+    draw_branches(ax, table, quantity, color="k", label="shooting")
     colors = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple"]
     for i, ov in enumerate(overlays):
         label, t = ov[0], ov[1]

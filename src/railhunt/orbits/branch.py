@@ -92,7 +92,12 @@ class OrbitBranch:
 
 @dataclass
 class Settings:
-    """Continuation settings (the config's ``orbits.continuation``); arclengths in scaled units."""
+    """Continuation settings (from the config's ``orbits`` section, :func:`.run.continuation_settings`).
+
+    Arclengths ``ds*`` are in scaled units; ``tol`` is the Newton tolerance on the scaled
+    residual; a step grows 1.5x after at most ``fast_iter`` Newton iterations and shrinks
+    after ``slow_iter`` or more.
+    """
 
     ds: float = 0.05
     ds_min: float = 1e-4
@@ -110,14 +115,6 @@ class Settings:
     fast_iter: int = 5
     grazing_accept_tol: float = 1e-5
     slow_iter: int = 9
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "Settings":
-        known = {f for f in cls.__dataclass_fields__}
-        bad = set(d) - known
-        if bad:
-            raise ValueError(f"unknown continuation settings {sorted(bad)}")
-        return cls(**d)
 
 
 # --------------------------------------------------------------------------- points

@@ -16,7 +16,7 @@ import numpy as np
 
 from . import shooting as sh
 from . import start as st_
-from .branch import OrbitBranch, OrbitPoint, Settings, chart_point, detect, follow, make_point
+from .branch import OrbitBranch, OrbitPoint, Settings, detect, follow, make_point
 from .system import OrbitSystem, vehicle_system
 
 #: the columns of orbits.csv, in order
@@ -272,6 +272,8 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "") -> d
                                                  end_reason=f"{bwd.end_reason}/{fwd.end_reason}",
                                                  rejected=fwd.rejected + bwd.rejected,
                                                  failures=fwd.failures + bwd.failures, info={**bwd.info, **fwd.info})
+            if "hopf_estimate" in bwd.info:  # reached backwards: the Hopf row goes first
+                branches["simulation"].info["hopf_at_start"] = True
     except (st_.NoCycle, sh.ShootingError) as e:
         sim_info["error"] = str(e)
         log.warning("no cycle from simulation at %.2f km/h: %s", v_sim, e)
@@ -326,11 +328,13 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "") -> d
     rows = [{"v_kmh": v_cr, "period_s": 2 * np.pi / omega, "y_max_m": 0.0, "stable": False,
              "max_abs_multiplier": 1.0, "point_type": "hopf", "branch": "hopf"}]
     for name, br in branches.items():
-        rows += [_row(q, name, st.neutral_tol) for q in br.points]
+        brows = [_row(q, name, st.neutral_tol) for q in br.points]
         if name in end_hopf:
             h = end_hopf[name]
-            rows.append({"v_kmh": h["v_kmh"], "period_s": h["period_s"], "y_max_m": 0.0, "stable": False,
-                         "max_abs_multiplier": 1.0, "point_type": "hopf", "branch": name})
+            hrow = {"v_kmh": h["v_kmh"], "period_s": h["period_s"], "y_max_m": 0.0, "stable": False,
+                    "max_abs_multiplier": 1.0, "point_type": "hopf", "branch": name}
+            brows = [hrow] + brows if br.info.get("hopf_at_start") else brows + [hrow]
+        rows += brows
     all_pts = [(name, q) for name, br in branches.items() for q in br.points]
     rel = [sh.relative_periodicity(sys, q.cycle.x0, q.cycle.traj[-1], q.cycle.V) for _, q in all_pts]
     arrays = {

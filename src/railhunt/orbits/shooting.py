@@ -143,6 +143,9 @@ def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N:
     tol : float
         Convergence when ``max |G| <= tol`` (scaled units: 1e-9 is 1e-12 m) and the
         constraint holds to the same.
+    contraction : float
+        The chord Jacobian is kept while the residual falls at least by this factor per
+        iteration, and refreshed at the current iterate otherwise.
     max_step : float, optional
         Largest accepted scaled Newton step (guards against a jump to another branch).
     accept_tol : float, optional
