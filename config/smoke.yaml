@@ -19,3 +19,9 @@ ramp:                        # a fast ramp and a coarse bisection (~1 s of wall 
 study:                       # a 2 x 2 grid
   x: {key: conicity, values: [0.025, 0.03]}
   y: {key: C_sx, values: [100.0e+3, 200.0e+3]}
+orbits:
+  speed_window_kmh: [-120.0, 25.0]
+  continuation: {ds: 0.2, ds_min: 1.0e-4, ds_max: 4.0, max_points: 90, max_turn: 0.5, tol: 1.0e-8, max_iter: 12}
+  simulation: {offset_kmh: 20.0, start_amplitude_m: 1.0e-3, t_max_s: 60.0, tol_rel: 1.0e-3}
+  multiplier_check_periods: 5
+  dt_check: false
