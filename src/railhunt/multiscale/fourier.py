@@ -1,0 +1,174 @@
+"""Fourier coefficients on a uniform phase grid, and the exact ones of a dead-band spring.
+
+Conventions: the fast phase is theta = omega T0 on the grid theta_j = 2 pi j / N; a
+periodic g(theta) = sum_m c_m e^{i m theta} has c_m = (1/N) sum_j g(theta_j)
+e^{-i m theta_j} (``np.fft.fft(g) / N``, Eqs. 23, 28, 32 by the trapezoid rule); the
+harmonic m sits at index ``m mod N`` (FFT order); the Nyquist harmonic -N/2 is
+dropped (set to zero) so that real signals stay real.
+
+The flange force (Eq. A.15) is a dead-band spring g(s) = K (s - delta sign s) for
+|s| > delta. Its argument at order 0, s(theta) = s0 + Re(Y e^{i theta}), is a pure
+sinusoid (each physical state of xi^(0) is), so the contact intervals and the
+crossings s = +/- delta are known exactly. Products of the contact window with a
+band-limited signal are integrated exactly (:func:`windowed`), and the second
+derivative of g, K [delta(s - delta) + delta(s + delta)], acts through exact
+crossing sums (:func:`crossing_sum`). docs/multiscale.md justifies this
+distributional treatment.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+TWO_PI = 2.0 * np.pi
+
+
+def harmonics(n: int) -> np.ndarray:
+    """Harmonic index of each FFT bin: 0, 1, ..., N/2 - 1, -N/2, ..., -1 (integers)."""
+    if n < 8 or n % 2:
+        raise ValueError(f"phase grid size must be even and >= 8, got {n}")
+    return np.fft.fftfreq(n, 1.0 / n).round().astype(int)
+
+
+def phase_grid(n: int) -> np.ndarray:
+    """theta_j = 2 pi j / N, j = 0..N-1."""
+    harmonics(n)
+    return TWO_PI * np.arange(n) / n
+
+
+def coefficients(g: np.ndarray) -> np.ndarray:
+    """Complex Fourier coefficients along the last axis (FFT order), Nyquist bin zeroed."""
+    c = np.fft.fft(g, axis=-1) / g.shape[-1]
+    c[..., g.shape[-1] // 2] = 0.0
+    return c
+
+
+def synthesize(c: np.ndarray) -> np.ndarray:
+    """g(theta_j) from coefficients in FFT order (inverse of :func:`coefficients`)."""
+    return np.fft.ifft(c, axis=-1) * c.shape[-1]
+
+
+def sinusoid_coefficients(s0: float, Y: complex, n: int) -> np.ndarray:
+    """Coefficients of s0 + Re(Y e^{i theta}): c_0 = s0, c_1 = Y/2, c_-1 = conj(Y)/2."""
+    c = np.zeros(n, dtype=complex)
+    c[0], c[1], c[-1] = s0, Y / 2, np.conj(Y) / 2
+    return c
+
+
+# --------------------------------------------------------------------------- dead band
+@dataclass(frozen=True)
+class Contact:
+    """Contact geometry of s(theta) = s0 + |Y| cos(theta + psi) against a dead band +/- delta.
+
+    ``intervals``: list of (start, end, sign), sign +1 where s > delta, -1 where
+    s < -delta (end > start, lengths < 2 pi). ``crossings``: (theta_c, |s'(theta_c)|)
+    of every transversal crossing of s = +/- delta.
+    """
+
+    intervals: tuple
+    crossings: tuple
+
+
+def contact(s0: float, Y: complex, delta: float) -> Contact:
+    """Exact contact intervals and crossings of the order-0 argument of a dead band."""
+    r = abs(Y)
+    psi = float(np.angle(Y)) if r > 0 else 0.0
+    intervals, crossings = [], []
+    if r > 0:
+        for sign in (1, -1):
+            # s > delta  <=>  cos(theta + psi) > (delta - s0)/r;  s < -delta  <=>  cos(..) < (-delta - s0)/r
+            c = (sign * delta - s0) / r
+            if sign * c >= 1.0:  # never reaches the flange on this side
+                continue
+            if sign * c <= -1.0:  # in contact over the whole cycle
+                intervals.append((0.0, TWO_PI, sign))
+                continue
+            half = np.arccos(c)  # in (0, pi)
+            if sign > 0:
+                start, end = -psi - half, -psi + half
+            else:
+                start, end = -psi + half, -psi + TWO_PI - half
+            intervals.append((start, end, sign))
+            slope = r * np.sqrt(max(1.0 - c * c, 0.0))
+            crossings += [(start, slope), (end, slope)]
+    return Contact(tuple(intervals), tuple(crossings))
+
+
+def _window_weights(intervals, n: int) -> np.ndarray:
+    """w(d) = (1/2 pi) sum_I int_I e^{-i d theta} d theta for d = -(N-1)..N-1 (natural order)."""
+    d = np.arange(-(n - 1), n)
+    w = np.zeros(d.size, dtype=complex)
+    nz = d != 0
+    dn = d[nz]
+    for start, end, _ in intervals:
+        w[~nz] += (end - start) / TWO_PI
+        w[nz] += (np.exp(-1j * dn * end) - np.exp(-1j * dn * start)) / (-1j * dn * TWO_PI)
+    return w
+
+
+class Window:
+    """The contact window 1_I(theta) of a dead band on an N-point harmonic set (transform cached)."""
+
+    def __init__(self, geo: Contact, n: int):
+        self.geo, self.n = geo, n
+        self.empty = not geo.intervals
+        if not self.empty:
+            # per-interval transforms: their sum is the window, their signed sum serves the offsets
+            parts = [_window_weights([iv], n) for iv in geo.intervals]
+            self.w = sum(parts)
+            ws = sum(iv[2] * w for iv, w in zip(geo.intervals, parts))
+            self.signed = np.fft.ifftshift(ws[n // 2 - 1 : n // 2 - 1 + n])  # d = m = -N/2 .. N/2-1
+
+    def apply(self, c: np.ndarray) -> np.ndarray:
+        """Fourier coefficients of 1_I(theta) g(theta) for g = sum_k c_k e^{ik theta} (FFT order, exact)."""
+        n = self.n
+        if self.empty:
+            return np.zeros(n, dtype=complex)
+        full = np.convolve(np.fft.fftshift(c), self.w)
+        out = np.fft.ifftshift(full[n - 1 : 2 * n - 1])
+        out[n // 2] = 0.0
+        return out
+
+
+def windowed(c: np.ndarray, intervals) -> np.ndarray:
+    """Fourier coefficients of 1_I(theta) g(theta), g = sum_k c_k e^{ik theta} band-limited.
+
+    Exact for the band-limited g: G_m = sum_k c_k w(m - k) with the closed-form window
+    transform w. Input and output in FFT order, length N (Nyquist bin zeroed).
+    """
+    return Window(Contact(tuple(intervals), ()), c.shape[-1]).apply(c)
+
+
+def crossing_sum(values: np.ndarray, crossings, n: int) -> np.ndarray:
+    """(1/2 pi) sum_c values_c e^{-i m theta_c} / |s'(theta_c)|: Fourier coefficients of
+    sum_c values(theta) delta(s(theta) - s_c), in FFT order."""
+    m = harmonics(n)
+    out = np.zeros(n, dtype=complex)
+    for v, (th, slope) in zip(values, crossings):
+        if slope <= 0:
+            raise ValueError(f"grazing contact (|s'| = {slope:.3e} at theta = {th:.6f}): the crossing sum is singular")
+        out += v * np.exp(-1j * m * th) / (TWO_PI * slope)
+    out[n // 2] = 0.0
+    return out
+
+
+def dead_band_force(s0: float, Y: complex, K: float, delta: float, n: int, window: Window | None = None) -> np.ndarray:
+    """Exact Fourier coefficients of K (s - delta sign s) 1{|s| > delta} for s = s0 + Re(Y e^{i theta}).
+
+    On each contact interval the force is the trigonometric polynomial
+    K (s0 -/+ delta + Re(Y e^{i theta})), integrated exactly (the describing function
+    of the dead band and all its higher harmonics up to N/2).
+    """
+    window = Window(contact(s0, Y, delta), n) if window is None else window
+    if window.empty:
+        return np.zeros(n, dtype=complex)
+    out = window.apply(sinusoid_coefficients(s0, Y, n)) - delta * window.signed
+    out[n // 2] = 0.0
+    return K * out
+
+
+def dead_band_values(s: np.ndarray, K: float, delta: float) -> np.ndarray:
+    """Pointwise dead-band force K (s - delta sign s) for |s| > delta, else 0 (Eq. A.15)."""
+    return K * (s - np.clip(s, -delta, delta))

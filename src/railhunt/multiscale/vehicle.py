@@ -1,0 +1,267 @@
+"""The vehicle's reduced modal system at a running speed V (Eqs. 4-14 for the 31-DOF model).
+
+* The principal modes (the critical pair and its shadow) are the eigenpairs of
+  A(V) at the running speed, tracked continuously in V from the Hopf modes of the
+  linear stage by eigenvector overlap (MAC) and normalised by fixing their y_w11
+  entry to 1 (../shared/DESIGN.md: the fixed normalisation removes the
+  eigensolver's speed-dependent phase). lambda'_p = +/- i omega(V) with
+  omega(V) = Im lambda_1(V); the real parts and the offset lambda_3 - i omega go
+  into the forcing (F_p = f'_p + (lambda_p - lambda'_p) xi_p), which at the Hopf
+  speed is the paper's lambda^kappa (Eq. 14).
+* f(x) = F(x_eq + x) - A x (Eq. 4). The smooth part is the compiled right-hand
+  side with the flange stiffness K_ry set to 0; each wheelset's flange (Eq. A.15)
+  is a :class:`~.system.DeadBand` on y_wij whose influence vector is measured
+  from the compiled model (it must be state-independent, which is checked).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+from scipy.optimize import linear_sum_assignment
+
+from .. import dofs, linear
+from ..params import P_INDEX, kmh_to_ms
+from .system import DeadBand, ModalSystem
+
+
+# --------------------------------------------------------------------------- numba kernels
+@njit(cache=False)
+def _batch_rhs(rhs, X, x_eq, c, V, out):
+    """out[j] = F(x_eq + X[j]) for each row of X."""
+    n = X.shape[1]
+    x = np.empty(n)
+    o = np.empty(n)
+    for j in range(X.shape[0]):
+        for k in range(n):
+            x[k] = x_eq[k] + X[j, k]
+        rhs(x, c, V, o)
+        for k in range(n):
+            out[j, k] = o[k]
+
+
+@njit(cache=False)
+def _batch_modal_jac(jac, X, x_eq, c, V, chiT, phi, base, out):
+    """out[j] = chiT (J_F(x_eq + X[j])) phi - base for each row of X (chiT (P, n), phi (n, R)).
+
+    J phi is accumulated over the nonzero entries of the (sparse) Jacobian only.
+    """
+    n = X.shape[1]
+    P = chiT.shape[0]
+    R = phi.shape[1]
+    x = np.empty(n)
+    J = np.empty((n, n))
+    Jphi = np.empty((n, R), dtype=np.complex128)
+    for j in range(X.shape[0]):
+        for k in range(n):
+            x[k] = x_eq[k] + X[j, k]
+        jac(x, c, V, J)
+        Jphi[:, :] = 0.0
+        for k in range(n):
+            for l in range(n):
+                v = J[k, l]
+                if v != 0.0:
+                    for r in range(R):
+                        Jphi[k, r] += v * phi[l, r]
+        for p in range(P):
+            for r in range(R):
+                s = 0.0 + 0.0j
+                for k in range(n):
+                    s += chiT[p, k] * Jphi[k, r]
+                out[j, p, r] = s - base[p, r]
+
+
+# --------------------------------------------------------------------------- modes in speed
+@dataclass
+class Modes:
+    """Principal eigenpairs at one speed (columns phi_1, conj, phi_3, conj; y_w11 entries 1)."""
+
+    v_kmh: float
+    lam: np.ndarray
+    phi: np.ndarray
+    chi: np.ndarray
+    x_eq: np.ndarray
+    A: np.ndarray
+    mac: float  # smallest MAC against the reference it was picked by
+
+    @property
+    def omega(self) -> float:
+        return float(self.lam[0].imag)
+
+
+def _pick_pair(e: linear.Eigen, refs: np.ndarray) -> tuple[list[int], float]:
+    """Indices (into e) of the modes that best match the reference columns (distinct), and min MAC."""
+    up = np.where(e.lam.imag > 0)[0]
+    mac = linear.mac(refs, e.phi[:, up])
+    r, col = linear_sum_assignment(-mac)
+    order = np.argsort(r)
+    return [int(up[col[i]]) for i in order], float(mac[r, col].min())
+
+
+def modes_at(model, p, v_kmh: float, refs: np.ndarray, c=None, x0=None, eq_kw=None) -> Modes:
+    """Eigen-decomposition of A(V) and the principal pairs matching ``refs`` (62 x 2: phi_1, phi_3)."""
+    c = model.coefficients(p) if c is None else c
+    A, x_eq = linear.jacobian(model, p, kmh_to_ms(v_kmh), c, x0=x0, **(eq_kw or {}))
+    e = linear.eigen(A)
+    (i1, i3), mac = _pick_pair(e, refs)
+    ph1, ch1 = linear.fix_phase(e.phi[:, i1], e.chi[:, i1])
+    ph3, ch3 = linear.fix_phase(e.phi[:, i3], e.chi[:, i3])
+    lam = np.array([e.lam[i1], np.conj(e.lam[i1]), e.lam[i3], np.conj(e.lam[i3])])
+    phi = np.stack([ph1, ph1.conj(), ph3, ph3.conj()], axis=1)
+    chi = np.stack([ch1, ch1.conj(), ch3, ch3.conj()], axis=1)
+    return Modes(float(v_kmh), lam, phi, chi, x_eq, A, mac)
+
+
+def track_modes(model, p, v_hopf_kmh: float, phi_hopf: np.ndarray, v_kmh: np.ndarray, max_step_kmh: float = 2.0,
+                eq_kw=None) -> list[Modes]:
+    """Principal pairs on the increasing speed grid ``v_kmh``, tracked from the Hopf modes.
+
+    Starting at the Hopf speed with its modes (``phi_hopf`` 62 x 4 from the linear
+    stage), the speed is stepped outward (steps <= ``max_step_kmh``) and each step
+    picks the eigenpairs with the largest MAC against the previous step's.
+    """
+    v_kmh = np.asarray(v_kmh, dtype=float)
+    if v_kmh.ndim != 1 or np.any(np.diff(v_kmh) <= 0):
+        raise ValueError("track_modes: speeds must be increasing")
+    c = model.coefficients(p)
+    out: dict[int, Modes] = {}
+    start = Modes(v_hopf_kmh, None, phi_hopf, None, None, None, 1.0)
+    for side in (np.where(v_kmh >= v_hopf_kmh)[0], np.where(v_kmh < v_hopf_kmh)[0][::-1]):
+        prev, x_eq = start, None
+        for i in side:
+            v = v_kmh[i]
+            nsub = max(1, int(np.ceil(abs(v - prev.v_kmh) / max_step_kmh)))
+            for vs in np.linspace(prev.v_kmh, v, nsub + 1)[1:]:
+                md = modes_at(model, p, vs, prev.phi[:, [0, 2]], c=c, x0=x_eq, eq_kw=eq_kw)
+                if md.mac < 0.8:
+                    raise linear.ConvergenceError(
+                        f"track_modes: principal modes lost between {prev.v_kmh:.2f} and {vs:.2f} km/h "
+                        f"(MAC {md.mac:.3f}); reduce max_step_kmh"
+                    )
+                prev, x_eq = md, md.x_eq
+            out[i] = prev
+    return [out[i] for i in range(v_kmh.size)]
+
+
+class ModeTracker:
+    """Principal modes at any speed, picked against the nearest tracked reference (cached)."""
+
+    def __init__(self, model, p, v_ref_kmh: np.ndarray, phi_ref: np.ndarray, eq_kw=None, cache_size: int = 4096):
+        self.model, self.p = model, p
+        self.c = model.coefficients(p)
+        self.v_ref = np.asarray(v_ref_kmh, dtype=float)
+        self.phi_ref = np.asarray(phi_ref)
+        self.eq_kw = eq_kw or {}
+        self._cache: dict[float, Modes] = {}
+        self.cache_size = cache_size
+        self._x_eq = None
+
+    def __call__(self, v_kmh: float) -> Modes:
+        key = round(float(v_kmh), 9)
+        md = self._cache.get(key)
+        if md is None:
+            if not (self.v_ref[0] - 1e-9 <= key <= self.v_ref[-1] + 1e-9):
+                raise ValueError(f"speed {key:.3f} km/h outside the tracked range "
+                                 f"{self.v_ref[0]:.1f}-{self.v_ref[-1]:.1f} km/h")
+            i = int(np.argmin(np.abs(self.v_ref - key)))
+            md = modes_at(self.model, self.p, key, self.phi_ref[i][:, [0, 2]], c=self.c, x0=self._x_eq, eq_kw=self.eq_kw)
+            if md.mac < 0.8:
+                raise linear.ConvergenceError(f"principal modes at {key:.3f} km/h do not match the reference at "
+                                              f"{self.v_ref[i]:.2f} km/h (MAC {md.mac:.3f})")
+            self._x_eq = md.x_eq
+            if len(self._cache) >= self.cache_size:
+                self._cache.pop(next(iter(self._cache)))
+            self._cache[key] = md
+        return md
+
+
+# --------------------------------------------------------------------------- flange as dead bands
+def flange_deadbands(model, p, x_eq: np.ndarray, V: float, c=None, c0=None) -> tuple[DeadBand, ...]:
+    """The four flange dead bands (Eq. A.15): argument y_wij, influence measured from the model.
+
+    The influence vector is (F(x; p) - F(x; p with K_ry = 0)) / F_t at a state with the
+    wheelset in flange contact; it is checked to be the same at two contact depths (the
+    flange force enters the equations linearly with a constant vector).
+    """
+    c = model.coefficients(p) if c is None else c
+    p0 = np.array(p, dtype=float)
+    p0[P_INDEX["K_ry"]] = 0.0
+    c0 = model.coefficients(p0) if c0 is None else c0
+    K, delta = float(p[P_INDEX["K_ry"]]), float(p[P_INDEX["delta"]])
+    out = []
+    for ws in dofs.WHEELSETS:
+        iy = dofs.q_index(f"y_{ws}")
+        bs = []
+        for depth in (0.5 * delta, 1.5 * delta):
+            x = x_eq.copy()
+            x[iy] = delta + depth
+            bs.append((model.f(x, p, V, c) - model.f(x, p0, V, c0)) / (K * depth))
+        if np.abs(bs[0] - bs[1]).max() > 1e-8 * np.abs(bs[0]).max():
+            raise RuntimeError(f"flange force of {ws} does not enter the model linearly with a constant vector")
+        cvec = np.zeros(dofs.N_STATES)
+        cvec[iy] = 1.0
+        out.append(DeadBand(cvec, float(x_eq[iy]), bs[0], K, delta, name=f"flange_{ws}"))
+    return tuple(out)
+
+
+def _modal_coords(sysm: ModalSystem, Y: np.ndarray) -> np.ndarray:
+    """Modal coordinates chi^T y of physical rows Y (N, n) -> (2P, N)."""
+    return sysm.chi.T @ Y.T
+
+
+class VehicleSystems:
+    """Factory of :class:`ModalSystem` objects of the vehicle at any speed (cached per speed)."""
+
+    def __init__(self, model, p, tracker: ModeTracker, fd_step: float = 1e-3, jvp_step: float = 1e-5,
+                 exact_jacobian: bool = False):
+        self.model, self.p, self.tracker = model, np.asarray(p, dtype=float), tracker
+        self.c = model.coefficients(self.p)
+        p0 = self.p.copy()
+        p0[P_INDEX["K_ry"]] = 0.0
+        self.c0 = model.coefficients(p0)
+        self.fd_step, self.jvp_step, self.exact_jacobian = fd_step, jvp_step, exact_jacobian
+        self._cache: dict[float, ModalSystem] = {}
+
+    def __call__(self, v_kmh: float) -> ModalSystem:
+        key = round(float(v_kmh), 9)
+        s = self._cache.get(key)
+        if s is None:
+            s = self.build(key)
+            if len(self._cache) >= 4096:
+                self._cache.pop(next(iter(self._cache)))
+            self._cache[key] = s
+        return s
+
+    def build(self, v_kmh: float) -> ModalSystem:
+        md = self.tracker(v_kmh)
+        V = float(kmh_to_ms(v_kmh))
+        rhs, jac, c0 = self.model.rhs, self.model.jac, self.c0
+        x_eq, A = md.x_eq.copy(), md.A
+        AT = A.T.copy()
+
+        def f_smooth(X):
+            X = np.ascontiguousarray(X, dtype=np.float64)
+            out = np.empty_like(X)
+            _batch_rhs(rhs, X, x_eq, c0, V, out)
+            return out - X @ AT
+
+        chiT = md.chi[:, 0::2].T.copy()
+        phi = md.phi.copy()
+        base = chiT @ A @ phi
+
+        def modal_jac(X):
+            X = np.ascontiguousarray(X, dtype=np.float64)
+            out = np.empty((X.shape[0], chiT.shape[0], phi.shape[1]), dtype=np.complex128)
+            _batch_modal_jac(jac, X, x_eq, c0, V, chiT, phi, base, out)
+            return out
+
+        dbs = flange_deadbands(self.model, self.p, x_eq, V, c=self.c, c0=self.c0)
+        sysm = ModalSystem(md.lam, md.phi, md.chi, md.omega, f_smooth, deadbands=dbs, fd_step=self.fd_step,
+                           jvp_step=self.jvp_step, info={"v_kmh": v_kmh, "x_eq": x_eq, "mac": md.mac})
+        if self.exact_jacobian:
+            # the compiled Jacobian (one-sided at kinks; the flange is not in c0)
+            sysm.modal_jacobian = modal_jac
+            sysm.jvp = lambda X, Y: np.einsum("npr,rn->np", modal_jac(X), _modal_coords(sysm, Y))
+        return sysm
