@@ -20,8 +20,8 @@ Ingredients of F^(n) (Eq. 19) on the grid:
   lambda^kappa xi^(j); for a dead band the contact window times the band-limited
   c . x^(j), integrated exactly;
 * (1/2) D^2 F[xi^(1), xi^(1)] - a central second difference of the smooth part;
-  for a dead band the exact crossing sum (1/2) K sum_c y1(theta_c)^2 / |s'(theta_c)|
-  of its second derivative K [delta(s - delta) + delta(s + delta)].
+  for a dead band the exact crossing sum (1/2) K sum_c +/- y1(theta_c)^2 / |s'(theta_c)|
+  of its second derivative K [delta(s - delta) - delta(s + delta)].
 """
 
 from __future__ import annotations
@@ -32,6 +32,94 @@ import numpy as np
 
 from . import fourier, symbolic
 from .system import ModalSystem
+
+
+class DeadBandTerms:
+    """Fourier coefficients of a dead band's parts of F^(1), D F[.] and D^2 F[., .] at one order-0 state.
+
+    F^(1) is always exact: the force on the contact window integrated in closed form
+    (the describing function and its harmonics). The derivative terms of Eqs.
+    (19b)-(19c) are exact (``width == 0``: the window, and the crossing sums
+    K [sum_{s=+delta} - sum_{s=-delta}] y(theta_c)^2 / |s'(theta_c)| of the
+    distributional second derivative) or regularised (``width > 0``: g_w' and g_w''
+    of the Gaussian-convolved dead band on a fine phase grid, supplied by
+    :func:`smoothed_terms` as ``T1`` and ``g2``).
+    """
+
+    def __init__(self, db, s0: float, Y: complex, n: int, fine: int, T1=None, g2=None):
+        self.db, self.s0, self.Y, self.n = db, s0, Y, n
+        self.smooth = db.width > 0
+        self.m = fourier.harmonics(n)
+        self.win = fourier.Window(fourier.contact(s0, Y, db.delta), n)
+        self.active = not self.win.empty
+        if self.smooth:
+            self.active_d = T1 is not None
+            self.T1, self.g2 = T1, g2
+            self.nf = len(g2) if g2 is not None else fine
+        else:
+            self.active_d = self.active
+            if self.active:
+                self.T1 = db.K * self.win.T
+
+    def _fine(self, c: np.ndarray) -> np.ndarray:
+        cf = np.zeros(self.nf, dtype=complex)
+        cf[self.m % self.nf] = c
+        return np.real(fourier.synthesize(cf))
+
+    def _coarse(self, gf: np.ndarray) -> np.ndarray:
+        out = fourier.coefficients(gf)[self.m % self.nf]
+        out[self.n // 2] = 0.0
+        return out
+
+    def force(self) -> np.ndarray:
+        """Coefficients of g(s(theta)) (Eq. A.15 under the order-0 motion), exact."""
+        if not self.active:
+            return np.zeros(self.n, dtype=complex)
+        return fourier.dead_band_force(self.s0, self.Y, self.db.K, self.db.delta, self.n, self.win)
+
+    def jvp(self, c: np.ndarray) -> np.ndarray:
+        """Coefficients of g'(s(theta)) y(theta) for y = sum_k c_k e^{ik theta} (band-limited product)."""
+        if not self.active_d:
+            return np.zeros(self.n, dtype=complex)
+        return np.einsum("mk,k->m", self.T1, c)  # no BLAS: tiny products, no thread contention
+
+    def second(self, c: np.ndarray) -> np.ndarray:
+        """Coefficients of g''(s(theta)) y(theta)^2 (the 1/2 of Eq. 19c not included)."""
+        if not self.active_d:
+            return np.zeros(self.n, dtype=complex)
+        if self.smooth:
+            return self._coarse(self.g2 * self._fine(c) ** 2)
+        cr = self.win.geo.crossings
+        if not cr:
+            return np.zeros(self.n, dtype=complex)
+        th = np.array([x[0] for x in cr])
+        sign = np.array([x[2] for x in cr])
+        y = np.real(np.exp(1j * np.outer(th, self.m)) @ c)  # y at the crossings
+        return fourier.crossing_sum(self.db.K * sign * y**2, cr, self.n)
+
+
+def smoothed_terms(db, s0: float, Ys: np.ndarray, n: int, fine: int):
+    """Regularised derivative terms of one dead band for several order-0 amplitudes Ys (M,).
+
+    Returns, per amplitude, (T1, g2) with T1 the product matrix of g_w'(s(theta)) on the
+    N harmonics and g2 = g_w''(s(theta)) on the fine grid, or (None, None) where s stays
+    more than 8 widths inside the clearance (the terms vanish to rounding there).
+    """
+    out = [(None, None)] * len(Ys)
+    near = np.flatnonzero(abs(s0) + np.abs(Ys) > db.delta - 8.0 * db.width)
+    if near.size == 0:
+        return out
+    nf = max(int(fine), 2 * n)
+    th = fourier.phase_grid(nf)
+    sf = s0 + np.real(Ys[near, None] * np.exp(1j * th)[None, :])
+    _, g1, g2 = fourier.smoothed_dead_band(sf, db.K, db.delta, db.width)
+    G1 = fourier.coefficients(g1)
+    d = np.arange(-(n - 1), n)
+    T = G1[:, d % nf][:, fourier.toeplitz_index(n)]
+    T[:, n // 2, :] = 0.0
+    for j, i in enumerate(near):
+        out[i] = (T[j], g2[j])
+    return out
 
 
 @dataclass
@@ -62,46 +150,57 @@ class Expansion:
         Highest order evaluated (1, 2 or 3).
     n_phase : int
         Points of the uniform phase grid (even; 64-256 for the vehicle).
+    fine : int
+        Phase-grid points for smoothed dead bands (``DeadBand.width > 0``).
     """
 
-    def __init__(self, system: ModalSystem, order: int, n_phase: int = 128):
+    def __init__(self, system: ModalSystem, order: int, n_phase: int = 128, fine: int = 1024):
+        self.fine = int(fine)
         self.sys = system
         self.order = int(order)
         self.plan = symbolic.plan(self.order)
+        self._forcing = [[(complex(c), k, js) for c, k, js in terms] for terms in self.plan.forcing]
         self.n = int(n_phase)
         self.m = fourier.harmonics(self.n)
         self.theta = fourier.phase_grid(self.n)
         self.E = np.exp(1j * self.theta)
+        self._neg = (-np.arange(self.n)) % self.n
+        self._phi_sel = system.phi[:, system.sel]
+        self._lamk = system.lam_kappa[system.sel][None, :, None]
 
     # ------------------------------------------------------------------ building blocks
     def _signal(self, cphi: np.ndarray, Xsel: np.ndarray) -> np.ndarray:
         """Harmonics of c . x for x = 2 Re(sum_n phi_n xi_n): sum_n (c.phi_n) X_n(k) + conj of k -> -k."""
-        s = cphi @ Xsel
-        return s + np.conj(s[(-np.arange(self.n)) % self.n])
+        s = np.einsum("p,pn->n", cphi, Xsel)
+        return s + np.conj(s[self._neg])
 
-    def _jac_product(self, x0: np.ndarray, X: np.ndarray, xi: np.ndarray, contacts) -> np.ndarray:
-        """Fourier coefficients of D F(xi^(0))[xi] (the b = +1 rows), xi given by X / xi (P, N).
+    def _physical(self, xi: np.ndarray) -> np.ndarray:
+        """Rows (B*N, n) of the physical perturbation of modal series xi (B, P, N)."""
+        return 2.0 * np.real(np.einsum("kp,bpn->bnk", self._phi_sel, xi)).reshape(-1, self.sys.n_states)
+
+    def _jac_product(self, x0: np.ndarray, X: np.ndarray, xi: np.ndarray, dbt) -> np.ndarray:
+        """Fourier coefficients of D F(xi^(0))[xi] (the b = +1 rows), xi given by X / xi (B, P, N).
 
         D F[xi] = chi^T J_f(x0) x + lambda^kappa xi with x = phi xi (Eqs. 14, 19b);
-        for each dead band the contact window times c . x, integrated exactly.
+        each dead band adds g'(s) c . x (:class:`DeadBandTerms`).
         """
-        g = self.sys.jvp(x0, self.sys.physical(xi)).T + self.sys.lam_kappa[self.sys.sel][:, None] * xi
+        B = xi.shape[0]
+        g = self.sys.jvp(x0, self._physical(xi)).reshape(B, self.n, -1).transpose(0, 2, 1) + self._lamk * xi
         out = fourier.coefficients(g)
-        for db, proj, cphi, win in zip(self.sys.deadbands, self.sys._db_proj, self.sys._db_phi, contacts):
-            if not win.empty:
-                out += np.outer(proj, db.K * win.apply(self._signal(cphi, X)))
+        for b in range(B):
+            for proj, cphi, t in zip(self.sys._db_proj, self.sys._db_phi, dbt[b]):
+                if t.active_d:
+                    out[b] += np.outer(proj, t.jvp(self._signal(cphi, X[b])))
         return out
 
-    def _second(self, x0: np.ndarray, X1: np.ndarray, x1: np.ndarray, contacts) -> np.ndarray:
-        """Fourier coefficients of D^2 F(xi^(0))[xi^(1), xi^(1)] (without the 1/2)."""
-        out = fourier.coefficients(self.sys.second_difference(x0, x1).T)
-        for db, proj, cphi, win in zip(self.sys.deadbands, self.sys._db_proj, self.sys._db_phi, contacts):
-            cr = win.geo.crossings
-            if cr:
-                c = self._signal(cphi, X1)
-                th = np.array([t for t, _ in cr])
-                vals = np.real(np.exp(1j * np.outer(th, self.m)) @ c)  # y1 at the crossings
-                out += np.outer(proj, fourier.crossing_sum(db.K * vals**2, cr, self.n))
+    def _second(self, x0: np.ndarray, X1: np.ndarray, x1: np.ndarray, dbt) -> np.ndarray:
+        """Fourier coefficients of D^2 F(xi^(0))[xi^(1), xi^(1)] (without the 1/2), (B, P, N)."""
+        B = X1.shape[0]
+        out = fourier.coefficients(self.sys.second_difference(x0, x1).reshape(B, self.n, -1).transpose(0, 2, 1))
+        for b in range(B):
+            for proj, cphi, t in zip(self.sys._db_proj, self.sys._db_phi, dbt[b]):
+                if t.active_d:
+                    out[b] += np.outer(proj, t.second(self._signal(cphi, X1[b])))
         return out
 
     def _harmonic(self, n: int, store: dict) -> np.ndarray:
@@ -111,68 +210,95 @@ class Expansion:
             key = ("P", nd[1]) if nd[0] == "P" else ("DP", nd[1], nd[2])
             args.append(store[key])
         with np.errstate(divide="ignore", invalid="ignore"):
-            X = np.asarray(self.plan.X[n](self.m[None, :], 1, self.sys.omega, *args), dtype=complex)
-        X = np.broadcast_to(X, (self.sys.n_pairs, self.n)).copy()
-        X[:, 1] = 0.0  # resonant harmonic: C_p^(n) = 0
-        X[:, self.n // 2] = 0.0
+            X = np.asarray(self.plan.X[n](self.m, 1, self.sys.omega, *args), dtype=complex)
+        X = np.array(np.broadcast_to(X, args[0].shape), dtype=complex)
+        X[..., 1] = 0.0  # resonant harmonic: C_p^(n) = 0
+        X[..., self.n // 2] = 0.0
         return X
 
     # ------------------------------------------------------------------ the expansion
-    def terms(self, A, order: int | None = None) -> Terms:
-        """Evaluate the expansion to ``order`` (default: the instance's) at amplitudes A (P,) complex."""
-        order = self.order if order is None else int(order)
-        if not 1 <= order <= self.order:
-            raise ValueError(f"order {order} outside 1..{self.order}")
+    def _evaluate(self, Ab: np.ndarray, order: int) -> dict:
+        """The expansion at a batch of amplitude sets Ab (B, P): S (B, order, P), X, xi, store, contacts."""
         sysm, n, P = self.sys, self.n, self.sys.n_pairs
-        A = np.asarray(A, dtype=complex).reshape(P)
-        lamk = sysm.lam_kappa[sysm.sel][:, None]
-        xi0 = A[:, None] * self.E[None, :]
-        X0 = np.zeros((P, n), dtype=complex)
-        X0[:, 1] = A
-        x0 = sysm.physical(xi0)
-        args_db = sysm.deadband_arguments(A)
-        contacts = [fourier.Window(fourier.contact(s0, Y, db.delta), n) for db, (s0, Y) in zip(sysm.deadbands, args_db)]
+        B = Ab.shape[0]
+        xi0 = Ab[:, :, None] * self.E[None, None, :]
+        X0 = np.zeros((B, P, n), dtype=complex)
+        X0[:, :, 1] = Ab
+        x0 = self._physical(xi0)
+        contacts = self._deadband_terms(Ab)
         store: dict = {}
         X, xi = [X0], [xi0]
-        S = np.zeros((order, P), dtype=complex)
+        S = np.zeros((B, order, P), dtype=complex)
         x1 = None
         for k in range(1, order + 1):
-            Pk = np.zeros((P, n), dtype=complex)
-            for coef, dorder, js in self.plan.forcing[k - 1]:
-                c = complex(coef)
+            Pk = np.zeros((B, P, n), dtype=complex)
+            for c, dorder, js in self._forcing[k - 1]:
                 if dorder == 0:  # F^(1) = F(xi^(0)) (Eq. 19a)
-                    g = sysm.forcing_smooth(x0).T + lamk * xi0
+                    g = sysm.forcing_smooth(x0).reshape(B, n, P).transpose(0, 2, 1) + self._lamk * xi0
                     term = fourier.coefficients(g)
-                    for db, proj, (s0, Y), win in zip(sysm.deadbands, sysm._db_proj, args_db, contacts):
-                        if not win.empty:
-                            term += np.outer(proj, fourier.dead_band_force(s0, Y, db.K, db.delta, n, win))
+                    for b in range(B):
+                        for proj, t in zip(sysm._db_proj, contacts[b]):
+                            if t.active:
+                                term[b] += np.outer(proj, t.force())
                 elif dorder == 1:  # D F[xi^(j)] (Eqs. 19b, 19c)
                     j = js[0]
                     term = self._jac_product(x0, X[j], xi[j], contacts)
                 elif dorder == 2 and js == (1, 1):  # D^2 F[xi^(1), xi^(1)] (Eq. 19c)
                     if x1 is None:
-                        x1 = sysm.physical(xi[1])
+                        x1 = self._physical(xi[1])
                     term = self._second(x0, X[1], x1, contacts)
                 else:  # pragma: no cover - order > 3
                     raise NotImplementedError(f"forcing term D^{dorder}F{js} (order > 3)")
                 Pk += c * term
             store[("P", k)] = Pk
             # secular amplitude D_k A (Eqs. 24, 29, 31): P_k at m = b = 1
-            sargs = [store[("P", nd[1])][:, 1] for nd in self.plan.S_needs[k]]
-            S[k - 1] = self.plan.S[k](*sargs)
+            sargs = [store[("P", nd[1])][..., 1] for nd in self.plan.S_needs[k]]
+            S[:, k - 1] = self.plan.S[k](*sargs)
             if k < order:
                 # slow derivatives D_j P_1 needed by X_k: D_j F^(1) = D F[D_j xi^(0)], D_j xi^(0) = (D_j A) e^{i theta}
                 for nd in self.plan.X_needs[k]:
                     if nd[0] == "DP" and ("DP", nd[1], nd[2]) not in store:
                         if nd[1] != 1:  # pragma: no cover
                             raise NotImplementedError(f"D_{nd[2]} P_{nd[1]} (order > 3)")
-                        XD = np.zeros((P, n), dtype=complex)
-                        XD[:, 1] = S[nd[2] - 1]
-                        store[("DP", 1, nd[2])] = self._jac_product(x0, XD, XD[:, 1:2] * self.E[None, :], contacts)
+                        XD = np.zeros((B, P, n), dtype=complex)
+                        XD[:, :, 1] = S[:, nd[2] - 1]
+                        store[("DP", 1, nd[2])] = self._jac_product(x0, XD, XD[:, :, 1:2] * self.E, contacts)
                 Xk = self._harmonic(k, store)
                 X.append(Xk)
                 xi.append(fourier.synthesize(Xk))
-        return Terms(A, order, S, X, xi, store, contacts)
+        return dict(S=S, X=X, xi=xi, store=store, contacts=contacts)
+
+    def _deadband_terms(self, Ab: np.ndarray) -> list:
+        """DeadBandTerms per amplitude set and dead band (the smoothed ones vectorised over the batch)."""
+        sysm, n = self.sys, self.n
+        B = Ab.shape[0]
+        args = [sysm.deadband_arguments(a) for a in Ab]
+        out = [[None] * len(sysm.deadbands) for _ in range(B)]
+        for d, db in enumerate(sysm.deadbands):
+            s0 = args[0][d][0]
+            sm = smoothed_terms(db, s0, np.array([args[b][d][1] for b in range(B)]), n, self.fine) if db.width > 0 \
+                else [(None, None)] * B
+            for b in range(B):
+                out[b][d] = DeadBandTerms(db, s0, args[b][d][1], n, self.fine, *sm[b])
+        return out
+
+    def terms(self, A, order: int | None = None) -> Terms:
+        """Evaluate the expansion to ``order`` (default: the instance's) at amplitudes A (P,) complex."""
+        order = self.order if order is None else int(order)
+        if not 1 <= order <= self.order:
+            raise ValueError(f"order {order} outside 1..{self.order}")
+        A = np.asarray(A, dtype=complex).reshape(1, self.sys.n_pairs)
+        r = self._evaluate(A, order)
+        return Terms(A[0], order, r["S"][0], [x[0] for x in r["X"]], [x[0] for x in r["xi"]],
+                     {k: v[0] for k, v in r["store"].items()}, r["contacts"][0])
+
+    def secular(self, Ab, order: int | None = None) -> np.ndarray:
+        """D_k A for a batch of amplitude sets Ab (B, P): (B, order, P) (one vectorised evaluation)."""
+        order = self.order if order is None else int(order)
+        if not 1 <= order <= self.order:
+            raise ValueError(f"order {order} outside 1..{self.order}")
+        Ab = np.asarray(Ab, dtype=complex).reshape(-1, self.sys.n_pairs)
+        return self._evaluate(Ab, order)["S"]
 
     # ------------------------------------------------------------------ modulation equations
     def rates_by_order(self, a, theta, order: int | None = None) -> tuple[np.ndarray, np.ndarray]:

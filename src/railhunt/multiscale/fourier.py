@@ -11,7 +11,7 @@ The flange force (Eq. A.15) is a dead-band spring g(s) = K (s - delta sign s) fo
 sinusoid (each physical state of xi^(0) is), so the contact intervals and the
 crossings s = +/- delta are known exactly. Products of the contact window with a
 band-limited signal are integrated exactly (:func:`windowed`), and the second
-derivative of g, K [delta(s - delta) + delta(s + delta)], acts through exact
+derivative of g, K [delta(s - delta) - delta(s + delta)], acts through exact
 crossing sums (:func:`crossing_sum`). docs/multiscale.md justifies this
 distributional treatment.
 """
@@ -25,11 +25,39 @@ import numpy as np
 TWO_PI = 2.0 * np.pi
 
 
+_HARMONICS: dict = {}
+_TOEPLITZ_INDEX: dict = {}
+
+
 def harmonics(n: int) -> np.ndarray:
-    """Harmonic index of each FFT bin: 0, 1, ..., N/2 - 1, -N/2, ..., -1 (integers)."""
-    if n < 8 or n % 2:
-        raise ValueError(f"phase grid size must be even and >= 8, got {n}")
-    return np.fft.fftfreq(n, 1.0 / n).round().astype(int)
+    """Harmonic index of each FFT bin: 0, 1, ..., N/2 - 1, -N/2, ..., -1 (integers; cached, read-only)."""
+    h = _HARMONICS.get(n)
+    if h is None:
+        if n < 8 or n % 2:
+            raise ValueError(f"phase grid size must be even and >= 8, got {n}")
+        h = np.fft.fftfreq(n, 1.0 / n).round().astype(int)
+        h.flags.writeable = False
+        _HARMONICS[n] = h
+    return h
+
+
+def toeplitz_index(n: int) -> np.ndarray:
+    """Index (m - k) + N - 1 into a natural-order array over d = -(N-1)..N-1, for FFT-order m, k."""
+    ix = _TOEPLITZ_INDEX.get(n)
+    if ix is None:
+        m = harmonics(n)
+        ix = (m[:, None] - m[None, :]) + n - 1
+        ix.flags.writeable = False
+        _TOEPLITZ_INDEX[n] = ix
+    return ix
+
+
+def product_matrix(w_nat: np.ndarray, n: int) -> np.ndarray:
+    """Matrix T with (T c)_m = sum_k w(m - k) c_k (FFT order): multiplication by a function with
+    Fourier coefficients w(d), d = -(N-1)..N-1 (natural order); the Nyquist row is zeroed."""
+    T = w_nat[toeplitz_index(n)]
+    T[n // 2, :] = 0.0
+    return T
 
 
 def phase_grid(n: int) -> np.ndarray:
@@ -63,8 +91,8 @@ class Contact:
     """Contact geometry of s(theta) = s0 + |Y| cos(theta + psi) against a dead band +/- delta.
 
     ``intervals``: list of (start, end, sign), sign +1 where s > delta, -1 where
-    s < -delta (end > start, lengths < 2 pi). ``crossings``: (theta_c, |s'(theta_c)|)
-    of every transversal crossing of s = +/- delta.
+    s < -delta (end > start, lengths < 2 pi). ``crossings``: (theta_c, |s'(theta_c)|,
+    sign) of every transversal crossing of s = sign * delta.
     """
 
     intervals: tuple
@@ -92,7 +120,7 @@ def contact(s0: float, Y: complex, delta: float) -> Contact:
                 start, end = -psi + half, -psi + TWO_PI - half
             intervals.append((start, end, sign))
             slope = r * np.sqrt(max(1.0 - c * c, 0.0))
-            crossings += [(start, slope), (end, slope)]
+            crossings += [(start, slope, sign), (end, slope, sign)]
     return Contact(tuple(intervals), tuple(crossings))
 
 
@@ -118,18 +146,15 @@ class Window:
             # per-interval transforms: their sum is the window, their signed sum serves the offsets
             parts = [_window_weights([iv], n) for iv in geo.intervals]
             self.w = sum(parts)
+            self.T = product_matrix(self.w, n)
             ws = sum(iv[2] * w for iv, w in zip(geo.intervals, parts))
             self.signed = np.fft.ifftshift(ws[n // 2 - 1 : n // 2 - 1 + n])  # d = m = -N/2 .. N/2-1
 
     def apply(self, c: np.ndarray) -> np.ndarray:
         """Fourier coefficients of 1_I(theta) g(theta) for g = sum_k c_k e^{ik theta} (FFT order, exact)."""
-        n = self.n
         if self.empty:
-            return np.zeros(n, dtype=complex)
-        full = np.convolve(np.fft.fftshift(c), self.w)
-        out = np.fft.ifftshift(full[n - 1 : 2 * n - 1])
-        out[n // 2] = 0.0
-        return out
+            return np.zeros(self.n, dtype=complex)
+        return np.einsum("mk,k->m", self.T, c)
 
 
 def windowed(c: np.ndarray, intervals) -> np.ndarray:
@@ -146,7 +171,7 @@ def crossing_sum(values: np.ndarray, crossings, n: int) -> np.ndarray:
     sum_c values(theta) delta(s(theta) - s_c), in FFT order."""
     m = harmonics(n)
     out = np.zeros(n, dtype=complex)
-    for v, (th, slope) in zip(values, crossings):
+    for v, (th, slope, _) in zip(values, crossings):
         if slope <= 0:
             raise ValueError(f"grazing contact (|s'| = {slope:.3e} at theta = {th:.6f}): the crossing sum is singular")
         out += v * np.exp(-1j * m * th) / (TWO_PI * slope)
@@ -172,3 +197,21 @@ def dead_band_force(s0: float, Y: complex, K: float, delta: float, n: int, windo
 def dead_band_values(s: np.ndarray, K: float, delta: float) -> np.ndarray:
     """Pointwise dead-band force K (s - delta sign s) for |s| > delta, else 0 (Eq. A.15)."""
     return K * (s - np.clip(s, -delta, delta))
+
+
+def smoothed_dead_band(s: np.ndarray, K: float, delta: float, width: float):
+    """The dead band convolved with a Gaussian of standard deviation ``width``, and its two derivatives.
+
+    g = K [R(s - delta) - R(-s - delta)] with the ramp R(x) = max(x, 0); the
+    smoothed ramp is R_w(x) = x Phi(x/w) + w phi(x/w), R_w' = Phi(x/w),
+    R_w'' = phi(x/w)/w. Returns (g_w, g_w', g_w'').
+    """
+    from scipy.special import ndtr
+
+    xp, xm = (s - delta) / width, (-s - delta) / width
+    php, phm = np.exp(-0.5 * xp**2) / np.sqrt(TWO_PI), np.exp(-0.5 * xm**2) / np.sqrt(TWO_PI)
+    Pp, Pm = ndtr(xp), ndtr(xm)
+    g = K * (((s - delta) * Pp + width * php) - ((-s - delta) * Pm + width * phm))
+    g1 = K * (Pp + Pm)
+    g2 = K * (php - phm) / width
+    return g, g1, g2

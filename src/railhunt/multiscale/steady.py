@@ -72,6 +72,20 @@ def chart_rates(ex: Expansion, u: np.ndarray, pivot: int = 0, order: int | None 
     return (out, nu) if with_nu else out
 
 
+def chart_rates_batch(ex: Expansion, U: np.ndarray, pivot: int = 0, order: int | None = None) -> np.ndarray:
+    """:func:`chart_rates` for the rows of U (B, n), in one vectorised evaluation of the expansion."""
+    U = np.atleast_2d(np.asarray(U, dtype=float))
+    P = ex.sys.n_pairs
+    A = np.array([chart_amplitudes(u, pivot, P) for u in U])
+    S = ex.secular(A, order).sum(axis=1)
+    r = 2 * S[:, pivot if P > 1 else 0]
+    if P == 1:
+        return r.real[:, None]
+    nu = r.imag / U[:, 0]
+    dZ = 2 * S[:, 1 - pivot] - 1j * nu * (U[:, 1] + 1j * U[:, 2])
+    return np.column_stack([r.real, dZ.real, dZ.imag])
+
+
 def chart_to_polar(u: np.ndarray, pivot: int) -> tuple[float, float, float]:
     """(a1, a2, theta-hat in [-pi, pi)) of chart coordinates."""
     Z = u[1] + 1j * u[2]
@@ -110,3 +124,109 @@ def stability_eigenvalues(ex: Expansion, u: np.ndarray, pivot: int = 0, order: i
     """Eigenvalues of the Jacobian of the steady-state flow at u (Lyapunov's indirect method, Eq. B.4)."""
     J = jacobian_fd(lambda w: chart_rates(ex, w, pivot, order), u)
     return np.linalg.eigvals(J)
+
+
+# --------------------------------------------------------------------------- continuation problem
+class SteadyProblem:
+    """Steady states of the k-th approximation as a continuation problem G(u, lam) = 0.
+
+    Parameters
+    ----------
+    systems : callable ``lam -> ModalSystem``
+        The modal system at parameter lam (for the vehicle: the speed in km/h).
+    order : int
+        The approximation (1, 2 or 3): the modulation equations sum D_1..D_order.
+    n_phase : int
+        Phase-grid points.
+    pivot : int
+        Chart: the pair whose phase is the reference (0: u = (a1, Re Z, Im Z) with
+        Z = a2 e^{-i theta-hat}; 1: u = (a2, Re W, Im W), W = a1 e^{i theta-hat}).
+    a_scale : float
+        Amplitude scale: the residual is du/dt / a_scale (1/s) and u_scale = a_scale.
+    a_min : float
+        Valid domain a_pivot > a_min (theta is undefined at zero amplitude; near the
+        Hopf point the branch ends at this small amplitude).
+    monitor_index : int, optional
+        Physical state whose max |x| over the phase (reconstruction to the order,
+        Eq. 36a) is the monitor; default the norm of the amplitudes.
+    lam_scale : float
+        Scale of lam for the continuation's arclength.
+    """
+
+    def __init__(self, systems, order: int, n_phase: int = 64, pivot: int = 0, a_scale: float = 1e-3,
+                 a_min: float = 1e-5, monitor_index: int | None = None, lam_scale: float = 1.0, offset=None,
+                 fine: int = 1024):
+        self.fine = int(fine)
+        self.systems, self.order, self.n_phase, self.pivot = systems, int(order), int(n_phase), int(pivot)
+        self.a_scale, self.a_min, self.monitor_index, self.lam_scale = a_scale, a_min, monitor_index, lam_scale
+        self.offset = offset  # callable lam -> equilibrium value of the monitored state (default 0)
+        self._ex: dict = {}
+
+    def expansion(self, lam: float, order: int | None = None) -> Expansion:
+        key = (round(float(lam), 9), self.order if order is None else int(order))
+        ex = self._ex.get(key)
+        if ex is None:
+            if len(self._ex) > 2048:
+                self._ex.clear()
+            ex = Expansion(self.systems(float(lam)), key[1], self.n_phase, self.fine)
+            self._ex[key] = ex
+        return ex
+
+    def residual(self, u, lam):
+        return chart_rates(self.expansion(lam), np.asarray(u, float), self.pivot) / self.a_scale
+
+    def jacobian(self, u, lam):
+        """dG/du by central differences (step eps^(1/3) max(|u_j|, a_scale)), all 2n points in one batch."""
+        u = np.asarray(u, float)
+        n = u.size
+        h = np.finfo(float).eps ** (1.0 / 3.0) * np.maximum(np.abs(u), self.a_scale)
+        U = np.repeat(u[None, :], 2 * n, axis=0)
+        U[np.arange(n), np.arange(n)] += h
+        U[n + np.arange(n), np.arange(n)] -= h
+        G = chart_rates_batch(self.expansion(lam), U, self.pivot) / self.a_scale
+        return ((G[:n] - G[n:]) / (2 * h[:, None])).T
+
+    def valid(self, u, lam) -> bool:
+        return bool(u[0] > self.a_min)
+
+    def amplitudes(self, u) -> np.ndarray:
+        return chart_amplitudes(np.asarray(u, float), self.pivot, len(u) if len(u) == 1 else 2)
+
+    def monitor(self, u, lam, order: int | None = None) -> float:
+        """max over the phase of |x_index| (equilibrium value plus the k-th reconstruction, Eq. 36a)."""
+        if self.monitor_index is None:
+            return float(np.linalg.norm(2 * np.abs(self.amplitudes(u))))
+        ex = self.expansion(lam, order)
+        t = ex.terms(self.amplitudes(u))
+        x = ex.component(t, self.monitor_index, ex.order)
+        x0 = 0.0 if self.offset is None else float(self.offset(lam))
+        return float(np.abs(x + x0).max())
+
+    def names(self, n: int) -> tuple:
+        if n == 1:
+            return ("a1",)
+        return ("a1", "ReZ", "ImZ") if self.pivot == 0 else ("a2", "ReW", "ImW")
+
+    def problem(self, n: int):
+        """The :class:`railhunt.continuation.Problem` of this chart (n = 1 for one pair, 3 for two)."""
+        from ..continuation import Problem
+
+        return Problem(residual=self.residual, jacobian=self.jacobian, monitor=self.monitor, names=self.names(n),
+                       valid=self.valid, u_scale=self.a_scale, lam_scale=self.lam_scale)
+
+    def point(self, u, lam) -> dict:
+        """Amplitudes, phase difference, frequency offset and the sizes of the orders at a steady state."""
+        u = np.asarray(u, float)
+        ex = self.expansion(lam)
+        rates, nu = chart_rates(ex, u, self.pivot, with_nu=True)
+        if len(u) == 1:
+            a1, a2, th = float(u[0]), 0.0, 0.0
+        else:
+            a1, a2, th = chart_to_polar(u, self.pivot)
+        return dict(a1=a1, a2=a2, theta=th, nu=float(nu), omega=float(ex.sys.omega),
+                    f_hz=float((ex.sys.omega + nu) / (2 * np.pi)))
+
+    def order_sizes(self, u, lam, upto: int = 3) -> dict:
+        """|D_k A|/|A| for k = 1..upto and max|xi^(j)|/max|xi^(0)| at the point (series diagnostics)."""
+        ex = self.expansion(lam, upto)
+        return ex.order_sizes(ex.terms(self.amplitudes(u)))

@@ -31,12 +31,22 @@ import numpy as np
 from . import fourier
 
 
+def _project(F: np.ndarray, chiT: np.ndarray) -> np.ndarray:
+    """chi_p^T f for rows f of F: (N, n) -> (N, P). einsum, not BLAS: these products are tiny and a
+    multithreaded BLAS on a busy machine costs milliseconds per call."""
+    return np.einsum("nk,pk->np", F, chiT)
+
+
 @dataclass(frozen=True)
 class DeadBand:
     """A dead-band spring contributing ``b * K (s - delta sign s) 1{|s| > delta}`` to f.
 
     ``s = c . x + s0``: ``c`` selects the argument from the perturbation x (n,),
     ``s0`` is its equilibrium value, ``b`` the force influence vector (n,).
+    ``width`` > 0 replaces the kink by its Gaussian convolution of that standard
+    deviation in the derivative terms of the expansion, Eqs. (19b)-(19c) (a
+    regularisation, see docs/multiscale.md); 0 keeps the exact, distributional
+    treatment. The force itself (F^(1) and the reduced system 9) is always exact.
     """
 
     c: np.ndarray
@@ -45,6 +55,7 @@ class DeadBand:
     K: float
     delta: float
     name: str = ""
+    width: float = 0.0
 
 
 @dataclass
@@ -80,7 +91,7 @@ class ModalSystem:
     jac_smooth: Callable[[np.ndarray], np.ndarray] | None = None
     deadbands: tuple = ()
     fd_step: float = 1e-3
-    jvp_step: float = 1e-5
+    jvp_step: float = 1e-4
     info: dict = field(default_factory=dict)
 
     def __post_init__(self):
@@ -130,12 +141,12 @@ class ModalSystem:
 
     def physical(self, xi_sel: np.ndarray) -> np.ndarray:
         """x = sum_p xi_p phi_p = 2 Re(sum_n xi_n phi_n) for xi_sel (P, N) -> (N, n) real (Eq. 6)."""
-        return 2.0 * np.real(self.phi[:, self.sel] @ xi_sel).T
+        return 2.0 * np.real(np.einsum("kp,pn->nk", self.phi[:, self.sel], xi_sel))
 
     # ------------------------------------------------------------------ smooth part
     def forcing_smooth(self, X: np.ndarray) -> np.ndarray:
         """chi_p^T f_s(x) for the b = +1 modes at rows of X: (N, P) complex (Eq. 11)."""
-        return np.asarray(self.f_smooth(X)) @ self.chi_sel_T.T
+        return _project(np.asarray(self.f_smooth(X)), self.chi_sel_T)
 
     def modal_jacobian(self, X: np.ndarray) -> np.ndarray:
         """chi_p^T (d f_s/dx)(x) phi_r for b = +1 modes p and all modes r: (N, P, 2P)."""
@@ -165,7 +176,7 @@ class ModalSystem:
             return np.zeros((X.shape[0], self.n_pairs), dtype=complex)
         h = self.jvp_step * max(np.abs(X).max(), ys) / ys
         d = np.asarray(self.f_smooth(X + h * Y)) - np.asarray(self.f_smooth(X - h * Y))
-        return (d / (2 * h)) @ self.chi_sel_T.T
+        return _project(d / (2 * h), self.chi_sel_T)
 
     def second_difference(self, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
         """chi_p^T D^2 f_s(x)[y, y] at rows of X along rows of Y: (N, P) (Eq. 19c).
@@ -178,7 +189,7 @@ class ModalSystem:
             return np.zeros((X.shape[0], self.n_pairs), dtype=complex)
         h = self.fd_step * max(np.abs(X).max(), ys) / ys
         d = (np.asarray(self.f_smooth(X + h * Y)) - 2 * np.asarray(self.f_smooth(X)) + np.asarray(self.f_smooth(X - h * Y)))
-        return (d / h**2) @ self.chi_sel_T.T
+        return _project(d / h**2, self.chi_sel_T)
 
     # ------------------------------------------------------------------ full f and the reduced ODE (9)
     def f(self, X: np.ndarray) -> np.ndarray:

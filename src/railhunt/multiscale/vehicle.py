@@ -29,8 +29,11 @@ from .system import DeadBand, ModalSystem
 
 # --------------------------------------------------------------------------- numba kernels
 @njit(cache=False)
-def _batch_rhs(rhs, X, x_eq, c, V, out):
-    """out[j] = F(x_eq + X[j]) for each row of X."""
+def _batch_rhs(rhs, X, x_eq, c, V, indptr, indices, data, out):
+    """out[j] = F(x_eq + X[j]) - A X[j] for each row of X (f of Eq. 4 at the perturbation X[j]).
+
+    A is given in CSR form (indptr, indices, data): it is sparse.
+    """
     n = X.shape[1]
     x = np.empty(n)
     o = np.empty(n)
@@ -39,7 +42,10 @@ def _batch_rhs(rhs, X, x_eq, c, V, out):
             x[k] = x_eq[k] + X[j, k]
         rhs(x, c, V, o)
         for k in range(n):
-            out[j, k] = o[k]
+            s = o[k]
+            for q in range(indptr[k], indptr[k + 1]):
+                s -= data[q] * X[j, indices[q]]
+            out[j, k] = s
 
 
 @njit(cache=False)
@@ -177,6 +183,54 @@ class ModeTracker:
         return md
 
 
+class ModeInterpolator:
+    """Principal modes at any speed by cubic interpolation of tracked eigenpairs (fast path).
+
+    lambda, phi and chi (each normalised by y_w11 = 1 at every grid speed, so they are
+    smooth in V) are interpolated with cubic splines; the equilibrium and A(V) are
+    computed exactly at the requested speed. The interpolation error is measured
+    against exact decompositions by :meth:`check` (reported by the branches stage).
+    """
+
+    def __init__(self, model, p, modes: list[Modes], eq_kw=None):
+        from scipy.interpolate import CubicSpline
+
+        self.model, self.p = model, np.asarray(p, dtype=float)
+        self.c = model.coefficients(self.p)
+        self.eq_kw = eq_kw or {}
+        self.v = np.array([md.v_kmh for md in modes])
+        if self.v.size < 4 or np.any(np.diff(self.v) <= 0):
+            raise ValueError("ModeInterpolator: need >= 4 increasing speeds")
+        self._lam = CubicSpline(self.v, np.array([md.lam for md in modes]), axis=0)
+        self._phi = CubicSpline(self.v, np.array([md.phi for md in modes]), axis=0)
+        self._chi = CubicSpline(self.v, np.array([md.chi for md in modes]), axis=0)
+        self.x_ref = modes[int(np.argmin(np.abs(self.v - np.median(self.v))))].x_eq
+        self.mac_min = float(min(md.mac for md in modes))
+
+    def __call__(self, v_kmh: float) -> Modes:
+        v = float(v_kmh)
+        if not (self.v[0] - 1e-9 <= v <= self.v[-1] + 1e-9):
+            raise ValueError(f"speed {v:.3f} km/h outside the tracked range {self.v[0]:.1f}-{self.v[-1]:.1f} km/h")
+        A, x_eq = linear.jacobian(self.model, self.p, kmh_to_ms(v), self.c, x0=self.x_ref, **self.eq_kw)
+        lam = self._lam(v)
+        phi = self._phi(v)
+        chi = self._chi(v)
+        # keep the exact conjugate structure of the pairs
+        lam[1::2], phi[:, 1::2], chi[:, 1::2] = np.conj(lam[0::2]), np.conj(phi[:, 0::2]), np.conj(chi[:, 0::2])
+        return Modes(v, lam, phi, chi, x_eq, A, 1.0)
+
+    def check(self, v_kmh: np.ndarray) -> dict:
+        """Largest deviation of interpolated from exact eigenpairs at the given speeds."""
+        tr = ModeTracker(self.model, self.p, self.v, np.array([self._phi(v) for v in self.v]), self.eq_kw)
+        dl = dp = db = 0.0
+        for v in np.asarray(v_kmh, dtype=float):
+            ex, ip = tr(v), self(v)
+            dl = max(dl, float(np.abs(ex.lam - ip.lam).max()))
+            dp = max(dp, float(np.abs(ex.phi - ip.phi).max() / np.abs(ex.phi).max()))
+            db = max(db, float(np.abs(ip.chi.T @ ip.A @ ip.phi - np.diag(ip.lam)).max() / np.abs(ip.lam).max()))
+        return {"max_abs_dlam": dl, "max_rel_dphi": dp, "max_rel_biorth_A": db}
+
+
 # --------------------------------------------------------------------------- flange as dead bands
 def flange_deadbands(model, p, x_eq: np.ndarray, V: float, c=None, c0=None) -> tuple[DeadBand, ...]:
     """The four flange dead bands (Eq. A.15): argument y_wij, influence measured from the model.
@@ -212,17 +266,23 @@ def _modal_coords(sysm: ModalSystem, Y: np.ndarray) -> np.ndarray:
 
 
 class VehicleSystems:
-    """Factory of :class:`ModalSystem` objects of the vehicle at any speed (cached per speed)."""
+    """Factory of :class:`ModalSystem` objects of the vehicle at any speed (cached per speed).
 
-    def __init__(self, model, p, tracker: ModeTracker, fd_step: float = 1e-3, jvp_step: float = 1e-5,
-                 exact_jacobian: bool = False):
-        self.model, self.p, self.tracker = model, np.asarray(p, dtype=float), tracker
+    ``modes`` is a callable ``v_kmh -> Modes`` (:class:`ModeTracker`, exact, or
+    :class:`ModeInterpolator`, fast).
+    """
+
+    def __init__(self, model, p, modes, fd_step: float = 1e-3, jvp_step: float = 1e-4,
+                 exact_jacobian: bool = False, flange_width: float = 0.0):
+        self.model, self.p, self.modes = model, np.asarray(p, dtype=float), modes
         self.c = model.coefficients(self.p)
         p0 = self.p.copy()
         p0[P_INDEX["K_ry"]] = 0.0
         self.c0 = model.coefficients(p0)
         self.fd_step, self.jvp_step, self.exact_jacobian = fd_step, jvp_step, exact_jacobian
+        self.flange_width = float(flange_width)
         self._cache: dict[float, ModalSystem] = {}
+        self._db = None
 
     def __call__(self, v_kmh: float) -> ModalSystem:
         key = round(float(v_kmh), 9)
@@ -235,17 +295,20 @@ class VehicleSystems:
         return s
 
     def build(self, v_kmh: float) -> ModalSystem:
-        md = self.tracker(v_kmh)
+        md = self.modes(v_kmh)
         V = float(kmh_to_ms(v_kmh))
         rhs, jac, c0 = self.model.rhs, self.model.jac, self.c0
         x_eq, A = md.x_eq.copy(), md.A
-        AT = A.T.copy()
+        nz = A != 0.0
+        indptr = np.concatenate([[0], np.cumsum(nz.sum(axis=1))]).astype(np.int64)
+        indices = np.nonzero(nz)[1].astype(np.int64)
+        data = A[nz].astype(np.float64)
 
         def f_smooth(X):
             X = np.ascontiguousarray(X, dtype=np.float64)
             out = np.empty_like(X)
-            _batch_rhs(rhs, X, x_eq, c0, V, out)
-            return out - X @ AT
+            _batch_rhs(rhs, X, x_eq, c0, V, indptr, indices, data, out)
+            return out
 
         chiT = md.chi[:, 0::2].T.copy()
         phi = md.phi.copy()
@@ -257,7 +320,9 @@ class VehicleSystems:
             _batch_modal_jac(jac, X, x_eq, c0, V, chiT, phi, base, out)
             return out
 
-        dbs = flange_deadbands(self.model, self.p, x_eq, V, c=self.c, c0=self.c0)
+        if self._db is None:  # influence vectors are state- and speed-independent (checked once)
+            self._db = flange_deadbands(self.model, self.p, x_eq, V, c=self.c, c0=self.c0)
+        dbs = tuple(DeadBand(d.c, float(d.c @ x_eq), d.b, d.K, d.delta, d.name, self.flange_width) for d in self._db)
         sysm = ModalSystem(md.lam, md.phi, md.chi, md.omega, f_smooth, deadbands=dbs, fd_step=self.fd_step,
                            jvp_step=self.jvp_step, info={"v_kmh": v_kmh, "x_eq": x_eq, "mac": md.mac})
         if self.exact_jacobian:

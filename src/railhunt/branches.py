@@ -1,0 +1,558 @@
+"""Limit-cycle branches of the vehicle: steady states of the modulation equations in speed.
+
+Kim & Seok (2010), Secs. 5 and 6.3: the steady states (39a)-(39c) of the k-th
+approximation are found by Newton-Raphson from seeds (near the Hopf points of the
+equilibrium and on a grid of amplitudes and phase differences at several speeds),
+followed in speed by pseudo-arclength continuation (``railhunt.continuation``),
+their stability judged by Lyapunov's indirect method (Appendix B), and the special
+points labelled: the Hopf points of the equilibrium (point A, sub- or
+supercritical), the folds (saddle-nodes; B on the branch from A, C and D on the
+next), the Hopf points of the steady-state system (a torus bifurcation of the
+cycle) and branch points.
+
+The steady states are computed in the regular charts of :mod:`multiscale.steady`
+(u = (a_pivot, Re Z, Im Z)); a branch that reaches a_pivot = a_min while the other
+amplitude is finite continues in the other chart (same branch number). Output
+rows carry (a1, a2, theta-hat) as in Eq. (40).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+from . import continuation as ct
+from . import dofs
+from .continuation import Branch, ContinuationError
+from .multiscale import steady
+
+CSV_COLUMNS = ("v_kmh", "a1", "a2", "theta", "y_max_m", "stable", "branch", "point_type",
+               "label", "f_hz", "lead_re", "chart", "rate1", "rate2", "rate3", "recon1", "recon2")
+
+
+# --------------------------------------------------------------------------- settings
+@dataclass
+class Settings:
+    """The ``branches`` config section (units in the names; see the config schema)."""
+
+    v_range_kmh: tuple = (250.0, 750.0)
+    n_phase: int = 64
+    a_min_m: float = 1e-4
+    a_scale_m: float = 1e-3
+    lam_scale_kmh: float = 100.0
+    hopf_seed_m: float = 5e-4
+    flange_width_m: float = 1e-4
+    fine_grid: int = 1024
+    seed_speeds_kmh: tuple = (300.0, 450.0, 600.0, 700.0)
+    seed_a1_m: tuple = (0.004, 0.012)
+    seed_a2_m: tuple = (0.002, 0.008)
+    seed_n_theta: int = 4
+    ds: float = 0.05
+    ds_min: float = 1e-5
+    ds_max: float = 0.5
+    max_steps: int = 600
+    tol: float = 1e-8
+    xtol: float = 1e-7
+    dedup_tol: float = 1e-3
+    switch_ratio: float = 3.0
+    fold_tol_kmh: float = 0.01
+    max_switches: int = 4
+    diagnostics_order: int = 3
+
+    @classmethod
+    def from_config(cls, d: dict) -> "Settings":
+        known = {f for f in cls.__dataclass_fields__}
+        kw = {k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items() if k in known}
+        return cls(**kw)
+
+    def follow_kw(self) -> dict:
+        return dict(ds=self.ds, ds_min=self.ds_min, ds_max=self.ds_max, max_steps=self.max_steps, tol=self.tol,
+                    xtol=self.xtol)
+
+
+# --------------------------------------------------------------------------- charts
+def convert(u: np.ndarray, pivot_from: int, pivot_to: int) -> np.ndarray:
+    """Chart coordinates of the same steady state in another chart."""
+    if pivot_from == pivot_to or len(u) == 1:
+        return np.array(u, dtype=float)
+    a1, a2, th = steady.chart_to_polar(u, pivot_from)
+    return steady.polar_to_chart(a1, a2, th, pivot_to)
+
+
+def other_amplitude(u: np.ndarray) -> float:
+    return float(np.hypot(u[1], u[2])) if len(u) > 1 else 0.0
+
+
+@dataclass
+class Piece:
+    """A branch followed in one chart; pieces with the same ``id`` form one physical branch."""
+
+    branch: Branch
+    pivot: int
+    id: int
+
+
+def view(piece: Piece, pivot: int, a_min: float) -> Branch:
+    """The piece's rows in another chart (rows whose pivot amplitude there is <= a_min count as failed)."""
+    br = piece.branch
+    if pivot == piece.pivot:
+        return br
+    u = np.array([convert(r, piece.pivot, pivot) for r in br.u])
+    pt = br.point_type.copy()
+    pt[u[:, 0] <= a_min] = "failed"
+    return Branch(lam=br.lam, u=u, stable=br.stable, eigenvalues=br.eigenvalues, monitor=br.monitor, point_type=pt,
+                  special=[], failed=[], closed=br.closed, tangent=None, names=br.names, periodic=(), info={})
+
+
+@dataclass
+class Traced:
+    """Result of :func:`trace`: pieces, the log of every seed, chart switches."""
+
+    pieces: list = field(default_factory=list)
+    seed_log: list = field(default_factory=list)
+    switches: list = field(default_factory=list)
+
+    @property
+    def n_branches(self) -> int:
+        return len({p.id for p in self.pieces})
+
+
+def trace(problems: dict, seeds, lam_range, settings: Settings, log=None) -> Traced:
+    """Follow the branches through the seeds, in the charts ``problems[pivot]`` (SteadyProblem).
+
+    Each seed ``(pivot, u_guess, lam, label)`` is corrected by Newton at its lam; a
+    solution on a branch found before (in any chart, ``on_branch``) is a duplicate;
+    otherwise the branch is followed both ways (``follow_both``), ending where it
+    runs onto a known branch. An end on the chart boundary a_pivot = a_min with the
+    other amplitude above ``switch_ratio * a_min`` continues in the other chart.
+    Every seed's fate is logged; nothing is skipped silently.
+    """
+    out = Traced()
+    cproblems = {k: sp.problem(3 if k in (0, 1) and len(problems) > 0 else 1) for k, sp in problems.items()}
+    lo, hi = sorted(float(x) for x in lam_range)
+    fkw = settings.follow_kw()
+    next_id = 0
+
+    def known(pivot):
+        return [view(p, pivot, settings.a_min_m) for p in out.pieces]
+
+    def duplicate_of(u, lam, pivot):
+        for p in out.pieces:
+            v = convert(u, pivot, p.pivot)
+            if v[0] <= settings.a_min_m:
+                continue
+            if ct.on_branch(cproblems[p.pivot], p.branch, v, lam, settings.dedup_tol, settings.tol, settings.xtol):
+                return p.id
+        return None
+
+    def extend(piece: Piece, end: str, depth: int):
+        """Continue a piece that left its chart through a_pivot = a_min into the other chart."""
+        br = piece.branch
+        ok = np.flatnonzero(br.ok)
+        if len(ok) < 2:
+            return
+        stop = br.info.get("stop")
+        reason = stop.get(end) if isinstance(stop, dict) else stop
+        if reason != "valid":
+            return
+        i, j = (ok[0], ok[1]) if end == "backward" else (ok[-1], ok[-2])
+        u_end = br.u[i]
+        if other_amplitude(u_end) <= settings.switch_ratio * settings.a_min_m:
+            return  # both amplitudes small: the equilibrium's Hopf point
+        new = 1 - piece.pivot
+        if depth >= settings.max_switches:
+            out.switches.append(dict(branch=piece.id, lam=float(br.lam[i]), status="max_switches"))
+            return
+        ue, un = convert(u_end, piece.pivot, new), convert(br.u[j], piece.pivot, new)
+        tangent0 = np.append(ue - un, br.lam[i] - br.lam[j])
+        try:
+            nb = ct.follow(cproblems[new], ue, float(br.lam[i]), (lo, hi), tangent0=tangent0,
+                           known=[b for b in known(new)], **fkw)
+        except ContinuationError as e:
+            out.switches.append(dict(branch=piece.id, lam=float(br.lam[i]), status="failed", message=str(e)))
+            return
+        p2 = Piece(nb, new, piece.id)
+        out.pieces.append(p2)
+        out.switches.append(dict(branch=piece.id, lam=float(br.lam[i]), status="switched", to_chart=new,
+                                 n_points=len(nb), stop=nb.info.get("stop")))
+        extend(p2, "forward", depth + 1)
+
+    for k, (pivot, u_guess, lam, label) in enumerate(seeds):
+        entry = dict(seed=k, label=label, chart=pivot, lam=float(lam), u_guess=np.asarray(u_guess).tolist(),
+                     status=None, branch=None, message="")
+        out.seed_log.append(entry)
+        if not lo <= lam <= hi:
+            entry.update(status="outside_lam_range")
+            continue
+        pr = cproblems[pivot]
+        try:
+            u, _ = ct.newton(pr, u_guess, float(lam), tol=settings.tol, xtol=settings.xtol)
+        except ContinuationError as e:
+            entry.update(status="newton_failed", message=str(e))
+            continue
+        except (ValueError, FloatingPointError, np.linalg.LinAlgError) as e:
+            entry.update(status="newton_failed", message=f"{type(e).__name__}: {e}")
+            continue
+        if not pr.is_valid(u, lam):
+            entry.update(status="outside_domain", message=f"u = {u.tolist()}")
+            continue
+        dup = duplicate_of(u, lam, pivot)
+        if dup is not None:
+            entry.update(status="duplicate", branch=dup)
+            continue
+        t0 = time.perf_counter()
+        try:
+            br = ct.follow_both(pr, u, float(lam), (lo, hi), known=known(pivot), **fkw)
+        except ContinuationError as e:
+            entry.update(status="follow_failed", message=str(e))
+            continue
+        piece = Piece(br, pivot, next_id)
+        next_id += 1
+        out.pieces.append(piece)
+        entry.update(status="new", branch=piece.id, n_points=len(br), stop=br.info.get("stop"),
+                     time_s=round(time.perf_counter() - t0, 3))
+        if log is not None:
+            log.info("seed %d (%s) at %.2f: new branch %d, %d points, stop %s (%.1f s)", k, label, lam, piece.id,
+                     len(br), br.info.get("stop"), time.perf_counter() - t0)
+        for end in ("backward", "forward"):
+            extend(piece, end, 0)
+    return out
+
+
+# --------------------------------------------------------------------------- seeds
+def hopf_seed(sp: steady.SteadyProblem, v_hopf: float, a_seed: float, tol: float, xtol: float, w0=None):
+    """A steady state with a_pivot = a_seed near a Hopf point: solve (Re Z, Im Z, v) at fixed a_pivot.
+
+    The amplitude, not the speed, is fixed, so that a vertical branch (linear creep
+    inside the flange clearance) is found as well as a parabolic one.
+    """
+    def res(w, a):
+        return sp.residual(np.array([a, w[0], w[1]]), w[2])
+
+    aux = ct.Problem(residual=res, u_scale=[sp.a_scale, sp.a_scale, sp.lam_scale], lam_scale=sp.a_scale)
+    w0 = np.array([0.0, 0.0, v_hopf]) if w0 is None else np.asarray(w0, dtype=float)
+    w, _ = ct.newton(aux, w0, a_seed, tol=tol, xtol=xtol)
+    return np.array([a_seed, w[0], w[1]]), float(w[2])
+
+
+def hopf_start(sp: steady.SteadyProblem, v_hopf: float, settings: Settings, a_max: float) -> tuple:
+    """A start for the branch from a Hopf point at which Newton at fixed speed converges.
+
+    The seed of :func:`hopf_seed` is tried at amplitudes a_seed * 2^k (each solve starting
+    from the previous one) until Newton in u at the seed's speed converges: on a vertical
+    branch (linear creep inside the flange clearance, where dG/du is singular along the
+    branch) that happens only where the branch bends, in flange contact. The continuation
+    then runs down the vertical part to the Hopf point as well. Returns (u, v, log).
+    """
+    log, w0, a = [], None, settings.hopf_seed_m
+    pr = sp.problem(3)
+    while a <= a_max:
+        try:
+            u, v = hopf_seed(sp, v_hopf, a, settings.tol, settings.xtol, w0)
+        except ContinuationError as e:
+            log.append(dict(a=a, status="amplitude_seed_failed", message=str(e)))
+            break
+        w0 = np.array([u[1], u[2], v])
+        try:
+            u2, _ = ct.newton(pr, u, v, tol=settings.tol, xtol=settings.xtol)
+            log.append(dict(a=a, v_kmh=v, status="ok"))
+            return u2, v, log
+        except ContinuationError as e:
+            log.append(dict(a=a, v_kmh=v, status="fixed_speed_newton_failed", message=str(e)[:200]))
+        a *= 2.0 if a < 0.5 * a_max else 1.1
+    raise ContinuationError(f"no start for the Hopf branch at {v_hopf:.3f} km/h up to amplitude {a_max:.4g} m: "
+                            + "; ".join(f"a={x['a']:.3g}: {x['status']}" for x in log))
+
+
+def grid_seeds(settings: Settings) -> list:
+    """Seeds (pivot, u, v, label) on the grid of a1, a2, theta-hat at the seed speeds."""
+    th = np.linspace(-np.pi, np.pi, settings.seed_n_theta, endpoint=False)
+    out = []
+    for v in settings.seed_speeds_kmh:
+        for a1 in settings.seed_a1_m:
+            for a2 in settings.seed_a2_m:
+                for t in th:
+                    pivot = 0 if a1 >= a2 else 1
+                    out.append((pivot, steady.polar_to_chart(a1, a2, t, pivot), float(v),
+                                f"grid v={v:g} a1={a1:g} a2={a2:g} th={t:.3f}"))
+    return out
+
+
+def equilibrium_hopf_speeds(modes, v_range, pair: int, n: int = 101) -> list[float]:
+    """Speeds in v_range where Re lambda of the tracked pair (0: critical, 1: shadow) crosses zero."""
+    v = np.linspace(v_range[0], v_range[1], n)
+    re = np.array([modes(x).lam[2 * pair].real for x in v])
+    out = []
+    for k in np.flatnonzero(np.sign(re[:-1]) * np.sign(re[1:]) < 0):
+        out.append(float(brentq(lambda x: modes(x).lam[2 * pair].real, v[k], v[k + 1], xtol=1e-6)))
+    return out
+
+
+# --------------------------------------------------------------------------- analysis
+def _rows_of(traced: Traced, problems: dict, settings: Settings, flange: float) -> list[dict]:
+    rows = []
+    for p in traced.pieces:
+        sp = problems[p.pivot]
+        br = p.branch
+        for i in range(len(br)):
+            u, lam = br.u[i], float(br.lam[i])
+            a1, a2, th = steady.chart_to_polar(u, p.pivot) if len(u) > 1 else (float(u[0]), 0.0, 0.0)
+            row = dict(v_kmh=lam, a1=a1, a2=a2, theta=th, y_max_m=float(br.monitor[i]), stable=bool(br.stable[i]),
+                       branch=p.id + 1, point_type=str(br.point_type[i]), label="", chart=p.pivot,
+                       lead_re=float(br.leading_real[i]) if np.isfinite(br.leading_real[i]) else float("nan"))
+            if br.point_type[i] == "failed":
+                row.update(f_hz=float("nan"), rate1=float("nan"), rate2=float("nan"), rate3=float("nan"),
+                           recon1=float("nan"), recon2=float("nan"), y_max_m=float("nan"))
+            else:
+                pt = sp.point(u, lam)
+                row["f_hz"] = pt["f_hz"]
+                sz = sp.order_sizes(u, lam, settings.diagnostics_order)
+                for k in range(3):
+                    row[f"rate{k + 1}"] = sz["rate"][k] if k < len(sz["rate"]) else float("nan")
+                for k in range(2):
+                    row[f"recon{k + 1}"] = sz["recon"][k] if k < len(sz["recon"]) else float("nan")
+            row["_piece"] = p
+            row["_index"] = i
+            rows.append(row)
+    return rows
+
+
+def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flange: float, a_min: float,
+            fold_tol: float = 0.01) -> dict:
+    """Labels (A, B, C, D), v_nl, Hopf criticality, coexisting cycles below v_cr."""
+    out: dict = {"hopf_points": [], "special_points": [], "labels": {}}
+    pieces = traced.pieces
+    branches = [p.branch for p in pieces]
+    # --- Hopf points of the equilibrium: the ends of branches at small amplitude near them
+    for kind, speeds in (("critical", [v_cr]), ("shadow", list(v_shadow))):
+        for vh in speeds:
+            best = None
+            for p in pieces:
+                br = p.branch
+                ok = np.flatnonzero(br.ok)
+                for i in (ok[0], ok[-1]) if len(ok) else ():
+                    a = max(br.u[i, 0], other_amplitude(br.u[i]))
+                    if a <= 3 * a_min and abs(br.lam[i] - vh) < 5.0:
+                        if best is None or abs(br.lam[i] - vh) < abs(best[2] - vh):
+                            best = (p, i, float(br.lam[i]))
+            entry = dict(kind=kind, v_kmh=float(vh), branch=None, criticality=None)
+            if best is not None:
+                p, i, _ = best
+                try:
+                    crit = ct.hopf_criticality(p.branch, vh, amplitude=np.array([max(r[0], other_amplitude(r))
+                                                                              for r in p.branch.u]))
+                except ContinuationError as e:
+                    crit = f"undetermined ({e})"
+                entry.update(branch=p.id + 1, criticality=crit, row=i)
+                for r in rows:
+                    if r["_piece"] is p and r["_index"] == i:
+                        r["point_type"] = "hopf_eq"
+            else:
+                entry["note"] = "no branch reaches zero amplitude near this speed"
+            out["hopf_points"].append(entry)
+    # --- special points of the steady-state branches
+    for p in pieces:
+        for s in p.branch.special:
+            if s.kind == "end":
+                continue
+            r = next(r for r in rows if r["_piece"] is p and r["_index"] == s.index)
+            d = dict(kind=s.kind, branch=p.id + 1, v_kmh=float(s.lam), a1=r["a1"], a2=r["a2"], theta=r["theta"],
+                     y_max_m=r["y_max_m"], label="")
+            d.update({k: ct.analysis._plain(v) for k, v in s.info.items()})
+            out["special_points"].append(d)
+    # --- folds closer in speed than fold_tol to the next fold on the same branch are noise on a
+    #     vertical segment (linear creep inside the clearance, where the branch is vertical to rounding)
+    for b in {d["branch"] for d in out["special_points"]}:
+        fb = [d for d in out["special_points"] if d["branch"] == b and d["kind"] == "fold"]
+        for d1, d2 in zip(fb[:-1], fb[1:]):
+            if abs(d1["v_kmh"] - d2["v_kmh"]) < fold_tol:
+                d1["degenerate"] = d2["degenerate"] = True
+    for d in out["special_points"]:
+        if d.get("degenerate"):
+            for r in rows:
+                if r["branch"] == d["branch"] and r["v_kmh"] == d["v_kmh"] and r["point_type"] == "fold":
+                    r["point_type"] = "fold_degenerate"
+    # --- v_nl: the lowest fold with a stable side on a branch with stable cycles in flange contact
+    folds = [d for d in out["special_points"] if d["kind"] == "fold" and not d.get("degenerate")]
+
+    def stable_side_large(d):
+        p_rows = [r for r in rows if r["branch"] == d["branch"] and r["stable"] and r["point_type"] != "failed"]
+        return any(r["y_max_m"] > flange for r in p_rows) and (d.get("stable_before") or d.get("stable_after"))
+
+    cands = sorted([d for d in folds if stable_side_large(d)], key=lambda d: d["v_kmh"])
+    out["v_nl_candidates"] = [dict(v_kmh=d["v_kmh"], branch=d["branch"], y_max_m=d["y_max_m"]) for d in cands]
+    out["v_nl_kmh"] = cands[0]["v_kmh"] if cands else None
+    out["v_nl_branch"] = cands[0]["branch"] if cands else None
+    # --- A (Hopf point of branch I), B (its fold giving v_nl), C and D (folds of branch II)
+    hopf_A = next((h for h in out["hopf_points"] if h["kind"] == "critical" and h["branch"] is not None), None)
+    b_I = hopf_A["branch"] if hopf_A is not None else None
+    if hopf_A is not None:
+        out["labels"]["A"] = dict(v_kmh=hopf_A["v_kmh"], branch=b_I, criticality=hopf_A["criticality"])
+        for r in rows:
+            if r["branch"] == b_I and r["point_type"] == "hopf_eq" and abs(r["v_kmh"] - v_cr) < 5:
+                r["label"] = "A"
+        bI = [d for d in cands if d["branch"] == b_I]
+        if bI:
+            bI[0]["label"] = "B"
+            out["labels"]["B"] = dict(v_kmh=bI[0]["v_kmh"], branch=b_I, y_max_m=bI[0]["y_max_m"])
+    others: dict = {}
+    for d in folds:
+        if d["branch"] != b_I:
+            others.setdefault(d["branch"], []).append(d)
+    if others:
+        b2 = max(others, key=lambda b: (len(others[b]), -min(d["v_kmh"] for d in others[b])))
+        out["branch_II"] = b2
+        for name, d in zip(("C", "D"), sorted(others[b2], key=lambda d: d["v_kmh"])):
+            d["label"] = name
+            out["labels"][name] = dict(v_kmh=d["v_kmh"], branch=b2, y_max_m=d["y_max_m"])
+    for d in out["special_points"]:
+        if d["label"]:
+            for r in rows:
+                if r["branch"] == d["branch"] and r["v_kmh"] == d["v_kmh"] and r["point_type"] == d["kind"]:
+                    r["label"] = d["label"]
+    # --- coexisting cycles below v_cr
+    mc = ct.max_coexisting(branches, lam_max=v_cr)
+    out["coexisting_below_v_cr"] = dict(total=mc["total"], stable=mc["stable"], unstable=mc["unstable"],
+                                        v_kmh=mc["lam"], max_stable=mc["max_stable"],
+                                        v_kmh_max_stable=mc["lam_max_stable"])
+    return out
+
+
+def series_summary(rows: list[dict], flange: float) -> dict:
+    """Where the series stops being asymptotic: order-k rate larger than order k-1 (measured on the rows)."""
+    ok = [r for r in rows if r["point_type"] != "failed" and np.isfinite(r["rate1"])]
+    out = {}
+    for k in (2, 3):
+        key, prev = f"rate{k}", f"rate{k - 1}"
+        bad = [r for r in ok if np.isfinite(r[key]) and r[key] >= r[prev]]
+        ratio = [r[key] / r[prev] for r in ok if np.isfinite(r[key]) and r[prev] > 0]
+        contact = [r[key] / r[prev] for r in ok if np.isfinite(r[key]) and r[prev] > 0 and r["y_max_m"] > flange]
+        free = [r[key] / r[prev] for r in ok if np.isfinite(r[key]) and r[prev] > 0 and r["y_max_m"] <= flange]
+        out[f"order{k}_over_order{k - 1}"] = dict(
+            median=float(np.median(ratio)) if ratio else None,
+            max=float(np.max(ratio)) if ratio else None,
+            median_in_flange_contact=float(np.median(contact)) if contact else None,
+            median_without_contact=float(np.median(free)) if free else None,
+            n_rows_not_asymptotic=len(bad), n_rows=len(ok),
+            smallest_y_max_not_asymptotic_m=float(min(r["y_max_m"] for r in bad)) if bad else None,
+        )
+    return out
+
+
+# --------------------------------------------------------------------------- tables
+def write_csv(path, rows: list[dict]) -> None:
+    """The branch table (one row per point, CSV_COLUMNS), written atomically."""
+    from .io import atomic_write_text
+
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=CSV_COLUMNS, extrasaction="ignore", lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: (_fmt(r[k]) if k in r else "") for k in CSV_COLUMNS})
+    atomic_write_text(path, buf.getvalue())
+
+
+def _fmt(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return "nan" if not np.isfinite(v) else repr(v)
+    return v
+
+
+def read_csv(path) -> list[dict]:
+    """Read a branch table back (numbers as floats, stable as bool)."""
+    with open(path) as fh:
+        rows = list(csv.DictReader(fh))
+    for r in rows:
+        for k in r:
+            if k in ("point_type", "label"):
+                continue
+            if k == "stable":
+                r[k] = r[k] == "true"
+            elif k in ("branch", "chart"):
+                r[k] = int(r[k])
+            else:
+                r[k] = float(r[k])
+    return rows
+
+
+# --------------------------------------------------------------------------- the vehicle stage
+def run(systems, modes, order: int, settings: Settings, flange: float, v_cr: float, log=None) -> tuple[list, dict]:
+    """All branches of the k-th approximation for one case and creep law.
+
+    ``systems``: callable v_kmh -> ModalSystem (``multiscale.vehicle.VehicleSystems``);
+    ``modes``: callable v_kmh -> Modes (for the Hopf speeds of the tracked pairs).
+    Returns the table rows and the JSON summary.
+    """
+    t0 = time.perf_counter()
+    v_range = tuple(settings.v_range_kmh)
+    mk = lambda pivot: steady.SteadyProblem(  # noqa: E731
+        systems, order, settings.n_phase, pivot, settings.a_scale_m, settings.a_min_m, dofs.Y_W11,
+        settings.lam_scale_kmh, offset=lambda v: systems(v).info["x_eq"][dofs.Y_W11], fine=settings.fine_grid)
+    problems = {0: mk(0), 1: mk(1)}
+    v_hopf = equilibrium_hopf_speeds(modes, v_range, 0)
+    v_shadow = equilibrium_hopf_speeds(modes, v_range, 1)
+    seeds, seed_errors, hopf_log = [], [], {}
+    for pivot, speeds, kind in ((0, v_hopf, "hopf critical"), (1, v_shadow, "hopf shadow")):
+        for vh in speeds:
+            try:
+                u, v, hl = hopf_start(problems[pivot], vh, settings, 2.5 * flange)
+                seeds.append((pivot, u, v, f"{kind} {vh:.3f}"))
+                hopf_log[f"{kind} {vh:.3f}"] = hl
+            except (ContinuationError, ValueError) as e:
+                seed_errors.append(dict(label=f"{kind} {vh:.3f}", status="hopf_seed_failed", message=str(e)))
+    seeds += grid_seeds(settings)
+    traced = trace(problems, seeds, v_range, settings, log)
+    t_trace = time.perf_counter() - t0
+    rows = _rows_of(traced, problems, settings, flange)
+    an = analyse(traced, rows, v_cr, v_shadow, flange, settings.a_min_m, settings.fold_tol_kmh)
+    failed_points = []
+    for p in traced.pieces:
+        for f in p.branch.failed:
+            failed_points.append(dict(branch=p.id + 1, chart=p.pivot,
+                                      **{k: ct.analysis._plain(v) if not isinstance(v, np.ndarray) else v.tolist()
+                                         for k, v in f.items()}))
+    seed_counts = {}
+    for e in traced.seed_log:
+        seed_counts[e["status"]] = seed_counts.get(e["status"], 0) + 1
+    branches = []
+    for bid in sorted({p.id for p in traced.pieces}):
+        rs = [r for r in rows if r["branch"] == bid + 1 and r["point_type"] != "failed"]
+        ps = [p for p in traced.pieces if p.id == bid]
+        branches.append(dict(
+            branch=bid + 1, n_points=len(rs), charts=[p.pivot for p in ps], stop=[p.branch.info.get("stop") for p in ps],
+            v_min_kmh=min(r["v_kmh"] for r in rs) if rs else None, v_max_kmh=max(r["v_kmh"] for r in rs) if rs else None,
+            y_max_min_m=min(r["y_max_m"] for r in rs) if rs else None, y_max_max_m=max(r["y_max_m"] for r in rs) if rs else None,
+            n_stable=sum(r["stable"] for r in rs),
+            n_folds=sum(len(p.branch.specials("fold")) for p in ps),
+            kinks=sum(len(p.branch.info.get("kinks", [])) for p in ps),
+            unexplained_stability_changes=[x for p in ps for x in p.branch.info.get("unexplained_stability_changes", [])],
+            unlocated_events=[x for p in ps for x in p.branch.info.get("unlocated_events", [])],
+        ))
+    summary = dict(
+        order=order, v_cr_kmh=float(v_cr), v_hopf_tracked_kmh=v_hopf, v_hopf_shadow_kmh=v_shadow,
+        v_nl_kmh=an["v_nl_kmh"],
+        v_nl_definition=("lowest speed of a fold (saddle-node) with a stable side on a branch that has stable "
+                         "cycles in flange contact (y_max > flange clearance)"),
+        v_nl_branch=an["v_nl_branch"], branch_I=an["labels"].get("A", {}).get("branch"),
+        branch_II=an.get("branch_II"),
+        v_nl_candidates=an["v_nl_candidates"], labels=an["labels"], hopf_points=an["hopf_points"],
+        special_points=an["special_points"], n_branches=traced.n_branches, branches=branches,
+        coexisting_below_v_cr=an["coexisting_below_v_cr"],
+        seeds=dict(n=len(traced.seed_log) + len(seed_errors), counts=seed_counts,
+                   not_followed=[{k: e[k] for k in ("seed", "label", "lam", "status", "message") if k in e}
+                                 for e in traced.seed_log if e["status"] not in ("new", "duplicate")] + seed_errors),
+        chart_switches=traced.switches, failed_points=failed_points, hopf_starts=hopf_log,
+        series=series_summary(rows, flange), time_s=dict(trace=round(t_trace, 2),
+                                                          total=round(time.perf_counter() - t0, 2)),
+    )
+    for r in rows:
+        r.pop("_piece", None)
+        r.pop("_index", None)
+    return rows, summary
