@@ -99,3 +99,35 @@ calibration:
   target_kmh: 377.0          # the paper's linear critical speed, Case I, linear creep
   k_bracket: [0.5, 1.0]      # search interval of k_creep
   tol: 1.0e-6                # tolerance on k_creep
+
+expansion:                 # method of multiple scales (docs/multiscale.md)
+  modes_kmh: {start: 240.0, stop: 760.0, step: 2.0}   # principal pairs tracked on this grid (covers v_range_kmh)
+  track_step_kmh: 2.0      # largest speed step of the eigenvector tracking
+  fd_step: 1.0e-3          # second difference of the smooth forcing (order 3), relative
+  jvp_step: 1.0e-4         # Jacobian-vector products of the smooth forcing, relative
+  flange_width_m: 1.0e-4   # Gaussian smoothing of the flange kink in the order-2/3 terms (0: exact, singular at grazing)
+  fine_grid: 2048          # largest phase grid for the smoothed flange terms
+  convergence: {n_phase: [32, 64, 128, 256], widths_m: [4.0e-4, 2.0e-4, 1.0e-4, 5.0e-5],
+                jvp_steps: [1.0e-3, 1.0e-4, 1.0e-5], fd_steps: [1.0e-2, 1.0e-3, 1.0e-4], depths: [1.02, 1.2]}
+  fig3: {a1_m: 0.005, t_end_s: 40.0, dt_s: 0.025, dt_slow_s: 0.1, n_phase: 64}
+
+branches:                  # steady states of the modulation equations (39a)-(39c) in speed
+  orders: [1, 2]           # approximations; 3 is available (about twice the cost of 2)
+  v_range_kmh: [250.0, 750.0]
+  n_phase: 64
+  a_min_m: 1.0e-4          # valid domain a_pivot > a_min (the Hopf branches end there)
+  a_scale_m: 1.0e-3
+  lam_scale_kmh: 100.0
+  hopf_seed_m: 5.0e-4
+  seed_speeds_kmh: [300.0, 450.0, 600.0, 700.0]
+  seed_a1_m: [0.004, 0.012]
+  seed_a2_m: [0.002, 0.008]
+  seed_n_theta: 4
+  ds: 0.05
+  ds_min: 1.0e-5
+  ds_max: 1.0
+  max_steps: 600
+  tol: 1.0e-8
+  xtol: 1.0e-6
+  dedup_tol: 1.0e-3
+  fold_tol_kmh: 0.01

@@ -47,17 +47,17 @@ class Settings:
     lam_scale_kmh: float = 100.0
     hopf_seed_m: float = 5e-4
     flange_width_m: float = 1e-4
-    fine_grid: int = 1024
+    fine_grid: int = 2048
     seed_speeds_kmh: tuple = (300.0, 450.0, 600.0, 700.0)
     seed_a1_m: tuple = (0.004, 0.012)
     seed_a2_m: tuple = (0.002, 0.008)
     seed_n_theta: int = 4
     ds: float = 0.05
     ds_min: float = 1e-5
-    ds_max: float = 0.5
+    ds_max: float = 1.0
     max_steps: int = 600
     tol: float = 1e-8
-    xtol: float = 1e-7
+    xtol: float = 1e-6
     dedup_tol: float = 1e-3
     switch_ratio: float = 3.0
     fold_tol_kmh: float = 0.01
@@ -71,8 +71,10 @@ class Settings:
         return cls(**kw)
 
     def follow_kw(self) -> dict:
+        # branch points (generic only with symmetries) are not located: each location costs
+        # dozens of corrector solves
         return dict(ds=self.ds, ds_min=self.ds_min, ds_max=self.ds_max, max_steps=self.max_steps, tol=self.tol,
-                    xtol=self.xtol)
+                    xtol=self.xtol, detect=("fold", "hopf"))
 
 
 # --------------------------------------------------------------------------- charts
@@ -133,7 +135,9 @@ def trace(problems: dict, seeds, lam_range, settings: Settings, log=None) -> Tra
     Every seed's fate is logged; nothing is skipped silently.
     """
     out = Traced()
-    cproblems = {k: sp.problem(3 if k in (0, 1) and len(problems) > 0 else 1) for k, sp in problems.items()}
+    seeds = list(seeds)
+    n_u = len(seeds[0][1]) if seeds else 3
+    cproblems = {k: sp.problem(n_u) for k, sp in problems.items()}
     lo, hi = sorted(float(x) for x in lam_range)
     fkw = settings.follow_kw()
     next_id = 0
@@ -177,11 +181,18 @@ def trace(problems: dict, seeds, lam_range, settings: Settings, log=None) -> Tra
             out.switches.append(dict(branch=piece.id, lam=float(br.lam[i]), status="failed", message=str(e)))
             return
         p2 = Piece(nb, new, piece.id)
+        for sp_ in nb.special:
+            if sp_.kind == "end" and sp_.info.get("reason") == "joined" and isinstance(sp_.info.get("branch"), (int, np.integer)):
+                other = out.pieces[sp_.info["branch"]].id
+                for q in out.pieces:
+                    if q.id == other:
+                        q.id = piece.id
         out.pieces.append(p2)
         out.switches.append(dict(branch=piece.id, lam=float(br.lam[i]), status="switched", to_chart=new,
                                  n_points=len(nb), stop=nb.info.get("stop")))
         extend(p2, "forward", depth + 1)
 
+    seeds = list(seeds)
     for k, (pivot, u_guess, lam, label) in enumerate(seeds):
         entry = dict(seed=k, label=label, chart=pivot, lam=float(lam), u_guess=np.asarray(u_guess).tolist(),
                      status=None, branch=None, message="")
@@ -211,8 +222,18 @@ def trace(problems: dict, seeds, lam_range, settings: Settings, log=None) -> Tra
         except ContinuationError as e:
             entry.update(status="follow_failed", message=str(e))
             continue
-        piece = Piece(br, pivot, next_id)
-        next_id += 1
+        # a piece that runs onto known pieces is part of the same curve: take (merge) their numbers
+        joined = sorted({out.pieces[sp_.info["branch"]].id for sp_ in br.special
+                         if sp_.kind == "end" and sp_.info.get("reason") == "joined"
+                         and isinstance(sp_.info.get("branch"), (int, np.integer))})
+        if joined:
+            bid = joined[0]
+            for q in out.pieces:
+                if q.id in joined:
+                    q.id = bid
+        else:
+            bid, next_id = next_id, next_id + 1
+        piece = Piece(br, pivot, bid)
         out.pieces.append(piece)
         entry.update(status="new", branch=piece.id, n_points=len(br), stop=br.info.get("stop"),
                      time_s=round(time.perf_counter() - t0, 3))
@@ -240,32 +261,57 @@ def hopf_seed(sp: steady.SteadyProblem, v_hopf: float, a_seed: float, tol: float
     return np.array([a_seed, w[0], w[1]]), float(w[2])
 
 
-def hopf_start(sp: steady.SteadyProblem, v_hopf: float, settings: Settings, a_max: float) -> tuple:
-    """A start for the branch from a Hopf point at which Newton at fixed speed converges.
+def _hopf_seed_one(sp, v_hopf, a_seed, tol, xtol, w0=None):
+    """:func:`hopf_seed` for one pair: solve da1/dt = 0 for the parameter at fixed a1."""
+    aux = ct.Problem(residual=lambda w, a: sp.residual(np.array([a]), w[0]), u_scale=[sp.lam_scale],
+                     lam_scale=sp.a_scale)
+    w, _ = ct.newton(aux, np.array([v_hopf]) if w0 is None else np.asarray(w0, float), a_seed, tol=tol, xtol=xtol)
+    return np.array([a_seed]), float(w[0])
 
-    The seed of :func:`hopf_seed` is tried at amplitudes a_seed * 2^k (each solve starting
-    from the previous one) until Newton in u at the seed's speed converges: on a vertical
-    branch (linear creep inside the flange clearance, where dG/du is singular along the
-    branch) that happens only where the branch bends, in flange contact. The continuation
-    then runs down the vertical part to the Hopf point as well. Returns (u, v, log).
+
+def hopf_start(sp: steady.SteadyProblem, v_hopf: float, settings: Settings, flange: float) -> tuple:
+    """A start for the branch from a Hopf point at which Newton at fixed speed is well posed.
+
+    The seed of :func:`hopf_seed` (amplitude fixed, speed solved for) is tried at
+    amplitudes a_seed * 2^k up to 0.8 x the flange clearance, then in steps of 5 % of
+    the clearance up to 2.5 x, each solve starting from the previous one, until dG/du
+    at the seed is well conditioned (condition number below 1e6 in scaled units) and
+    Newton at the seed's speed converges. On a vertical branch (linear creep inside
+    the flange clearance: the model is linear there, dG/du is singular along the
+    branch) that happens only where the branch bends, in flange contact; the
+    continuation then runs down the vertical part to the Hopf point as well.
+    Returns (u, v, log).
     """
-    log, w0, a = [], None, settings.hopf_seed_m
-    pr = sp.problem(3)
-    while a <= a_max:
+    log, w0 = [], None
+    amps = []
+    a = settings.hopf_seed_m
+    while a < 0.8 * flange:
+        amps.append(a)
+        a *= 2.0
+    amps += list(np.arange(0.8, 2.5 + 1e-9, 0.05) * flange)
+    P = sp.systems(v_hopf).n_pairs
+    pr = sp.problem(3 if P > 1 else 1)
+    for a in amps:
         try:
-            u, v = hopf_seed(sp, v_hopf, a, settings.tol, settings.xtol, w0)
+            u, v = hopf_seed(sp, v_hopf, a, settings.tol, settings.xtol, w0) if P > 1 else \
+                _hopf_seed_one(sp, v_hopf, a, settings.tol, settings.xtol, w0)
         except ContinuationError as e:
-            log.append(dict(a=a, status="amplitude_seed_failed", message=str(e)))
+            log.append(dict(a=float(a), status="amplitude_seed_failed", message=str(e)[:200]))
             break
-        w0 = np.array([u[1], u[2], v])
+        w0 = np.array([u[1], u[2], v]) if P > 1 else np.array([v])
+        J = pr.G_u(u, v) * sp.a_scale
+        cond = float(np.linalg.cond(J))
+        if not cond < 1e6:
+            log.append(dict(a=float(a), v_kmh=v, status="ill_conditioned", cond=cond))
+            continue
         try:
             u2, _ = ct.newton(pr, u, v, tol=settings.tol, xtol=settings.xtol)
-            log.append(dict(a=a, v_kmh=v, status="ok"))
-            return u2, v, log
         except ContinuationError as e:
-            log.append(dict(a=a, v_kmh=v, status="fixed_speed_newton_failed", message=str(e)[:200]))
-        a *= 2.0 if a < 0.5 * a_max else 1.1
-    raise ContinuationError(f"no start for the Hopf branch at {v_hopf:.3f} km/h up to amplitude {a_max:.4g} m: "
+            log.append(dict(a=float(a), v_kmh=v, status="fixed_speed_newton_failed", message=str(e)[:200]))
+            continue
+        log.append(dict(a=float(a), v_kmh=v, status="ok", cond=cond))
+        return u2, v, log
+    raise ContinuationError(f"no start for the Hopf branch at {v_hopf:.3f} km/h: "
                             + "; ".join(f"a={x['a']:.3g}: {x['status']}" for x in log))
 
 
@@ -483,31 +529,45 @@ def read_csv(path) -> list[dict]:
 
 
 # --------------------------------------------------------------------------- the vehicle stage
-def run(systems, modes, order: int, settings: Settings, flange: float, v_cr: float, log=None) -> tuple[list, dict]:
+def run(systems, modes, order: int, settings: Settings, flange: float, v_cr: float, log=None,
+        monitor_index: int = dofs.Y_W11) -> tuple[list, dict]:
     """All branches of the k-th approximation for one case and creep law.
 
     ``systems``: callable v_kmh -> ModalSystem (``multiscale.vehicle.VehicleSystems``);
-    ``modes``: callable v_kmh -> Modes (for the Hopf speeds of the tracked pairs).
+    ``modes``: callable v_kmh -> object with ``lam`` (the principal eigenvalues, for the
+    Hopf speeds of the pairs); ``flange``: the amplitude above which a cycle counts as
+    large hunting (the flange clearance); ``monitor_index``: the state whose max |x| is
+    y_max. Works for one principal pair as well (u = (a1,)).
     Returns the table rows and the JSON summary.
     """
     t0 = time.perf_counter()
     v_range = tuple(settings.v_range_kmh)
+    P = systems(0.5 * (v_range[0] + v_range[1])).n_pairs
+
+    def offset(v):
+        x_eq = systems(v).info.get("x_eq")
+        return 0.0 if x_eq is None else x_eq[monitor_index]
+
     mk = lambda pivot: steady.SteadyProblem(  # noqa: E731
-        systems, order, settings.n_phase, pivot, settings.a_scale_m, settings.a_min_m, dofs.Y_W11,
-        settings.lam_scale_kmh, offset=lambda v: systems(v).info["x_eq"][dofs.Y_W11], fine=settings.fine_grid)
-    problems = {0: mk(0), 1: mk(1)}
+        systems, order, settings.n_phase, pivot, settings.a_scale_m, settings.a_min_m, monitor_index,
+        settings.lam_scale_kmh, offset=offset, fine=settings.fine_grid)
+    problems = {0: mk(0), 1: mk(1)} if P > 1 else {0: mk(0)}
     v_hopf = equilibrium_hopf_speeds(modes, v_range, 0)
-    v_shadow = equilibrium_hopf_speeds(modes, v_range, 1)
+    v_shadow = equilibrium_hopf_speeds(modes, v_range, 1) if P > 1 else []
     seeds, seed_errors, hopf_log = [], [], {}
     for pivot, speeds, kind in ((0, v_hopf, "hopf critical"), (1, v_shadow, "hopf shadow")):
         for vh in speeds:
             try:
-                u, v, hl = hopf_start(problems[pivot], vh, settings, 2.5 * flange)
+                u, v, hl = hopf_start(problems[pivot], vh, settings, flange)
                 seeds.append((pivot, u, v, f"{kind} {vh:.3f}"))
                 hopf_log[f"{kind} {vh:.3f}"] = hl
             except (ContinuationError, ValueError) as e:
                 seed_errors.append(dict(label=f"{kind} {vh:.3f}", status="hopf_seed_failed", message=str(e)))
-    seeds += grid_seeds(settings)
+    if P > 1:
+        seeds += grid_seeds(settings)
+    else:
+        seeds += [(0, np.array([a]), float(v), f"grid v={v:g} a1={a:g}")
+                  for v in settings.seed_speeds_kmh for a in settings.seed_a1_m]
     traced = trace(problems, seeds, v_range, settings, log)
     t_trace = time.perf_counter() - t0
     rows = _rows_of(traced, problems, settings, flange)

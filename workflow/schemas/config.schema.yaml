@@ -12,6 +12,8 @@ required:
 - analysis
 - linear
 - calibration
+- expansion
+- branches
 $defs:
   source:
     enum:
@@ -635,3 +637,249 @@ properties:
         maximum: 0.1
         default: 1.0e-06
         description: tolerance on k_creep (1)
+  expansion:
+    type: object
+    additionalProperties: false
+    description: method of multiple scales (Kim & Seok 2010, Secs. 3-4); docs/multiscale.md
+    required:
+    - modes_kmh
+    properties:
+      modes_kmh:
+        $ref: '#/$defs/speed_grid'
+        description: speed grid (km/h) on which the principal pairs are tracked from the Hopf modes; must cover branches.v_range_kmh with a margin
+      track_step_kmh:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 20
+        default: 2.0
+        description: largest speed step (km/h) of the eigenvector tracking by MAC
+      fd_step:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.1
+        default: 1.0e-03
+        description: relative step (1) of the central second difference D^2 f[x1, x1] of the smooth forcing (order 3, Eq. 19c)
+      jvp_step:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.01
+        default: 1.0e-04
+        description: relative step (1) of the central-difference Jacobian-vector products of the smooth forcing (Eqs. 19b-19c)
+      flange_width_m:
+        type: number
+        minimum: 0
+        maximum: 0.002
+        default: 1.0e-04
+        description: Gaussian smoothing width (m) of the flange dead band in the derivative terms of orders 2-3; 0 is the exact distributional treatment (singular at grazing)
+      fine_grid:
+        type: integer
+        minimum: 64
+        maximum: 65536
+        default: 2048
+        description: largest phase grid (points) for the smoothed flange terms
+      convergence:
+        type: object
+        additionalProperties: false
+        description: numerical convergence study of the expansion at the hunting speed
+        properties:
+          n_phase:
+            type: array
+            minItems: 2
+            items: {type: integer, minimum: 8, maximum: 4096}
+            default: [32, 64, 128, 256]
+            description: phase-grid sizes (points); the largest is the reference
+          widths_m:
+            type: array
+            minItems: 2
+            items: {type: number, exclusiveMinimum: 0, maximum: 0.002}
+            default: [4.0e-04, 2.0e-04, 1.0e-04, 5.0e-05]
+            description: flange smoothing widths (m); the smallest is the reference
+          jvp_steps:
+            type: array
+            minItems: 2
+            items: {type: number, exclusiveMinimum: 0, maximum: 0.01}
+            default: [1.0e-03, 1.0e-04, 1.0e-05]
+            description: Jacobian-vector product steps (1); the smallest is the reference
+          fd_steps:
+            type: array
+            minItems: 2
+            items: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+            default: [1.0e-02, 1.0e-03, 1.0e-04]
+            description: second-difference steps (1); the smallest is the reference
+          depths:
+            type: array
+            minItems: 1
+            items: {type: number, minimum: 1.0, maximum: 3.0}
+            default: [1.02, 1.2]
+            description: flange-argument amplitude of the test states over the flange clearance (1)
+      fig3:
+        type: object
+        additionalProperties: false
+        description: time series of the approximations at the hunting speed (Fig. 3)
+        properties:
+          a1_m:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.05
+            default: 0.005
+            description: initial modal amplitude a1 (m), a2 = 0
+          t_end_s:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 600
+            default: 40.0
+            description: duration (s)
+          dt_s:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.1
+            default: 0.025
+            description: output sampling step (s)
+          dt_slow_s:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1.0
+            default: 0.1
+            description: RK4 step of the modulation equations (s)
+          n_phase:
+            type: integer
+            minimum: 8
+            maximum: 1024
+            default: 64
+            description: phase-grid points
+  branches:
+    type: object
+    additionalProperties: false
+    description: steady states of the modulation equations (Eqs. 39a-39c) followed in speed; docs/multiscale.md
+    required:
+    - orders
+    properties:
+      orders:
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 1, maximum: 3}
+        description: approximations computed (1, 2, 3); each writes branches_order<k>.csv and bifurcation_order<k>.json
+      v_range_kmh:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: number, exclusiveMinimum: 0, maximum: 2000}
+        default: [250.0, 750.0]
+        description: speed range (km/h) of the continuation
+      n_phase:
+        type: integer
+        minimum: 8
+        maximum: 1024
+        default: 64
+        description: phase-grid points of the expansion in the continuation
+      a_min_m:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.005
+        default: 1.0e-04
+        description: smallest amplitude (m) of the valid domain a_pivot > a_min (theta-hat is undefined at zero amplitude)
+      a_scale_m:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.1
+        default: 1.0e-03
+        description: amplitude scale (m) of the continuation's arclength and of the residual
+      lam_scale_kmh:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000
+        default: 100.0
+        description: speed scale (km/h) of the continuation's arclength
+      hopf_seed_m:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.005
+        default: 5.0e-04
+        description: first amplitude (m) of the seeds at the Hopf points of the equilibrium
+      seed_speeds_kmh:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 2000}
+        default: [300.0, 450.0, 600.0, 700.0]
+        description: speeds (km/h) of the grid of starting guesses
+      seed_a1_m:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+        default: [0.004, 0.012]
+        description: a1 values (m) of the grid of starting guesses
+      seed_a2_m:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+        default: [0.002, 0.008]
+        description: a2 values (m) of the grid of starting guesses
+      seed_n_theta:
+        type: integer
+        minimum: 1
+        maximum: 64
+        default: 4
+        description: number of theta-hat values (rad, equally spaced over 2 pi) of the grid of starting guesses
+      ds:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
+        default: 0.05
+        description: initial arclength step (scaled units)
+      ds_min:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 1.0e-05
+        description: smallest arclength step (scaled units)
+      ds_max:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
+        default: 1.0
+        description: largest arclength step (scaled units)
+      max_steps:
+        type: integer
+        minimum: 1
+        maximum: 100000
+        default: 600
+        description: largest number of continuation steps per direction
+      tol:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.001
+        default: 1.0e-08
+        description: residual tolerance (1/s; the residual is du/dt over a_scale)
+      xtol:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.01
+        default: 1.0e-06
+        description: tolerance on the last Newton step (scaled units)
+      dedup_tol:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 1.0e-03
+        description: scaled distance (1) under which a seed's solution lies on a known branch
+      switch_ratio:
+        type: number
+        minimum: 1
+        maximum: 1000
+        default: 3.0
+        description: a branch leaving its chart at a_pivot = a_min continues in the other chart if the other amplitude exceeds switch_ratio x a_min (1)
+      max_switches:
+        type: integer
+        minimum: 0
+        maximum: 100
+        default: 4
+        description: chart switches per branch
+      fold_tol_kmh:
+        type: number
+        minimum: 0
+        maximum: 10
+        default: 0.01
+        description: consecutive folds of a branch closer than this (km/h) are rounding noise on a vertical segment (degenerate)
+      diagnostics_order:
+        type: integer
+        minimum: 1
+        maximum: 3
+        default: 3
+        description: order up to which the sizes of the successive orders are measured at each branch point

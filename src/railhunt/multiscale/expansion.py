@@ -34,6 +34,18 @@ from . import fourier, symbolic
 from .system import ModalSystem
 
 
+_FORCING: dict = {}
+
+
+def _numeric_forcing(order: int):
+    """The plan's forcing terms with float coefficients (cached: sympy numbers are slow to convert)."""
+    f = _FORCING.get(order)
+    if f is None:
+        f = [[(complex(c), k, js) for c, k, js in terms] for terms in symbolic.plan(order).forcing]
+        _FORCING[order] = f
+    return f
+
+
 class DeadBandTerms:
     """Fourier coefficients of a dead band's parts of F^(1), D F[.] and D^2 F[., .] at one order-0 state.
 
@@ -109,7 +121,12 @@ def smoothed_terms(db, s0: float, Ys: np.ndarray, n: int, fine: int):
     near = np.flatnonzero(abs(s0) + np.abs(Ys) > db.delta - 8.0 * db.width)
     if near.size == 0:
         return out
-    nf = max(int(fine), 2 * n)
+    # resolve the steepest smoothed crossing with >= 1.5 points per standard deviation in phase
+    # (the trapezoid rule on a periodic Gaussian is then exact to ~exp(-2 pi^2 1.5^2) ~ 1e-19);
+    # ``fine`` is the upper limit
+    slope = np.sqrt(np.maximum(np.abs(Ys[near]) ** 2 - (db.delta - abs(s0)) ** 2, 0.0)).max()
+    need = 1.5 * 2 * np.pi * max(slope, db.width) / db.width
+    nf = int(min(max(2 ** int(np.ceil(np.log2(need))), 2 * n, 256), max(int(fine), 2 * n)))
     th = fourier.phase_grid(nf)
     sf = s0 + np.real(Ys[near, None] * np.exp(1j * th)[None, :])
     _, g1, g2 = fourier.smoothed_dead_band(sf, db.K, db.delta, db.width)
@@ -151,15 +168,16 @@ class Expansion:
     n_phase : int
         Points of the uniform phase grid (even; 64-256 for the vehicle).
     fine : int
-        Phase-grid points for smoothed dead bands (``DeadBand.width > 0``).
+        Largest phase grid for smoothed dead bands (``DeadBand.width > 0``); the grid
+        used resolves the steepest smoothed crossing (see :func:`smoothed_terms`).
     """
 
-    def __init__(self, system: ModalSystem, order: int, n_phase: int = 128, fine: int = 1024):
+    def __init__(self, system: ModalSystem, order: int, n_phase: int = 128, fine: int = 4096):
         self.fine = int(fine)
         self.sys = system
         self.order = int(order)
         self.plan = symbolic.plan(self.order)
-        self._forcing = [[(complex(c), k, js) for c, k, js in terms] for terms in self.plan.forcing]
+        self._forcing = _numeric_forcing(self.order)
         self.n = int(n_phase)
         self.m = fourier.harmonics(self.n)
         self.theta = fourier.phase_grid(self.n)

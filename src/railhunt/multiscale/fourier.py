@@ -125,14 +125,13 @@ def contact(s0: float, Y: complex, delta: float) -> Contact:
 
 
 def _window_weights(intervals, n: int) -> np.ndarray:
-    """w(d) = (1/2 pi) sum_I int_I e^{-i d theta} d theta for d = -(N-1)..N-1 (natural order)."""
+    """w(d) = (1/2 pi) int_I e^{-i d theta} d theta for d = -(N-1)..N-1 (natural order), one row per interval."""
     d = np.arange(-(n - 1), n)
-    w = np.zeros(d.size, dtype=complex)
-    nz = d != 0
-    dn = d[nz]
-    for start, end, _ in intervals:
-        w[~nz] += (end - start) / TWO_PI
-        w[nz] += (np.exp(-1j * dn * end) - np.exp(-1j * dn * start)) / (-1j * dn * TWO_PI)
+    st = np.array([iv[0] for iv in intervals])[:, None]
+    en = np.array([iv[1] for iv in intervals])[:, None]
+    dd = np.where(d == 0, 1, d)[None, :]
+    w = (np.exp(-1j * dd * en) - np.exp(-1j * dd * st)) / (-1j * dd * TWO_PI)
+    w[:, n - 1] = ((en - st) / TWO_PI)[:, 0]
     return w
 
 
@@ -142,13 +141,20 @@ class Window:
     def __init__(self, geo: Contact, n: int):
         self.geo, self.n = geo, n
         self.empty = not geo.intervals
+        self._T = None
         if not self.empty:
             # per-interval transforms: their sum is the window, their signed sum serves the offsets
-            parts = [_window_weights([iv], n) for iv in geo.intervals]
-            self.w = sum(parts)
-            self.T = product_matrix(self.w, n)
-            ws = sum(iv[2] * w for iv, w in zip(geo.intervals, parts))
+            parts = _window_weights(geo.intervals, n)
+            self.w = parts.sum(axis=0)
+            ws = (np.array([iv[2] for iv in geo.intervals])[:, None] * parts).sum(axis=0)
             self.signed = np.fft.ifftshift(ws[n // 2 - 1 : n // 2 - 1 + n])  # d = m = -N/2 .. N/2-1
+
+    @property
+    def T(self) -> np.ndarray:
+        """Product matrix of the window on the N harmonics (built on first use)."""
+        if self._T is None:
+            self._T = product_matrix(self.w, self.n)
+        return self._T
 
     def apply(self, c: np.ndarray) -> np.ndarray:
         """Fourier coefficients of 1_I(theta) g(theta) for g = sum_k c_k e^{ik theta} (FFT order, exact)."""
@@ -209,9 +215,16 @@ def smoothed_dead_band(s: np.ndarray, K: float, delta: float, width: float):
     from scipy.special import ndtr
 
     xp, xm = (s - delta) / width, (-s - delta) / width
-    php, phm = np.exp(-0.5 * xp**2) / np.sqrt(TWO_PI), np.exp(-0.5 * xm**2) / np.sqrt(TWO_PI)
-    Pp, Pm = ndtr(xp), ndtr(xm)
-    g = K * (((s - delta) * Pp + width * php) - ((-s - delta) * Pm + width * phm))
-    g1 = K * (Pp + Pm)
-    g2 = K * (php - phm) / width
+    g = np.zeros_like(s)
+    g1 = np.zeros_like(s)
+    g2 = np.zeros_like(s)
+    for x, sgn in ((xp, 1.0), (xm, -1.0)):
+        # R_w(x) = w (x Phi(x) + phi(x)); beyond 9 widths inside the clearance everything is < 1e-19
+        near = x > -9.0
+        xn = x[near]
+        ph = np.exp(-0.5 * xn * xn) / np.sqrt(TWO_PI)
+        P = ndtr(xn)
+        g[near] += sgn * K * width * (xn * P + ph)
+        g1[near] += K * P
+        g2[near] += sgn * K * ph / width
     return g, g1, g2

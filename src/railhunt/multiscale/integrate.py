@@ -52,6 +52,19 @@ def integrate_modulation(ex: Expansion, a0, theta0, t_end: float, dt: float, ord
     return t, Y[:, :P], Y[:, P:]
 
 
+def integrate_amplitudes(ex: Expansion, A0, t_end: float, dt: float, order: int | None = None, every: int = 1):
+    """(t, a (T, P), theta (T, P)) from dA_n/dt = sum_k D_k A_n in complex form.
+
+    The same flow as Eqs. (36b)-(36c) (A_n = (a_n/2) e^{i theta_n}), but regular where an
+    amplitude vanishes, where the polar form divides by a_n.
+    """
+    n = int(round(t_end / dt))
+    fun = lambda A: ex.terms(A, order).S.sum(axis=0)  # noqa: E731
+    Y = rk4(fun, np.asarray(A0, dtype=complex), dt, n, every)
+    t = np.arange(Y.shape[0]) * dt * every
+    return t, 2 * np.abs(Y), np.angle(Y)
+
+
 def integrate_reduced(sysm: ModalSystem, xi0, t_end: float, dt: float, every: int = 1):
     """(t, xi (T, P)) of the reduced system (9) for the b = +1 modal coordinates."""
     n = int(round(t_end / dt))
@@ -76,3 +89,19 @@ def reconstruct(ex: Expansion, t: np.ndarray, a: np.ndarray, theta: np.ndarray, 
     if index is None:
         return out
     return 2.0 * np.real(out @ ex.sys.phi[index, ex.sys.sel])
+
+
+def reconstruct_fine(ex: Expansion, t: np.ndarray, a: np.ndarray, theta: np.ndarray, order: int,
+                     t_out: np.ndarray) -> np.ndarray:
+    """The k-th approximation's b = +1 modal coordinates (T_out, P) at output times t_out (Eq. 36a).
+
+    The harmonics of the reconstruction are computed at the (slow) modulation steps t and
+    interpolated linearly to t_out - they vary on the slow time scale - then summed with the
+    fast phase omega t_out.
+    """
+    Xs = np.array([ex.harmonics_of(ex.terms(a[i] / 2 * np.exp(1j * theta[i]), order), order) for i in range(t.size)])
+    Xi = np.empty((t_out.size,) + Xs.shape[1:], dtype=complex)
+    for p in range(Xs.shape[1]):
+        for j in range(Xs.shape[2]):
+            Xi[:, p, j] = np.interp(t_out, t, Xs[:, p, j].real) + 1j * np.interp(t_out, t, Xs[:, p, j].imag)
+    return np.einsum("tpm,tm->tp", Xi, np.exp(1j * np.outer(ex.sys.omega * t_out, ex.m)))

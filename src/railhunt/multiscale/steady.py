@@ -155,7 +155,7 @@ class SteadyProblem:
 
     def __init__(self, systems, order: int, n_phase: int = 64, pivot: int = 0, a_scale: float = 1e-3,
                  a_min: float = 1e-5, monitor_index: int | None = None, lam_scale: float = 1.0, offset=None,
-                 fine: int = 1024):
+                 fine: int = 4096):
         self.fine = int(fine)
         self.systems, self.order, self.n_phase, self.pivot = systems, int(order), int(n_phase), int(pivot)
         self.a_scale, self.a_min, self.monitor_index, self.lam_scale = a_scale, a_min, monitor_index, lam_scale

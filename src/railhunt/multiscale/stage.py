@@ -1,0 +1,133 @@
+"""The `expansion` stage: tracked principal modes, numerical checks of the expansion, Fig. 3 series.
+
+* :func:`modes_table` - the principal pairs on a speed grid (tracked from the Hopf
+  modes of the linear stage, y_w11 = 1 normalisation), saved as ``modes.npz`` and
+  read back by :func:`systems_from_table` (the branches stage).
+* :func:`convergence_study` - the secular amplitudes D_k A at states in flange contact
+  for several phase-grid sizes, flange smoothing widths and finite-difference steps,
+  relative to the finest: the evidence that the numerical treatment is converged.
+* :func:`growth_rate_check` - near the Hopf point the first-order growth rate of a
+  small amplitude is Re(lambda_1).
+* :func:`approximation_series` - y_w11(t) of the first, second and third approximations
+  at the hunting speed (Fig. 3), from a given initial amplitude.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import dofs
+from . import integrate, symbolic
+from .expansion import Expansion
+from .vehicle import ModeInterpolator, Modes, VehicleSystems, track_modes
+
+
+def modes_table(model, p, v_hopf_kmh: float, phi_hopf: np.ndarray, grid_kmh, track_step_kmh: float, eq_kw=None) -> dict:
+    """Tracked principal pairs on the grid as arrays for ``modes.npz``."""
+    ml = track_modes(model, p, v_hopf_kmh, phi_hopf, np.asarray(grid_kmh, float), track_step_kmh, eq_kw)
+    return dict(
+        v_kmh=np.array([m.v_kmh for m in ml]), lam=np.array([m.lam for m in ml]), phi=np.array([m.phi for m in ml]),
+        chi=np.array([m.chi for m in ml]), x_eq=np.array([m.x_eq for m in ml]), mac=np.array([m.mac for m in ml]),
+        v_hopf_kmh=float(v_hopf_kmh),
+    )
+
+
+def modes_from_table(model, p, table, eq_kw=None) -> ModeInterpolator:
+    """The fast mode provider (cubic interpolation of the tracked pairs) from a ``modes.npz`` table."""
+    ml = [Modes(float(v), lam, phi, chi, x, None, float(mac))
+          for v, lam, phi, chi, x, mac in zip(table["v_kmh"], table["lam"], table["phi"], table["chi"],
+                                              table["x_eq"], table["mac"])]
+    return ModeInterpolator(model, p, ml, eq_kw)
+
+
+def systems_from_table(model, p, table, settings: dict, eq_kw=None) -> tuple[VehicleSystems, ModeInterpolator]:
+    """VehicleSystems (and its mode provider) configured by the ``expansion`` config section."""
+    mi = modes_from_table(model, p, table, eq_kw)
+    vs = VehicleSystems(model, p, mi, fd_step=settings.get("fd_step", 1e-3), jvp_step=settings.get("jvp_step", 1e-4),
+                        flange_width=settings.get("flange_width_m", 1e-4))
+    return vs, mi
+
+
+def contact_state(sysm, depth: float, a2_ratio: float = 0.3, theta_hat: float = 0.5) -> np.ndarray:
+    """Amplitudes A (b = +1 modes) whose largest flange argument amplitude is ``depth`` x clearance."""
+    A = np.array([0.5 * np.exp(1j * theta_hat), 0.5 * a2_ratio])
+    Ymax = max(abs(Y) for _, Y in sysm.deadband_arguments(A))
+    return A * depth * sysm.deadbands[0].delta / Ymax
+
+
+def convergence_study(model, p, modes, v_kmh: float, cfg: dict, settings: dict) -> dict:
+    """Relative change of D_k A (k = 1..3) with the phase grid, the flange width and the FD steps.
+
+    Each entry is max_k |S_k - S_k,ref| / |S_k,ref| per order against the finest
+    setting (reference: N = max, the listed smallest width and steps).
+    """
+    out = {"v_kmh": float(v_kmh), "states": []}
+    Ns = sorted(cfg.get("n_phase", [32, 64, 128, 256]))
+    widths = cfg.get("widths_m", [4e-4, 2e-4, 1e-4, 5e-5])
+    jvps = cfg.get("jvp_steps", [1e-3, 1e-4, 1e-5])
+    fds = cfg.get("fd_steps", [1e-2, 1e-3, 1e-4])
+    w0 = settings.get("flange_width_m", 1e-4)
+    base = dict(fd_step=settings.get("fd_step", 1e-3), jvp_step=settings.get("jvp_step", 1e-4))
+
+    def S(n, **kw):
+        k = {**base, "flange_width": w0, **kw}
+        sysm = VehicleSystems(model, p, modes, **k)(v_kmh)
+        return Expansion(sysm, 3, n, settings.get("fine_grid", 4096)).terms(A).S
+
+    def rel(a, b):
+        return [float(np.abs(a[k] - b[k]).max() / max(np.abs(b[k]).max(), 1e-300)) for k in range(a.shape[0])]
+
+    for depth in cfg.get("depths", [1.02, 1.2]):
+        A = contact_state(VehicleSystems(model, p, modes)(v_kmh), depth)
+        entry = {"depth_over_clearance": float(depth), "A": [A.real.tolist(), A.imag.tolist()]}
+        ref = S(Ns[-1])
+        entry["n_phase"] = {int(n): rel(S(n), ref) for n in Ns[:-1]}
+        wref = S(Ns[-1], flange_width=min(widths))
+        entry["flange_width_m"] = {float(w): rel(S(Ns[-1], flange_width=w), wref) for w in widths if w != min(widths)}
+        entry["exact_vs_smallest_width"] = rel(S(Ns[-1], flange_width=0.0), wref)
+        jref = S(Ns[-1], jvp_step=min(jvps))
+        entry["jvp_step"] = {float(h): rel(S(Ns[-1], jvp_step=h), jref) for h in jvps if h != min(jvps)}
+        fref = S(Ns[-1], fd_step=min(fds))
+        entry["fd_step"] = {float(h): rel(S(Ns[-1], fd_step=h), fref) for h in fds if h != min(fds)}
+        sizes = np.abs(ref).max(axis=1) / np.abs(A).max()
+        entry["order_rates_per_s"] = sizes.tolist()
+        out["states"].append(entry)
+    return out
+
+
+def growth_rate_check(systems, v_kmh: float, a: float = 1e-5, n_phase: int = 32) -> dict:
+    """First-order growth rate of a small amplitude (a1 = a, a2 = 0) against Re(lambda_1(v))."""
+    sysm = systems(v_kmh)
+    ex = Expansion(sysm, 1, n_phase)
+    da, _ = ex.rates([a, 0.0], [0.0, 0.0])
+    return dict(v_kmh=float(v_kmh), rate=float(da[0] / a), re_lambda1=float(sysm.lam[0].real),
+                difference=float(da[0] / a - sysm.lam[0].real))
+
+
+def approximation_series(systems, v_kmh: float, a1: float, t_end: float, dt: float, n_phase: int,
+                         orders=(1, 2, 3), dt_slow: float = 0.1) -> dict:
+    """y_w11(t) of the k-th approximations at v from a1, a2 = 0 (modulation equations + Eq. 36a).
+
+    The initial physical state of each approximation (``x0_order<k>``, the equilibrium plus the
+    reconstruction at t = 0) is returned so that a direct integration can start from it.
+    """
+    sysm = systems(v_kmh)
+    out = {"v_kmh": float(v_kmh), "a1_m": float(a1), "omega_rad_s": float(sysm.omega), "dt_slow_s": float(dt_slow)}
+    x_eq = sysm.info["x_eq"]
+    t_out = np.arange(int(round(t_end / dt)) + 1) * dt
+    for k in orders:
+        ex = Expansion(sysm, k, n_phase)
+        t, a, th = integrate.integrate_amplitudes(ex, [a1 / 2, 0.0], t_end, dt_slow, k)
+        xi = integrate.reconstruct_fine(ex, t, a, th, k, t_out)
+        out[f"y_order{k}"] = 2 * np.real(xi @ sysm.phi[dofs.Y_W11, sysm.sel]) + x_eq[dofs.Y_W11]
+        out[f"t_slow_order{k}"] = t
+        out[f"a_order{k}"] = a
+        out[f"theta_order{k}"] = th
+        out[f"x0_order{k}"] = x_eq + sysm.physical(xi[0][:, None])[0]
+    out["t"] = t_out
+    return out
+
+
+def symbolic_report(order: int = 3) -> str:
+    """The derived equations as text (stage log and docs)."""
+    return symbolic.report(order)

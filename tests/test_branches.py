@@ -1,0 +1,104 @@
+"""Steady states of the modulation equations followed by continuation (railhunt.branches)."""
+
+import json
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from railhunt import branches
+from railhunt import continuation as ct
+from railhunt.multiscale import steady
+from railhunt.multiscale.system import ModalSystem
+
+
+def bautin(mu):
+    """dr/dt = r (mu + r^2 - r^4), dtheta/dt = 1 as an oscillator (x = r cos, y = r sin)."""
+    def f(X):
+        r2 = X[:, 0] ** 2 + X[:, 1] ** 2
+        return (r2 - r2**2)[:, None] * X
+
+    phi, chi = np.array([1.0, -1j]), np.array([0.5, 0.5j])  # chi^T phi = 1, phi[x] = 1
+    return ModalSystem(np.array([mu + 1j, mu - 1j]), np.c_[phi, phi.conj()], np.c_[chi, chi.conj()], 1.0, f)
+
+
+SETTINGS = branches.Settings(
+    v_range_kmh=(-0.5, 0.3), n_phase=16, a_min_m=1e-3, a_scale_m=0.1, lam_scale_kmh=0.1, hopf_seed_m=0.02,
+    seed_speeds_kmh=(-0.1,), seed_a1_m=(1.0, 0.3), ds=0.05, ds_min=1e-7, ds_max=0.3, max_steps=400, tol=1e-9,
+    xtol=1e-6, dedup_tol=1e-4, fold_tol_kmh=1e-6, diagnostics_order=2,
+)
+
+
+@pytest.fixture(scope="module")
+def bautin_run():
+    modes = lambda mu: SimpleNamespace(lam=np.array([mu + 1j, mu - 1j]))  # noqa: E731
+    return branches.run(bautin, modes, 1, SETTINGS, flange=0.5, v_cr=0.0, monitor_index=0)
+
+
+def test_bautin_hopf_and_fold(bautin_run):
+    rows, s = bautin_run
+    assert s["n_branches"] == 1
+    assert s["hopf_points"][0]["criticality"] == "subcritical"
+    assert abs(s["labels"]["A"]["v_kmh"]) < 1e-9
+    B = s["labels"]["B"]
+    assert abs(B["v_kmh"] + 0.25) < 1e-7  # fold at mu = -1/4
+    assert abs(B["y_max_m"] ** 2 - 0.5) < 1e-6  # r^2 = 1/2 there
+    assert abs(s["v_nl_kmh"] + 0.25) < 1e-7
+    # below the Hopf point: one stable and one unstable cycle for -1/4 < mu < 0
+    assert s["coexisting_below_v_cr"]["total"] == 2
+    assert s["coexisting_below_v_cr"]["stable"] == 1 and s["coexisting_below_v_cr"]["unstable"] == 1
+    seeds = s["seeds"]["counts"]
+    assert seeds.get("new") == 1 and sum(seeds.values()) == 3  # Hopf seed + 2 grid seeds, none lost
+
+
+def test_bautin_stability_by_lyapunov(bautin_run):
+    rows, _ = bautin_run
+    checked = 0
+    for r in rows:
+        if r["point_type"] != "regular":
+            continue
+        a2 = r["a1"] ** 2
+        # on the branch mu = -a^2 + a^4; d(da/dt)/da = 2 a^2 (1 - 2 a^2) < 0 iff a^2 > 1/2
+        assert abs(r["v_kmh"] - (-a2 + a2**2)) < 1e-9
+        if abs(a2 - 0.5) > 1e-3:
+            assert r["stable"] == (a2 > 0.5)
+            checked += 1
+    assert checked > 10
+
+
+def test_branch_table_roundtrip(bautin_run, tmp_path):
+    rows, s = bautin_run
+    path = tmp_path / "branches_order1.csv"
+    branches.write_csv(path, rows)
+    back = branches.read_csv(path)
+    assert list(back[0])[:8] == ["v_kmh", "a1", "a2", "theta", "y_max_m", "stable", "branch", "point_type"]
+    assert len(back) == len(rows)
+    for a, b in zip(rows, back):
+        assert a["point_type"] == b["point_type"] and a["stable"] == b["stable"]
+        assert a["v_kmh"] == pytest.approx(b["v_kmh"], abs=0, rel=1e-15)
+    types = {r["point_type"] for r in back}
+    assert "fold" in types and "hopf_eq" in types
+    json.dumps(s, default=lambda o: o.tolist() if hasattr(o, "tolist") else str(o))  # serialisable
+
+
+def test_continuation_passes_fold_and_returns_when_reversed():
+    sp = steady.SteadyProblem(bautin, 1, 16, 0, a_scale=0.1, a_min=1e-3, monitor_index=0, lam_scale=0.1)
+    pr = sp.problem(1)
+    mu0 = -0.1
+    u0 = np.array([np.sqrt((1 + np.sqrt(1 + 4 * mu0)) / 2)])  # upper (stable) branch
+    kw = dict(ds=0.05, ds_min=1e-7, ds_max=0.2, tol=1e-9, xtol=1e-6, detect=("fold",))
+    fwd = ct.follow(pr, u0, mu0, (-0.5, -0.05), direction=-1, **kw)
+    folds = fwd.specials("fold")
+    assert len(folds) == 1 and abs(folds[0].lam + 0.25) < 1e-7
+    assert fwd.stable[0] and not fwd.stable[-2]
+    a_end = fwd.u[-1, 0]
+    assert abs(fwd.lam[-1] + 0.05) < 1e-9 and abs(a_end**2 - (1 - np.sqrt(1 - 0.2)) / 2) < 1e-7  # lower branch
+    back = ct.follow(pr, fwd.u[-1], float(fwd.lam[-1]), (-0.5, -0.05), tangent0=-fwd.tangent[-1], **kw)
+    bf = back.specials("fold")
+    assert len(bf) == 1 and abs(bf[0].lam - folds[0].lam) < 1e-8
+    assert abs(back.lam[-1] - mu0) < 1e-12 or abs(back.lam[-1] + 0.05) < 1e-9
+    # every point of the reversed branch lies on the forward branch
+    for u, lam in zip(back.u, back.lam):
+        if lam <= mu0:
+            assert ct.on_branch(pr, fwd, u, lam, tol=1e-6, newton_tol=1e-9, xtol=1e-6)
+    assert back.u[-1, 0] ** 2 > 0.5  # back on the upper, stable branch

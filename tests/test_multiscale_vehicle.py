@@ -1,0 +1,106 @@
+"""The multiple-scales expansion applied to the 31-DOF vehicle (Case I, single speeds, small grids)."""
+
+import numpy as np
+import pytest
+
+from railhunt import dofs, linear
+from railhunt.params import P_INDEX
+from railhunt.multiscale import integrate, stage, steady, vehicle
+from railhunt.multiscale.expansion import Expansion
+
+
+@pytest.fixture(scope="module")
+def case_I_heuristic(model_heuristic, p_I):
+    rl = linear.root_locus(model_heuristic, p_I, np.arange(340.0, 400.1, 10.0))
+    h = linear.hunting_speed(model_heuristic, p_I, rl)
+    table = stage.modes_table(model_heuristic, p_I, h.v_cr_kmh, h.phi, np.arange(330.0, 431.0, 5.0), 5.0)
+    systems, modes = stage.systems_from_table(model_heuristic, p_I, table, {"flange_width_m": 1e-4})
+    return dict(model=model_heuristic, p=p_I, hopf=h, table=table, systems=systems, modes=modes)
+
+
+def test_modes_tracked_and_normalised(case_I_heuristic):
+    c = case_I_heuristic
+    h, sysm = c["hopf"], c["systems"](c["hopf"].v_cr_kmh)
+    # at the Hopf speed the interpolated modes are the linear stage's
+    assert abs(sysm.lam[0] - h.lam1) < 1e-6 and abs(sysm.lam[2] - h.lam3) < 1e-6
+    np.testing.assert_allclose(sysm.phi[dofs.Y_W11], 1.0, atol=1e-12)  # y_w11 entry fixed to 1
+    # lambda^kappa at the Hopf point: (0, 0, i omega kappa, -i omega kappa*) (Eq. 14)
+    kappa = h.lam3 / h.lam1 - 1
+    ref = np.array([0, 0, 1j * h.omega * kappa, -1j * h.omega * np.conj(kappa)])
+    np.testing.assert_allclose(sysm.lam_kappa, ref, atol=1e-5)
+    chk = c["modes"].check([347.5, 402.5])
+    assert chk["max_abs_dlam"] < 1e-6 and chk["max_rel_dphi"] < 1e-5
+
+
+def test_flange_enters_linearly_on_each_wheelset(case_I_heuristic):
+    c = case_I_heuristic
+    sysm = c["systems"](380.0)
+    assert len(sysm.deadbands) == 4
+    m_w = c["p"][P_INDEX["m_w"]]
+    for db, ws in zip(sysm.deadbands, dofs.WHEELSETS):
+        nz = np.flatnonzero(db.b)
+        assert nz.tolist() == [dofs.v_index(f"y_{ws}")]  # the lateral acceleration of that wheelset only
+        assert abs(db.b[nz[0]] + 1.0 / m_w) < 1e-12  # -F_t / m_w (Eq. 2a)
+        assert db.delta == c["p"][P_INDEX["delta"]] and db.K == c["p"][P_INDEX["K_ry"]]
+
+
+def test_first_order_growth_rate_is_re_lambda1(case_I_heuristic):
+    c = case_I_heuristic
+    for v in (c["hopf"].v_cr_kmh - 15.0, c["hopf"].v_cr_kmh + 15.0):
+        g = stage.growth_rate_check(c["systems"], v, a=1e-5)
+        assert abs(g["difference"]) < 1e-4 * max(1.0, abs(g["re_lambda1"])), g
+        assert np.sign(g["rate"]) == np.sign(v - c["hopf"].v_cr_kmh)
+
+
+def test_fd_jacobian_products_match_compiled_jacobian(case_I_heuristic):
+    c = case_I_heuristic
+    exact = vehicle.VehicleSystems(c["model"], c["p"], c["modes"], exact_jacobian=True, flange_width=1e-4)
+    A = stage.contact_state(c["systems"](390.0), 1.2)
+    S_fd = Expansion(c["systems"](390.0), 3, 64).terms(A).S
+    S_ex = Expansion(exact(390.0), 3, 64).terms(A).S
+    np.testing.assert_allclose(S_fd, S_ex, rtol=0, atol=1e-7 * np.abs(S_ex).max())
+
+
+def test_expansion_converged_in_the_phase_grid(case_I_heuristic):
+    """Phase grid and finite-difference steps: converged (the flange width is studied by the stage)."""
+    c = case_I_heuristic
+    cs = stage.convergence_study(c["model"], c["p"], c["modes"], 390.0,
+                                 {"n_phase": [32, 64, 128], "widths_m": [2e-4, 1e-4], "jvp_steps": [1e-3, 1e-4],
+                                  "fd_steps": [1e-2, 1e-3], "depths": [1.2]}, {"flange_width_m": 1e-4})
+    st = cs["states"][0]
+    assert max(st["n_phase"][64]) < 5e-3 < max(st["n_phase"][32]) * 10  # N = 64 within 0.5 % of N = 128
+    assert max(st["n_phase"][64]) < max(st["n_phase"][32])
+    assert max(st["jvp_step"][1e-3]) < 1e-5 and max(st["fd_step"][1e-2]) < 1e-4
+
+
+def test_modulation_equations_match_reduced_system_below_flange_contact(case_I_heuristic):
+    """Heuristic creep just above v_cr, amplitudes inside the flange clearance (the weakly nonlinear regime)."""
+    c = case_I_heuristic
+    sysm = c["systems"](c["hopf"].v_cr_kmh + 10.0)
+    a0, th0, T = np.array([0.004, 0.001]), np.array([0.5, 0.0]), 10.0
+    errs, ymax = [], None
+    for order in (1, 2):
+        ex = Expansion(sysm, order, 32)
+        t, a, th = integrate.integrate_modulation(ex, a0, th0, T, 0.1, order)
+        xi_app = integrate.reconstruct_fine(ex, t, a, th, order, np.arange(0, T + 1e-9, 0.05))
+        _, xi = integrate.integrate_reduced(sysm, xi_app[0], T, 0.005, every=10)
+        y_ref = 2 * np.real(xi @ sysm.phi[dofs.Y_W11, sysm.sel])
+        y_app = 2 * np.real(xi_app @ sysm.phi[dofs.Y_W11, sysm.sel])
+        ymax = np.abs(y_ref).max()
+        errs.append(np.abs(y_app - y_ref[: y_app.size]).max())
+    assert ymax < c["p"][P_INDEX["delta"]]  # no flange contact in this window
+    assert errs[0] < 0.1 * ymax and errs[1] < 0.05 * ymax
+
+
+def test_chart_and_polar_forms_agree_on_the_vehicle(case_I_heuristic):
+    c = case_I_heuristic
+    # the two forms differ by a common phase shift (theta_1 = 0 vs theta_2 = 0), under which the
+    # modulation equations are invariant up to the phase grid's aliasing error
+    ex = Expansion(c["systems"](360.0), 1, 128)
+    y = np.array([0.006, 0.001, 0.7])
+    u = steady.polar_to_chart(*y, 0)
+    r = steady.chart_rates(ex, u, 0)
+    p = steady.polar_rates(ex, y)
+    assert abs(r[0] - p[0]) < 1e-4 * abs(p[0])
+    # |dZ/dt| = |da2/dt - i a2 dtheta-hat/dt|
+    assert abs(np.hypot(r[1], r[2]) - np.hypot(p[1], y[1] * p[2])) < 1e-4 * np.hypot(p[1], y[1] * p[2])

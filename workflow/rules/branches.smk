@@ -1,0 +1,90 @@
+# Stage `branches`: steady states of the modulation equations followed in speed; Figs. 7-10.
+
+wildcard_constraints:
+    order="[123]",
+
+
+def fig_order():
+    """The approximation the bifurcation figures show: 2 (the paper's) if computed, else the highest."""
+    orders = config["branches"]["orders"]
+    return 2 if 2 in orders else max(orders)
+
+
+rule branches:
+    input:
+        manifest="results/{run}/model/{creep}/manifest.json",
+        linear="results/{run}/{case}/{creep}/linear.json",
+        modes="results/{run}/{case}/{creep}/modes.npz",
+        lib=MULTISCALE_LIB + MODEL_LIB + lib("branches.py", "continuation/__init__.py", "continuation/problem.py",
+                                             "continuation/newton.py", "continuation/follow.py",
+                                             "continuation/detect.py", "continuation/multi.py",
+                                             "continuation/branch.py", "continuation/analysis.py",
+                                             "continuation/geometry.py"),
+    output:
+        csv="results/{run}/{case}/{creep}/branches_order{order}.csv",
+        json="results/{run}/{case}/{creep}/bifurcation_order{order}.json",
+    params:
+        parameters=case_parameters,
+        settings=lambda wc: config["branches"],
+        expansion=lambda wc: {k: config["expansion"][k] for k in ("fd_step", "jvp_step", "flange_width_m",
+                                                                   "fine_grid")},
+    log:
+        "logs/{run}/branches_{case}_{creep}_order{order}.log",
+    script:
+        "../scripts/branches.py"
+
+
+def _bif(case, creep):
+    k = fig_order()
+    return {f"{creep}_csv": f"results/{{run}}/{case}/{creep}/branches_order{k}.csv",
+            f"{creep}_json": f"results/{{run}}/{case}/{creep}/bifurcation_order{k}.json"}
+
+
+FIG_LIB = lib("figures/__init__.py", "figures/bifurcation.py", "branches.py")
+
+
+rule fig07:
+    """Fig. 7: steady a1, a2 and theta-hat over speed (Case I, both creep laws)."""
+    input:
+        **_bif("I", "linear"),
+        **_bif("I", "heuristic"),
+        lib=FIG_LIB,
+    output:
+        pdf=report("results/{run}/figures/fig07.pdf", category="Bifurcation"),
+        png="results/{run}/figures/fig07.png",
+    log:
+        "logs/{run}/fig07.log",
+    script:
+        "../scripts/fig07_steady.py"
+
+
+rule fig08_09:
+    """Figs. 8 and 9: Case I bifurcation diagrams of y_max, linear and heuristic creep."""
+    input:
+        **_bif("I", "linear"),
+        **_bif("I", "heuristic"),
+        lib=FIG_LIB,
+    output:
+        pdf8=report("results/{run}/figures/fig08.pdf", category="Bifurcation"),
+        png8="results/{run}/figures/fig08.png",
+        pdf9=report("results/{run}/figures/fig09.pdf", category="Bifurcation"),
+        png9="results/{run}/figures/fig09.png",
+    log:
+        "logs/{run}/fig08_09.log",
+    script:
+        "../scripts/fig08_09_bifurcation.py"
+
+
+rule fig10:
+    """Fig. 10: Case II bifurcation diagrams of y_max, both creep laws."""
+    input:
+        **_bif("II", "linear"),
+        **_bif("II", "heuristic"),
+        lib=FIG_LIB,
+    output:
+        pdf=report("results/{run}/figures/fig10.pdf", category="Bifurcation"),
+        png="results/{run}/figures/fig10.png",
+    log:
+        "logs/{run}/fig10.log",
+    script:
+        "../scripts/fig10_bifurcation.py"

@@ -1,0 +1,46 @@
+# Stage `expansion`: principal modes tracked in speed, numerical checks, Fig. 3 series (docs/multiscale.md).
+
+MULTISCALE_LIB = lib("multiscale/__init__.py", "multiscale/symbolic.py", "multiscale/fourier.py",
+                     "multiscale/system.py", "multiscale/expansion.py", "multiscale/steady.py",
+                     "multiscale/integrate.py", "multiscale/vehicle.py", "multiscale/stage.py",
+                     "linear.py", "io.py", "stagelog.py")
+
+
+rule expansion:
+    input:
+        manifest="results/{run}/model/{creep}/manifest.json",
+        linear="results/{run}/{case}/{creep}/linear.json",
+        linear_modes="results/{run}/{case}/{creep}/linear_modes.npz",
+        lib=MULTISCALE_LIB + MODEL_LIB,
+    output:
+        modes="results/{run}/{case}/{creep}/modes.npz",
+        summary="results/{run}/{case}/{creep}/expansion.json",
+        approx="results/{run}/{case}/{creep}/approx_vcr.npz",
+    params:
+        parameters=case_parameters,
+        settings=lambda wc: config["expansion"],
+        v_range_kmh=lambda wc: config["branches"]["v_range_kmh"],
+    log:
+        "logs/{run}/expansion_{case}_{creep}.log",
+    script:
+        "../scripts/expansion.py"
+
+
+rule fig03:
+    """Fig. 3: spectra of the first three approximations at the hunting speed (Case I, both creep laws).
+
+    The direct-integration curves are drawn when the inputs `direct_linear` / `direct_heuristic`
+    (an NPZ with arrays t and x, e.g. the simulate stage's results/{run}/I/{creep}/sim/<name>.npz)
+    are added to this rule.
+    """
+    input:
+        linear="results/{run}/I/linear/approx_vcr.npz",
+        heuristic="results/{run}/I/heuristic/approx_vcr.npz",
+        lib=lib("figures/__init__.py", "figures/spectra.py"),
+    output:
+        pdf=report("results/{run}/figures/fig03.pdf", category="Multiple scales"),
+        png="results/{run}/figures/fig03.png",
+    log:
+        "logs/{run}/fig03.log",
+    script:
+        "../scripts/fig03_spectra.py"

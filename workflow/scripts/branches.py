@@ -1,0 +1,36 @@
+"""Stage `branches`: steady states of the k-th approximation followed in speed (thin wrapper)."""
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # tiny matrices: threads only contend
+
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from railhunt import branches, params  # noqa: E402
+from railhunt.io import read_json, write_json  # noqa: E402
+from railhunt.model import compiled  # noqa: E402
+from railhunt.multiscale import stage  # noqa: E402
+from railhunt.params import P_INDEX  # noqa: E402
+from railhunt.stagelog import stage_log  # noqa: E402
+
+sm = snakemake  # noqa: F821
+case, creep, order = sm.wildcards.case, sm.wildcards.creep, int(sm.wildcards.order)
+p = params.vector(sm.params.parameters)
+st = branches.Settings.from_config(dict(sm.params.settings))
+ex = dict(sm.params.expansion)
+st.flange_width_m = ex.get("flange_width_m", st.flange_width_m)
+st.fine_grid = ex.get("fine_grid", st.fine_grid)
+ph = params.param_hash(p, creep, order)
+with stage_log(sm.log[0], "branches", case=case, creep=creep, order=order, param_hash=ph,
+               settings=st.__dict__, expansion=ex) as log:
+    model = compiled.load(creep, Path(sm.input.manifest).parent)
+    table = dict(np.load(sm.input.modes))
+    systems, modes = stage.systems_from_table(model, p, table, ex)
+    v_cr = float(read_json(sm.input.linear)["v_cr_kmh"])
+    rows, summary = branches.run(systems, modes, order, st, float(p[P_INDEX["delta"]]), v_cr, log)
+    log.info("%d branches, %d rows, v_nl = %s km/h, coexisting below v_cr: %s", summary["n_branches"], len(rows),
+             summary["v_nl_kmh"], summary["coexisting_below_v_cr"])
+    branches.write_csv(sm.output.csv, rows)
+    write_json(sm.output.json, {"case": case, "creep": creep, **summary,
+                                "settings": st.__dict__, "expansion_settings": ex}, param_hash=ph)

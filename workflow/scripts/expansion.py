@@ -1,0 +1,52 @@
+"""Stage `expansion`: tracked principal modes, checks of the expansion, Fig. 3 series (thin wrapper)."""
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # tiny matrices: threads only contend
+
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from railhunt import params  # noqa: E402
+from railhunt.io import read_json, write_json, write_npz  # noqa: E402
+from railhunt.model import compiled  # noqa: E402
+from railhunt.multiscale import stage  # noqa: E402
+from railhunt.stagelog import stage_log  # noqa: E402
+
+sm = snakemake  # noqa: F821
+case, creep = sm.wildcards.case, sm.wildcards.creep
+p = params.vector(sm.params.parameters)
+ph = params.param_hash(p, creep)
+st = dict(sm.params.settings)
+g = st["modes_kmh"]
+grid = np.arange(g["start"], g["stop"] + 0.5 * g["step"], g["step"])
+lo, hi = sm.params.v_range_kmh
+with stage_log(sm.log[0], "expansion", case=case, creep=creep, param_hash=ph, settings=st) as log:
+    if not (grid[0] < lo and grid[-1] > hi):
+        raise ValueError(f"expansion.modes_kmh [{grid[0]}, {grid[-1]}] km/h must extend beyond "
+                         f"branches.v_range_kmh [{lo}, {hi}] km/h (finite differences in speed)")
+    model = compiled.load(creep, Path(sm.input.manifest).parent)
+    lin = np.load(sm.input.linear_modes)
+    v_cr = float(lin["v_cr_kmh"])
+    log.info("derived equations:\n%s", stage.symbolic_report(3))
+    table = stage.modes_table(model, p, v_cr, lin["phi"], grid, st["track_step_kmh"])
+    log.info("tracked principal pairs on %d speeds, smallest MAC between steps %.4f", grid.size, table["mac"].min())
+    write_npz(sm.output.modes, **table, param_hash=ph)
+    systems, modes = stage.systems_from_table(model, p, table, st)
+    mid = 0.5 * (grid[1:] + grid[:-1])
+    interp = modes.check(mid[:: max(1, mid.size // 12)])
+    log.info("mode interpolation check: %s", interp)
+    conv = stage.convergence_study(model, p, modes, v_cr, st.get("convergence", {}), st)
+    log.info("convergence study done (%d states)", len(conv["states"]))
+    growth = [stage.growth_rate_check(systems, v) for v in (v_cr, min(v_cr + 20.0, hi), max(v_cr - 20.0, lo))]
+    f3 = st["fig3"]
+    ser = stage.approximation_series(systems, v_cr, f3["a1_m"], f3["t_end_s"], f3["dt_s"], f3["n_phase"],
+                                     dt_slow=f3["dt_slow_s"])
+    write_npz(sm.output.approx, **{k: np.asarray(v) for k, v in ser.items()}, param_hash=ph)
+    summary = {"case": case, "creep": creep, "v_cr_kmh": v_cr, "n_speeds": int(grid.size),
+               "v_range_kmh": [float(grid[0]), float(grid[-1])], "mac_min": float(table["mac"].min()),
+               "interpolation_check": interp, "growth_rate_check": growth, "convergence": conv,
+               "fig3": {"v_kmh": v_cr, "a1_m": f3["a1_m"], "max_abs_y_m": {
+                   f"order{k}": float(np.abs(ser[f"y_order{k}"]).max()) for k in (1, 2, 3)}},
+               "linear_v_cr_kmh": read_json(sm.input.linear)["v_cr_kmh"]}
+    write_json(sm.output.summary, summary, param_hash=ph)
