@@ -109,7 +109,7 @@ expansion:                 # method of multiple scales (docs/multiscale.md)
   fine_grid: 2048          # largest phase grid for the smoothed flange terms
   convergence: {n_phase: [32, 64, 128, 256], widths_m: [4.0e-4, 2.0e-4, 1.0e-4, 5.0e-5],
                 jvp_steps: [1.0e-3, 1.0e-4, 1.0e-5], fd_steps: [1.0e-2, 1.0e-3, 1.0e-4], depths: [1.02, 1.2]}
-  fig3: {a1_m: 0.005, t_end_s: 40.0, dt_s: 0.025, dt_slow_s: 0.1, n_phase: 64}
+  fig3: {a1_m: 0.0095, t_end_s: 40.0, dt_s: 0.025, dt_slow_s: 0.1, n_phase: 64}   # start just in flange contact
 
 branches:                  # steady states of the modulation equations (39a)-(39c) in speed
   orders: [1, 2]           # approximations; 3 is available (about twice the cost of 2)

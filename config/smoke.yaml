@@ -8,7 +8,7 @@ expansion:
   track_step_kmh: 5.0
   convergence: {n_phase: [32, 64], widths_m: [2.0e-4, 1.0e-4], jvp_steps: [1.0e-3, 1.0e-4], fd_steps: [1.0e-2, 1.0e-3],
                 depths: [1.2]}
-  fig3: {a1_m: 0.005, t_end_s: 5.0, dt_s: 0.05, dt_slow_s: 0.25, n_phase: 32}
+  fig3: {a1_m: 0.0095, t_end_s: 5.0, dt_s: 0.05, dt_slow_s: 0.25, n_phase: 32}
 branches:
   orders: [1]
   v_range_kmh: [300.0, 460.0]

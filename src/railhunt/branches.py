@@ -150,6 +150,14 @@ def trace(problems: dict, seeds, lam_range, settings: Settings, log=None) -> Tra
             v = convert(u, pivot, p.pivot)
             if v[0] <= settings.a_min_m:
                 continue
+            if not p.branch.segments():
+                # a one-point piece (railhunt.continuation.on_branch needs a segment): compare with its point
+                ok = np.flatnonzero(p.branch.ok)
+                sc = np.append(np.full(len(v), settings.a_scale_m), settings.lam_scale_kmh)
+                if ok.size and np.linalg.norm((np.append(v, lam) - np.append(p.branch.u[ok[0]], p.branch.lam[ok[0]]))
+                                              / sc) <= settings.dedup_tol:
+                    return p.id
+                continue
             if ct.on_branch(cproblems[p.pivot], p.branch, v, lam, settings.dedup_tol, settings.tol, settings.xtol):
                 return p.id
         return None
@@ -389,12 +397,24 @@ def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flang
             entry = dict(kind=kind, v_kmh=float(vh), branch=None, criticality=None)
             if best is not None:
                 p, i, _ = best
+                amp = np.array([max(r[0], other_amplitude(r)) for r in p.branch.u])
                 try:
-                    crit = ct.hopf_criticality(p.branch, vh, amplitude=np.array([max(r[0], other_amplitude(r))
-                                                                              for r in p.branch.u]))
+                    crit = ct.hopf_criticality(p.branch, vh, amplitude=amp)
                 except ContinuationError as e:
                     crit = f"undetermined ({e})"
-                entry.update(branch=p.id + 1, criticality=crit, row=i)
+                entry.update(branch=p.id + 1, criticality=crit, row=int(i))
+                # linear creep: the model is linear inside the flange clearance, the branch is vertical
+                # there (lam constant to rounding) and bends only in flange contact
+                ok = p.branch.ok
+                inside = ok & (amp < 0.8 * flange)
+                if inside.sum() >= 3 and np.abs(p.branch.lam[inside] - vh).max() < fold_tol:
+                    contact_rows = ok & (amp > flange) & (amp < 1.5 * flange)
+                    side = float(np.median(p.branch.lam[contact_rows] - vh)) if contact_rows.any() else 0.0
+                    entry.update(criticality="degenerate", criticality_test=crit,
+                                 vertical_up_to_m=float(amp[inside].max()),
+                                 bends=("to lower speeds in flange contact (subcritical)" if side < 0 else
+                                        "to higher speeds in flange contact (supercritical)" if side > 0 else
+                                        "undetermined"))
                 for r in rows:
                     if r["_piece"] is p and r["_index"] == i:
                         r["point_type"] = "hopf_eq"
