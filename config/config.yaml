@@ -127,7 +127,7 @@ branches:                  # steady states of the modulation equations (39a)-(39
   ds_min: 1.0e-5
   ds_max: 1.0
   max_steps: 600
-  tol: 1.0e-8
+  tol: 1.0e-7              # residual du/dt / a_scale (1/s); >= 20x its rounding floor (~5e-10)
   xtol: 1.0e-6
   dedup_tol: 1.0e-3
   fold_tol_kmh: 0.01

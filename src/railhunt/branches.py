@@ -32,7 +32,7 @@ from .continuation import Branch, ContinuationError
 from .multiscale import steady
 
 CSV_COLUMNS = ("v_kmh", "a1", "a2", "theta", "y_max_m", "stable", "branch", "point_type",
-               "label", "f_hz", "lead_re", "chart", "rate1", "rate2", "rate3", "recon1", "recon2")
+               "label", "piece", "chart", "f_hz", "lead_re", "rate1", "rate2", "rate3", "recon1", "recon2")
 
 
 # --------------------------------------------------------------------------- settings
@@ -56,7 +56,7 @@ class Settings:
     ds_min: float = 1e-5
     ds_max: float = 1.0
     max_steps: int = 600
-    tol: float = 1e-8
+    tol: float = 1e-7
     xtol: float = 1e-6
     dedup_tol: float = 1e-3
     switch_ratio: float = 3.0
@@ -122,6 +122,12 @@ class Traced:
     @property
     def n_branches(self) -> int:
         return len({p.id for p in self.pieces})
+
+
+def _joins(sp_) -> bool:
+    """An end where the branch ran onto a known branch (also a start that is at once such an end)."""
+    return (sp_.kind == "end" and "joined" in (sp_.info.get("reason"), sp_.info.get("stop"))
+            and isinstance(sp_.info.get("branch"), (int, np.integer)))
 
 
 def trace(problems: dict, seeds, lam_range, settings: Settings, log=None) -> Traced:
@@ -190,7 +196,7 @@ def trace(problems: dict, seeds, lam_range, settings: Settings, log=None) -> Tra
             return
         p2 = Piece(nb, new, piece.id)
         for sp_ in nb.special:
-            if sp_.kind == "end" and sp_.info.get("reason") == "joined" and isinstance(sp_.info.get("branch"), (int, np.integer)):
+            if _joins(sp_):
                 other = out.pieces[sp_.info["branch"]].id
                 for q in out.pieces:
                     if q.id == other:
@@ -231,9 +237,7 @@ def trace(problems: dict, seeds, lam_range, settings: Settings, log=None) -> Tra
             entry.update(status="follow_failed", message=str(e))
             continue
         # a piece that runs onto known pieces is part of the same curve: take (merge) their numbers
-        joined = sorted({out.pieces[sp_.info["branch"]].id for sp_ in br.special
-                         if sp_.kind == "end" and sp_.info.get("reason") == "joined"
-                         and isinstance(sp_.info.get("branch"), (int, np.integer))})
+        joined = sorted({out.pieces[sp_.info["branch"]].id for sp_ in br.special if _joins(sp_)})
         if joined:
             bid = joined[0]
             for q in out.pieces:
@@ -350,14 +354,14 @@ def equilibrium_hopf_speeds(modes, v_range, pair: int, n: int = 101) -> list[flo
 # --------------------------------------------------------------------------- analysis
 def _rows_of(traced: Traced, problems: dict, settings: Settings, flange: float) -> list[dict]:
     rows = []
-    for p in traced.pieces:
+    for k, p in enumerate(traced.pieces):
         sp = problems[p.pivot]
         br = p.branch
         for i in range(len(br)):
             u, lam = br.u[i], float(br.lam[i])
             a1, a2, th = steady.chart_to_polar(u, p.pivot) if len(u) > 1 else (float(u[0]), 0.0, 0.0)
             row = dict(v_kmh=lam, a1=a1, a2=a2, theta=th, y_max_m=float(br.monitor[i]), stable=bool(br.stable[i]),
-                       branch=p.id + 1, point_type=str(br.point_type[i]), label="", chart=p.pivot,
+                       branch=p.id + 1, point_type=str(br.point_type[i]), label="", chart=p.pivot, piece=k + 1,
                        lead_re=float(br.leading_real[i]) if np.isfinite(br.leading_real[i]) else float("nan"))
             if br.point_type[i] == "failed":
                 row.update(f_hz=float("nan"), rate1=float("nan"), rate2=float("nan"), rate3=float("nan"),
@@ -541,7 +545,7 @@ def read_csv(path) -> list[dict]:
                 continue
             if k == "stable":
                 r[k] = r[k] == "true"
-            elif k in ("branch", "chart"):
+            elif k in ("branch", "chart", "piece"):
                 r[k] = int(r[k])
             else:
                 r[k] = float(r[k])

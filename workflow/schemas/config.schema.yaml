@@ -845,8 +845,8 @@ properties:
         type: number
         exclusiveMinimum: 0
         maximum: 0.001
-        default: 1.0e-08
-        description: residual tolerance (1/s; the residual is du/dt over a_scale)
+        default: 1.0e-07
+        description: residual tolerance (1/s; the residual is du/dt over a_scale); keep >= 20x its rounding floor (about 5e-10)
       xtol:
         type: number
         exclusiveMinimum: 0

@@ -33,10 +33,11 @@ def _runs(rows: list[dict]):
 
 
 def _by_branch(rows):
+    """Rows per branch, as a list of pieces (a branch continued in two charts has several; each is a curve)."""
     out = {}
     for r in rows:
-        out.setdefault(r["branch"], []).append(r)
-    return out
+        out.setdefault(r["branch"], {}).setdefault(r.get("piece", 0), []).append(r)
+    return {b: list(ps.values()) for b, ps in out.items()}
 
 
 def _stable_of_run(run):
@@ -45,9 +46,9 @@ def _stable_of_run(run):
 
 def branch_lines(ax, rows: list[dict], key: str, scale: float = 1.0, colors=True):
     """Draw one quantity of every branch against speed: stable solid, unstable dashed."""
-    for k, (b, rs) in enumerate(sorted(_by_branch(rows).items())):
+    for k, (b, pieces) in enumerate(sorted(_by_branch(rows).items())):
         c = f"C{k % 10}" if colors else "k"
-        for run in _runs(rs):
+        for run in (r for rs in pieces for r in _runs(rs)):
             v = [r["v_kmh"] for r in run]
             y = [r[key] * scale for r in run]
             ax.plot(v, y, color=c, ls="-" if _stable_of_run(run) else "--", lw=1.2 if _stable_of_run(run) else 0.9)
@@ -90,9 +91,9 @@ def steady_figure(panels: list[tuple[list, dict, str]]):
     """Fig. 7: a1 and a2 (mm, left) and theta-hat (rad, right) of the steady states, one row per panel."""
     fig, axs = new_figure(len(panels), 2, figsize=(10, 3.4 * len(panels)), squeeze=False, layout="constrained")
     for (rows, summ, title), (ax, bx) in zip(panels, axs):
-        for k, (b, rs) in enumerate(sorted(_by_branch(rows).items())):
+        for k, (b, pieces) in enumerate(sorted(_by_branch(rows).items())):
             c = f"C{k % 10}"
-            for run in _runs(rs):
+            for run in (r for rs in pieces for r in _runs(rs)):
                 st = _stable_of_run(run)
                 v = [r["v_kmh"] for r in run]
                 ax.plot(v, [r["a1"] * 1e3 for r in run], color=c, ls="-" if st else "--")

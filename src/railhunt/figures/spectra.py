@@ -53,6 +53,9 @@ def spectra_figure(approx: dict, direct: dict | None = None, orders=(1, 2, 3), f
             ax = axs[i, j]
             f, s = spectrum_db(a["t"], a[f"y_order{k}"], t_skip)
             ax.plot(f, s, "C0", lw=1.0, label=f"approximation {k}")
+            if "y_reduced" in a:
+                fr, sr = spectrum_db(a["t"], a["y_reduced"], t_skip)
+                ax.plot(fr, sr, "C1:", lw=0.9, label="reduced system (9)")
             if direct is not None and name in direct:
                 fd, sd = spectrum_db(*direct[name], t_skip=t_skip)
                 ax.plot(fd, sd, "k--", lw=0.8, label="direct integration")

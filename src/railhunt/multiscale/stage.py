@@ -109,7 +109,8 @@ def approximation_series(systems, v_kmh: float, a1: float, t_end: float, dt: flo
     """y_w11(t) of the k-th approximations at v from a1, a2 = 0 (modulation equations + Eq. 36a).
 
     The initial physical state of each approximation (``x0_order<k>``, the equilibrium plus the
-    reconstruction at t = 0) is returned so that a direct integration can start from it.
+    reconstruction at t = 0) is returned so that a direct integration can start from it;
+    ``y_reduced`` is the reduced system (9) integrated by RK4 from the first approximation's start.
     """
     sysm = systems(v_kmh)
     out = {"v_kmh": float(v_kmh), "a1_m": float(a1), "omega_rad_s": float(sysm.omega), "dt_slow_s": float(dt_slow)}
@@ -124,6 +125,11 @@ def approximation_series(systems, v_kmh: float, a1: float, t_end: float, dt: flo
         out[f"a_order{k}"] = a
         out[f"theta_order{k}"] = th
         out[f"x0_order{k}"] = x_eq + sysm.physical(xi[0][:, None])[0]
+    # the reduced 4-mode system (9) by RK4 from the first approximation's initial state (reference curve)
+    dt_red = min(dt, 0.005)
+    every = max(1, int(round(dt / dt_red)))
+    _, xi = integrate.integrate_reduced(sysm, np.array([a1 / 2, 0.0], dtype=complex), t_end, dt / every, every)
+    out["y_reduced"] = 2 * np.real(xi @ sysm.phi[dofs.Y_W11, sysm.sel])[: t_out.size] + x_eq[dofs.Y_W11]
     out["t"] = t_out
     return out
 
