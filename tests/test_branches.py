@@ -102,3 +102,33 @@ def test_continuation_passes_fold_and_returns_when_reversed():
         if lam <= mu0:
             assert ct.on_branch(pr, fwd, u, lam, tol=1e-6, newton_tol=1e-9, xtol=1e-6)
     assert back.u[-1, 0] ** 2 > 0.5  # back on the upper, stable branch
+
+
+def test_vehicle_fold_passed_and_reversed(model_linear, p_I):
+    """Case I, linear creep, first order: the fold of the large cycle near 281 km/h (flange contact)."""
+    from railhunt import linear
+    from railhunt.params import P_INDEX
+    from railhunt.multiscale import stage
+
+    rl = linear.root_locus(model_linear, p_I, np.arange(360.0, 390.1, 10.0))
+    h = linear.hunting_speed(model_linear, p_I, rl)
+    table = stage.modes_table(model_linear, p_I, h.v_cr_kmh, h.phi, np.arange(265.0, 306.0, 5.0), 5.0)
+    systems, _ = stage.systems_from_table(model_linear, p_I, table, {"flange_width_m": 1e-4})
+    sp = steady.SteadyProblem(systems, 1, 32, 0, a_scale=1e-3, a_min=1e-4, monitor_index=0, lam_scale=100.0)
+    pr = sp.problem(3)
+    kw = dict(ds=0.05, ds_min=1e-6, ds_max=0.5, tol=1e-7, xtol=1e-6, detect=("fold",), max_steps=200)
+    u0 = steady.polar_to_chart(15.92e-3, 8.24e-3, -2.6426, 0)
+    fwd = ct.follow(pr, u0, 291.8, (270.0, 300.0), direction=-1, **kw)
+    folds = fwd.specials("fold")
+    assert len(folds) == 1 and abs(folds[0].lam - 281.5) < 1.0, [f.lam for f in folds]
+    i = folds[0].index
+    assert fwd.stable[: i - 1].all() and not fwd.stable[i + 1 :].any()  # the fold exchanges stability
+    a1, a2, _ = steady.chart_to_polar(fwd.u[i], 0)
+    assert a1 > p_I[P_INDEX["delta"]]  # in flange contact
+    back = ct.follow(pr, fwd.u[-1], float(fwd.lam[-1]), (270.0, 300.0), tangent0=-fwd.tangent[-1], **kw)
+    bf = back.specials("fold")
+    assert len(bf) == 1 and abs(bf[0].lam - folds[0].lam) < 1e-3
+    for u, lam in zip(back.u[::3], back.lam[::3]):
+        if lam < 291.0:
+            assert ct.on_branch(pr, fwd, u, lam, tol=1e-3, newton_tol=1e-7, xtol=1e-6)
+    assert back.stable[-1]

@@ -285,10 +285,10 @@ def hopf_start(sp: steady.SteadyProblem, v_hopf: float, settings: Settings, flan
     """A start for the branch from a Hopf point at which Newton at fixed speed is well posed.
 
     The seed of :func:`hopf_seed` (amplitude fixed, speed solved for) is tried at
-    amplitudes a_seed * 2^k up to 0.8 x the flange clearance, then in steps of 5 % of
-    the clearance up to 2.5 x, each solve starting from the previous one, until dG/du
-    at the seed is well conditioned (condition number below 1e6 in scaled units) and
-    Newton at the seed's speed converges. On a vertical branch (linear creep inside
+    amplitudes a_seed * 2^k up to 0.8 x the flange clearance, then up to 2.5 x (finely
+    around contact), each solve starting from the previous one, until the speed moves
+    with the amplitude, dG/du at the seed is well conditioned (condition number below
+    1e6 in scaled units) and Newton at the seed's speed converges. On a vertical branch (linear creep inside
     the flange clearance: the model is linear there, dG/du is singular along the
     branch) that happens only where the branch bends, in flange contact; the
     continuation then runs down the vertical part to the Hopf point as well.
@@ -300,17 +300,42 @@ def hopf_start(sp: steady.SteadyProblem, v_hopf: float, settings: Settings, flan
     while a < 0.8 * flange:
         amps.append(a)
         a *= 2.0
-    amps += list(np.arange(0.8, 2.5 + 1e-9, 0.05) * flange)
+    # fine steps where the flange comes into contact: there a vertical branch bends sharply
+    amps += list(np.concatenate([np.arange(0.8, 0.99, 0.05), np.arange(0.99, 1.1, 0.005),
+                                 np.arange(1.1, 2.5 + 1e-9, 0.05)]) * flange)
     P = sp.systems(v_hopf).n_pairs
     pr = sp.problem(3 if P > 1 else 1)
+    v_prev, a_prev = v_hopf, 0.0
+
+    def solve(a, w0):
+        return hopf_seed(sp, v_hopf, a, settings.tol, settings.xtol, w0) if P > 1 else \
+            _hopf_seed_one(sp, v_hopf, a, settings.tol, settings.xtol, w0)
+
     for a in amps:
-        try:
-            u, v = hopf_seed(sp, v_hopf, a, settings.tol, settings.xtol, w0) if P > 1 else \
-                _hopf_seed_one(sp, v_hopf, a, settings.tol, settings.xtol, w0)
-        except ContinuationError as e:
-            log.append(dict(a=float(a), status="amplitude_seed_failed", message=str(e)[:200]))
-            break
+        # entering flange contact the branch bends sharply: halve the amplitude step when a solve fails
+        target, fails = a, 0
+        while True:
+            try:
+                u, v = solve(a, w0)
+                break
+            except ContinuationError as e:
+                fails += 1
+                if fails > 5:
+                    log.append(dict(a=float(a), status="amplitude_seed_failed", message=str(e)[:200]))
+                    raise ContinuationError(f"no start for the Hopf branch at {v_hopf:.3f} km/h: "
+                                            + "; ".join(f"a={x['a']:.4g}: {x['status']}" for x in log)) from None
+                a = 0.5 * (a_prev + a)
+        if a != target:
+            log.append(dict(a=float(a), status="amplitude_step_halved", target=float(target)))
         w0 = np.array([u[1], u[2], v]) if P > 1 else np.array([v])
+        # slope of the branch, km/h per mm of amplitude
+        dv = abs(v - v_prev) / max((a - a_prev) / 1e-3, 1e-12)
+        a_prev, v_prev = a, v
+        if dv < settings.fold_tol_kmh:
+            # vertical branch (the speed does not change with the amplitude): Newton at fixed speed
+            # is ill posed here, it slides along the branch
+            log.append(dict(a=float(a), v_kmh=v, status="vertical", dv_kmh=dv))
+            continue
         J = pr.G_u(u, v) * sp.a_scale
         cond = float(np.linalg.cond(J))
         if not cond < 1e6:
@@ -387,15 +412,17 @@ def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flang
     pieces = traced.pieces
     branches = [p.branch for p in pieces]
     # --- Hopf points of the equilibrium: the ends of branches at small amplitude near them
-    for kind, speeds in (("critical", [v_cr]), ("shadow", list(v_shadow))):
+    for kind, speeds, chart in (("critical", [v_cr], 0), ("shadow", list(v_shadow), 1)):
         for vh in speeds:
             best = None
             for p in pieces:
                 br = p.branch
                 ok = np.flatnonzero(br.ok)
+                if p.pivot != chart and len(pieces[0].branch.u[0]) > 1:
+                    continue  # the critical pair's Hopf branch lives in chart 0, the shadow pair's in chart 1
                 for i in (ok[0], ok[-1]) if len(ok) else ():
                     a = max(br.u[i, 0], other_amplitude(br.u[i]))
-                    if a <= 3 * a_min and abs(br.lam[i] - vh) < 5.0:
+                    if a <= 3 * a_min and abs(br.lam[i] - vh) < 0.5:
                         if best is None or abs(br.lam[i] - vh) < abs(best[2] - vh):
                             best = (p, i, float(br.lam[i]))
             entry = dict(kind=kind, v_kmh=float(vh), branch=None, criticality=None)

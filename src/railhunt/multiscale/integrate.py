@@ -96,12 +96,11 @@ def reconstruct_fine(ex: Expansion, t: np.ndarray, a: np.ndarray, theta: np.ndar
     """The k-th approximation's b = +1 modal coordinates (T_out, P) at output times t_out (Eq. 36a).
 
     The harmonics of the reconstruction are computed at the (slow) modulation steps t and
-    interpolated linearly to t_out - they vary on the slow time scale - then summed with the
-    fast phase omega t_out.
+    interpolated to t_out by cubic splines - they vary on the slow time scale - then summed with
+    the fast phase omega t_out.
     """
+    from scipy.interpolate import CubicSpline
+
     Xs = np.array([ex.harmonics_of(ex.terms(a[i] / 2 * np.exp(1j * theta[i]), order), order) for i in range(t.size)])
-    Xi = np.empty((t_out.size,) + Xs.shape[1:], dtype=complex)
-    for p in range(Xs.shape[1]):
-        for j in range(Xs.shape[2]):
-            Xi[:, p, j] = np.interp(t_out, t, Xs[:, p, j].real) + 1j * np.interp(t_out, t, Xs[:, p, j].imag)
+    Xi = CubicSpline(t, Xs, axis=0)(t_out)
     return np.einsum("tpm,tm->tp", Xi, np.exp(1j * np.outer(ex.sys.omega * t_out, ex.m)))
