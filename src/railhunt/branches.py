@@ -648,6 +648,7 @@ def run(systems, modes, order: int, settings: Settings, flange: float, v_cr: flo
         ))
     summary = dict(
         order=order, v_cr_kmh=float(v_cr), v_hopf_tracked_kmh=v_hopf, v_hopf_shadow_kmh=v_shadow,
+        flange_clearance_m=float(flange),
         v_nl_kmh=an["v_nl_kmh"],
         v_nl_definition=("lowest speed of a fold (saddle-node) with a stable side on a branch that has stable "
                          "cycles in flange contact (y_max > flange clearance)"),

@@ -66,6 +66,14 @@ def bifurcation_axes(ax, rows: list[dict], summary: dict, title: str = "", flang
         y = 0.0 if name == "A" else d.get("y_max_m", 0.0) * 1e3
         ax.plot([d["v_kmh"]], [y], **LABEL_STYLE)
         ax.annotate(name, (d["v_kmh"], y), textcoords="offset points", xytext=(4, 4), fontsize=9, weight="bold")
+    b = summary.get("labels", {}).get("B")
+    nl = (summary.get("v_nl_candidates") or [None])[0]
+    if nl is not None and (b is None or abs(b["v_kmh"] - nl["v_kmh"]) > 1e-9):
+        # the nonlinear critical speed lies on a fold of another branch than the one from A
+        ax.plot([nl["v_kmh"]], [nl["y_max_m"] * 1e3], marker="s", ms=4, mfc="w", mec="k", ls="none", zorder=5)
+        ax.annotate("$v_{nl}$", (nl["v_kmh"], nl["y_max_m"] * 1e3), textcoords="offset points", xytext=(4, -11),
+                    fontsize=8)
+    flange_m = flange_m if flange_m is not None else summary.get("flange_clearance_m")
     if flange_m:
         ax.axhline(flange_m * 1e3, color="0.6", lw=0.6, ls=":")
     ax.axvline(v_cr, color="0.5", lw=0.6, ls=":")
