@@ -740,7 +740,7 @@ properties:
             exclusiveMinimum: 0
             maximum: 1.0
             default: 0.1
-            description: RK4 step of the modulation equations (s)
+            description: output step (s) of the modulation equations (integrated by LSODA) at which the harmonics of the reconstruction are sampled
           n_phase:
             type: integer
             minimum: 8

@@ -52,16 +52,35 @@ def integrate_modulation(ex: Expansion, a0, theta0, t_end: float, dt: float, ord
     return t, Y[:, :P], Y[:, P:]
 
 
-def integrate_amplitudes(ex: Expansion, A0, t_end: float, dt: float, order: int | None = None, every: int = 1):
+def integrate_amplitudes(ex: Expansion, A0, t_end: float, dt: float, order: int | None = None, every: int = 1,
+                         method: str = "rk4", rtol: float = 1e-8, atol: float = 1e-12):
     """(t, a (T, P), theta (T, P)) from dA_n/dt = sum_k D_k A_n in complex form.
 
     The same flow as Eqs. (36b)-(36c) (A_n = (a_n/2) e^{i theta_n}), but regular where an
-    amplitude vanishes, where the polar form divides by a_n.
+    amplitude vanishes, where the polar form divides by a_n. ``method="rk4"``: fixed step dt;
+    ``"lsoda"``: scipy's automatic stiff/non-stiff switching integrator, output every dt (in
+    flange contact the slow flow is stiff - its Jacobian has eigenvalues of hundreds of 1/s - and
+    explicit RK4 needs dt << 0.01 s there).
     """
     n = int(round(t_end / dt))
     fun = lambda A: ex.terms(A, order).S.sum(axis=0)  # noqa: E731
-    Y = rk4(fun, np.asarray(A0, dtype=complex), dt, n, every)
-    t = np.arange(Y.shape[0]) * dt * every
+    A0 = np.asarray(A0, dtype=complex)
+    if method == "rk4":
+        Y = rk4(fun, A0, dt, n, every)
+        t = np.arange(Y.shape[0]) * dt * every
+    elif method == "lsoda":
+        from scipy.integrate import solve_ivp
+
+        P = A0.size
+        rhs = lambda t, y: (lambda d: np.concatenate([d.real, d.imag]))(fun(y[:P] + 1j * y[P:]))  # noqa: E731
+        t = np.arange(0, n + 1, every) * dt
+        sol = solve_ivp(rhs, (0.0, t[-1]), np.concatenate([A0.real, A0.imag]), method="LSODA", t_eval=t,
+                        rtol=rtol, atol=atol)
+        if not sol.success:
+            raise FloatingPointError(f"modulation equations: {sol.message} (t = {sol.t[-1] if sol.t.size else 0:.3f} s)")
+        Y = (sol.y[:P] + 1j * sol.y[P:]).T
+    else:
+        raise ValueError(f"method must be 'rk4' or 'lsoda', got {method!r}")
     return t, 2 * np.abs(Y), np.angle(Y)
 
 

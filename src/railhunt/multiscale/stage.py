@@ -108,6 +108,9 @@ def approximation_series(systems, v_kmh: float, a1: float, t_end: float, dt: flo
                          orders=(1, 2, 3), dt_slow: float = 0.1) -> dict:
     """y_w11(t) of the k-th approximations at v from a1, a2 = 0 (modulation equations + Eq. 36a).
 
+    The modulation equations are integrated by LSODA (stiff in flange contact), the harmonics
+    of the reconstruction are sampled every ``dt_slow`` and interpolated to the output step ``dt``.
+
     The initial physical state of each approximation (``x0_order<k>``, the equilibrium plus the
     reconstruction at t = 0) is returned so that a direct integration can start from it;
     ``y_reduced`` is the reduced system (9) integrated by RK4 from the first approximation's start.
@@ -118,7 +121,7 @@ def approximation_series(systems, v_kmh: float, a1: float, t_end: float, dt: flo
     t_out = np.arange(int(round(t_end / dt)) + 1) * dt
     for k in orders:
         ex = Expansion(sysm, k, n_phase)
-        t, a, th = integrate.integrate_amplitudes(ex, [a1 / 2, 0.0], t_end, dt_slow, k)
+        t, a, th = integrate.integrate_amplitudes(ex, [a1 / 2, 0.0], t_end, dt_slow, k, method="lsoda")
         xi = integrate.reconstruct_fine(ex, t, a, th, k, t_out)
         out[f"y_order{k}"] = 2 * np.real(xi @ sysm.phi[dofs.Y_W11, sysm.sel]) + x_eq[dofs.Y_W11]
         out[f"t_slow_order{k}"] = t
