@@ -121,7 +121,8 @@ def approximation_series(systems, v_kmh: float, a1: float, t_end: float, dt: flo
     t_out = np.arange(int(round(t_end / dt)) + 1) * dt
     for k in orders:
         ex = Expansion(sysm, k, n_phase)
-        t, a, th = integrate.integrate_amplitudes(ex, [a1 / 2, 0.0], t_end, dt_slow, k, method="lsoda")
+        t, a, th = integrate.integrate_amplitudes(ex, [a1 / 2, 0.0], t_end, dt_slow, k, method="lsoda",
+                                                  rtol=1e-6, atol=1e-10)
         xi = integrate.reconstruct_fine(ex, t, a, th, k, t_out)
         out[f"y_order{k}"] = 2 * np.real(xi @ sysm.phi[dofs.Y_W11, sysm.sel]) + x_eq[dofs.Y_W11]
         out[f"t_slow_order{k}"] = t
