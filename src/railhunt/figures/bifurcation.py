@@ -84,7 +84,7 @@ def bifurcation_axes(ax, rows: list[dict], summary: dict, title: str = "", flang
     ax.set_xlim(lo, hi)
     ax.set_xlabel("speed (km/h)")
     ax.set_ylabel("max lateral displacement $y_{w11}$ (mm)")
-    ax.legend(loc="upper left", fontsize=7)
+    ax.legend(loc="center left", fontsize=7)
 
 
 def bifurcation_figure(panels: list[tuple[list, dict, str]], flange_m: float | None = None):
