@@ -1,0 +1,230 @@
+"""Fourier coefficients on a uniform phase grid, and the exact ones of a dead-band spring.
+
+Conventions: the fast phase is theta = omega T0 on the grid theta_j = 2 pi j / N; a
+periodic g(theta) = sum_m c_m e^{i m theta} has c_m = (1/N) sum_j g(theta_j)
+e^{-i m theta_j} (``np.fft.fft(g) / N``, Eqs. 23, 28, 32 by the trapezoid rule); the
+harmonic m sits at index ``m mod N`` (FFT order); the Nyquist harmonic -N/2 is
+dropped (set to zero) so that real signals stay real.
+
+The flange force (Eq. A.15) is a dead-band spring g(s) = K (s - delta sign s) for
+|s| > delta. Its argument at order 0, s(theta) = s0 + Re(Y e^{i theta}), is a pure
+sinusoid (each physical state of xi^(0) is), so the contact intervals and the
+crossings s = +/- delta are known exactly. Products of the contact window with a
+band-limited signal are integrated exactly (:func:`windowed`), and the second
+derivative of g, K [delta(s - delta) - delta(s + delta)], acts through exact
+crossing sums (:func:`crossing_sum`). docs/multiscale.md justifies this
+distributional treatment.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+TWO_PI = 2.0 * np.pi
+
+
+_HARMONICS: dict = {}
+_TOEPLITZ_INDEX: dict = {}
+
+
+def harmonics(n: int) -> np.ndarray:
+    """Harmonic index of each FFT bin: 0, 1, ..., N/2 - 1, -N/2, ..., -1 (integers; cached, read-only)."""
+    h = _HARMONICS.get(n)
+    if h is None:
+        if n < 8 or n % 2:
+            raise ValueError(f"phase grid size must be even and >= 8, got {n}")
+        h = np.fft.fftfreq(n, 1.0 / n).round().astype(int)
+        h.flags.writeable = False
+        _HARMONICS[n] = h
+    return h
+
+
+def toeplitz_index(n: int) -> np.ndarray:
+    """Index (m - k) + N - 1 into a natural-order array over d = -(N-1)..N-1, for FFT-order m, k."""
+    ix = _TOEPLITZ_INDEX.get(n)
+    if ix is None:
+        m = harmonics(n)
+        ix = (m[:, None] - m[None, :]) + n - 1
+        ix.flags.writeable = False
+        _TOEPLITZ_INDEX[n] = ix
+    return ix
+
+
+def product_matrix(w_nat: np.ndarray, n: int) -> np.ndarray:
+    """Matrix T with (T c)_m = sum_k w(m - k) c_k (FFT order): multiplication by a function with
+    Fourier coefficients w(d), d = -(N-1)..N-1 (natural order); the Nyquist row is zeroed."""
+    T = w_nat[toeplitz_index(n)]
+    T[n // 2, :] = 0.0
+    return T
+
+
+def phase_grid(n: int) -> np.ndarray:
+    """theta_j = 2 pi j / N, j = 0..N-1."""
+    harmonics(n)
+    return TWO_PI * np.arange(n) / n
+
+
+def coefficients(g: np.ndarray) -> np.ndarray:
+    """Complex Fourier coefficients along the last axis (FFT order), Nyquist bin zeroed."""
+    c = np.fft.fft(g, axis=-1) / g.shape[-1]
+    c[..., g.shape[-1] // 2] = 0.0
+    return c
+
+
+def synthesize(c: np.ndarray) -> np.ndarray:
+    """g(theta_j) from coefficients in FFT order (inverse of :func:`coefficients`)."""
+    return np.fft.ifft(c, axis=-1) * c.shape[-1]
+
+
+def sinusoid_coefficients(s0: float, Y: complex, n: int) -> np.ndarray:
+    """Coefficients of s0 + Re(Y e^{i theta}): c_0 = s0, c_1 = Y/2, c_-1 = conj(Y)/2."""
+    c = np.zeros(n, dtype=complex)
+    c[0], c[1], c[-1] = s0, Y / 2, np.conj(Y) / 2
+    return c
+
+
+# --------------------------------------------------------------------------- dead band
+@dataclass(frozen=True)
+class Contact:
+    """Contact geometry of s(theta) = s0 + |Y| cos(theta + psi) against a dead band +/- delta.
+
+    ``intervals``: list of (start, end, sign), sign +1 where s > delta, -1 where
+    s < -delta (end > start, lengths < 2 pi). ``crossings``: (theta_c, |s'(theta_c)|,
+    sign) of every transversal crossing of s = sign * delta.
+    """
+
+    intervals: tuple
+    crossings: tuple
+
+
+def contact(s0: float, Y: complex, delta: float) -> Contact:
+    """Exact contact intervals and crossings of the order-0 argument of a dead band."""
+    r = abs(Y)
+    psi = float(np.angle(Y)) if r > 0 else 0.0
+    intervals, crossings = [], []
+    if r > 0:
+        for sign in (1, -1):
+            # s > delta  <=>  cos(theta + psi) > (delta - s0)/r;  s < -delta  <=>  cos(..) < (-delta - s0)/r
+            c = (sign * delta - s0) / r
+            if sign * c >= 1.0:  # never reaches the flange on this side
+                continue
+            if sign * c <= -1.0:  # in contact over the whole cycle
+                intervals.append((0.0, TWO_PI, sign))
+                continue
+            half = np.arccos(c)  # in (0, pi)
+            if sign > 0:
+                start, end = -psi - half, -psi + half
+            else:
+                start, end = -psi + half, -psi + TWO_PI - half
+            intervals.append((start, end, sign))
+            slope = r * np.sqrt(max(1.0 - c * c, 0.0))
+            crossings += [(start, slope, sign), (end, slope, sign)]
+    return Contact(tuple(intervals), tuple(crossings))
+
+
+def _window_weights(intervals, n: int) -> np.ndarray:
+    """w(d) = (1/2 pi) int_I e^{-i d theta} d theta for d = -(N-1)..N-1 (natural order), one row per interval."""
+    d = np.arange(-(n - 1), n)
+    st = np.array([iv[0] for iv in intervals])[:, None]
+    en = np.array([iv[1] for iv in intervals])[:, None]
+    dd = np.where(d == 0, 1, d)[None, :]
+    w = (np.exp(-1j * dd * en) - np.exp(-1j * dd * st)) / (-1j * dd * TWO_PI)
+    w[:, n - 1] = ((en - st) / TWO_PI)[:, 0]
+    return w
+
+
+class Window:
+    """The contact window 1_I(theta) of a dead band on an N-point harmonic set (transform cached)."""
+
+    def __init__(self, geo: Contact, n: int):
+        self.geo, self.n = geo, n
+        self.empty = not geo.intervals
+        self._T = None
+        if not self.empty:
+            # per-interval transforms: their sum is the window, their signed sum serves the offsets
+            parts = _window_weights(geo.intervals, n)
+            self.w = parts.sum(axis=0)
+            ws = (np.array([iv[2] for iv in geo.intervals])[:, None] * parts).sum(axis=0)
+            self.signed = np.fft.ifftshift(ws[n // 2 - 1 : n // 2 - 1 + n])  # d = m = -N/2 .. N/2-1
+
+    @property
+    def T(self) -> np.ndarray:
+        """Product matrix of the window on the N harmonics (built on first use)."""
+        if self._T is None:
+            self._T = product_matrix(self.w, self.n)
+        return self._T
+
+    def apply(self, c: np.ndarray) -> np.ndarray:
+        """Fourier coefficients of 1_I(theta) g(theta) for g = sum_k c_k e^{ik theta} (FFT order, exact)."""
+        if self.empty:
+            return np.zeros(self.n, dtype=complex)
+        return np.einsum("mk,k->m", self.T, c)
+
+
+def windowed(c: np.ndarray, intervals) -> np.ndarray:
+    """Fourier coefficients of 1_I(theta) g(theta), g = sum_k c_k e^{ik theta} band-limited.
+
+    Exact for the band-limited g: G_m = sum_k c_k w(m - k) with the closed-form window
+    transform w. Input and output in FFT order, length N (Nyquist bin zeroed).
+    """
+    return Window(Contact(tuple(intervals), ()), c.shape[-1]).apply(c)
+
+
+def crossing_sum(values: np.ndarray, crossings, n: int) -> np.ndarray:
+    """(1/2 pi) sum_c values_c e^{-i m theta_c} / |s'(theta_c)|: Fourier coefficients of
+    sum_c values(theta) delta(s(theta) - s_c), in FFT order."""
+    m = harmonics(n)
+    out = np.zeros(n, dtype=complex)
+    for v, (th, slope, _) in zip(values, crossings):
+        if slope <= 0:
+            raise ValueError(f"grazing contact (|s'| = {slope:.3e} at theta = {th:.6f}): the crossing sum is singular")
+        out += v * np.exp(-1j * m * th) / (TWO_PI * slope)
+    out[n // 2] = 0.0
+    return out
+
+
+def dead_band_force(s0: float, Y: complex, K: float, delta: float, n: int, window: Window | None = None) -> np.ndarray:
+    """Exact Fourier coefficients of K (s - delta sign s) 1{|s| > delta} for s = s0 + Re(Y e^{i theta}).
+
+    On each contact interval the force is the trigonometric polynomial
+    K (s0 -/+ delta + Re(Y e^{i theta})), integrated exactly (the describing function
+    of the dead band and all its higher harmonics up to N/2).
+    """
+    window = Window(contact(s0, Y, delta), n) if window is None else window
+    if window.empty:
+        return np.zeros(n, dtype=complex)
+    out = window.apply(sinusoid_coefficients(s0, Y, n)) - delta * window.signed
+    out[n // 2] = 0.0
+    return K * out
+
+
+def dead_band_values(s: np.ndarray, K: float, delta: float) -> np.ndarray:
+    """Pointwise dead-band force K (s - delta sign s) for |s| > delta, else 0 (Eq. A.15)."""
+    return K * (s - np.clip(s, -delta, delta))
+
+
+def smoothed_dead_band(s: np.ndarray, K: float, delta: float, width: float):
+    """The dead band convolved with a Gaussian of standard deviation ``width``, and its two derivatives.
+
+    g = K [R(s - delta) - R(-s - delta)] with the ramp R(x) = max(x, 0); the
+    smoothed ramp is R_w(x) = x Phi(x/w) + w phi(x/w), R_w' = Phi(x/w),
+    R_w'' = phi(x/w)/w. Returns (g_w, g_w', g_w'').
+    """
+    from scipy.special import ndtr
+
+    xp, xm = (s - delta) / width, (-s - delta) / width
+    g = np.zeros_like(s)
+    g1 = np.zeros_like(s)
+    g2 = np.zeros_like(s)
+    for x, sgn in ((xp, 1.0), (xm, -1.0)):
+        # R_w(x) = w (x Phi(x) + phi(x)); beyond 9 widths inside the clearance everything is < 1e-19
+        near = x > -9.0
+        xn = x[near]
+        ph = np.exp(-0.5 * xn * xn) / np.sqrt(TWO_PI)
+        P = ndtr(xn)
+        g[near] += sgn * K * width * (xn * P + ph)
+        g1[near] += K * P
+        g2[near] += sgn * K * ph / width
+    return g, g1, g2
