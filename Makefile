@@ -5,6 +5,9 @@ PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 CORES  ?= 2
+# small dense products only: one BLAS thread per process (see workflow/Snakefile)
+export OPENBLAS_NUM_THREADS ?= 1
+export OMP_NUM_THREADS ?= 1
 
 .PHONY: setup reproduce test smoke calibrate paper clean-results
 

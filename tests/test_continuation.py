@@ -427,3 +427,16 @@ def test_branches_agree_with_independent_root_counts():
     for f in folds:
         below, above = (coexisting_counts(bs, f.lam + e)["total"] for e in (-1e-5, 1e-5))
         assert above - below == (2 if f.info["turn"] == "min" else -2)
+
+
+def test_on_branch_of_a_one_point_branch_does_not_raise():
+    """A branch of a single point has no segment: a far solution is simply not on it."""
+    from railhunt.continuation import Branch, Problem
+    from railhunt.continuation.multi import on_branch
+
+    prob = Problem(residual=lambda u, lam: np.array([u[0] - lam]))
+    b = Branch(lam=np.array([0.0]), u=np.array([[0.0]]), stable=np.array([True]),
+               eigenvalues=np.array([[-1.0 + 0j]]), monitor=np.array([0.0]),
+               point_type=np.array(["regular"]), special=[], failed=[])
+    assert on_branch(prob, b, [0.0], 0.0)
+    assert not on_branch(prob, b, [1.0], 1.0)

@@ -46,3 +46,18 @@ def test_macro_names_are_letters_only():
         name = report._macro_name(p.key)
         assert name.isalpha(), name
     assert len({report._macro_name(p.key) for p in report.PUBLISHED}) == len(report.PUBLISHED)
+
+
+def test_result_files_are_ordinary_readable_files(tmp_path):
+    """Atomic writes go through mkstemp (mode 0600): the final file must honour the umask instead."""
+    import os
+    import stat
+
+    from railhunt.io import write_json
+
+    f = tmp_path / "x.json"
+    write_json(f, {"a": 1})
+    mode = stat.S_IMODE(os.stat(f).st_mode)
+    mask = os.umask(0)
+    os.umask(mask)
+    assert mode == 0o666 & ~mask

@@ -65,10 +65,10 @@ def on_branch(problem: Problem, branch: Branch, u, lam: float, tol: float = 1e-5
     d, i = distance_to_branch(problem, branch, u, lam)
     if d <= tol:
         return True
-    if i < 0:
+    pairs = dict(branch.segments())
+    if i < 0 or i not in pairs:  # no segment to compare with (e.g. a one-point branch): the distance decides
         return False
     sc = Scaled(problem, len(u))
-    pairs = dict(branch.segments())
     j = pairs[i]
     Xa = sc.X(branch.u[i], branch.lam[i])
     Xb = sc.X(branch.u[j], branch.lam[j])
