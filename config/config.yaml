@@ -202,3 +202,16 @@ branches:                  # steady states of the modulation equations (39a)-(39
   xtol: 1.0e-6
   dedup_tol: 1.0e-3
   fold_tol_kmh: 0.01
+
+validate:                    # the asymptotic branches against direct integration (Sec. 6.2)
+  order: 2                   # approximation whose steady states are checked (the paper's choice)
+  check_s: 30.0              # simulated time of each stability check (s)
+  stay_tol_rel: 0.15         # "stays": final wheelset amplitudes within 15 % of the start's
+  sample_step_kmh: 25.0      # branch points checked every 25 km/h
+  newton_tol: 1.0e-7         # refinement of the interpolated steady states
+  examples: 3                # Figs. 5 and 6: stable and unstable states shown
+  table1:
+    case: II
+    creep: heuristic
+    speeds_kmh: [525.5, 550.0]        # the speeds of the paper's Table 1
+    paper_range_kmh: [480.0, 641.0]   # the paper's nonlinear and linear critical speeds around them (issue 5)

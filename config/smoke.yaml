@@ -42,3 +42,7 @@ branches:
   ds_max: 2.0
   max_steps: 60
   diagnostics_order: 1
+validate:                    # a few points, short checks
+  check_s: 5.0
+  sample_step_kmh: 150.0
+  examples: 1

@@ -22,7 +22,7 @@ def test_comparison_rows_pair_published_and_computed(tmp_path):
     _write(run, "I", "linear", "linear", _lin(377.004, 1.4974))
     _write(run, "I", "heuristic", "linear", _lin(368.18, 1.469))
     _write(run, "I", "linear", "bifurcation_order2", {"v_nl_kmh": 301.5, "n_branches": 2,
-                                                      "max_coexisting_below_v_cr": {"stable": 1, "unstable": 2}})
+                                                      "coexisting_below_v_cr": {"total": 3, "stable": 1, "unstable": 2}})
     res = report.collect(run)
     rows = {r["key"]: r for r in report.comparison_rows(res)}
     assert rows["v_cr/I/linear"]["paper"] == "377" and rows["v_cr/I/linear"]["ours"] == "377.00"
@@ -30,6 +30,7 @@ def test_comparison_rows_pair_published_and_computed(tmp_path):
     assert rows["v_nl/I/linear"]["paper"] == "withheld" and rows["v_nl/I/linear"]["ours"] == "301.50"
     assert "checked independently" in rows["v_nl/I/linear"]["note"]
     assert rows["branches/I/linear"]["difference"] == "-1"
+    assert rows["coexist/I/linear"]["difference"] == "-5"
     assert rows["coexist/I/linear"]["ours"] == "3" and rows["coexist_stable/I/linear"]["ours"] == "1"
     assert "not computed" in rows["v_cr/II/linear"]["note"]
     tex = report.render_tex(res, list(rows.values()))

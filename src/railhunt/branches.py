@@ -580,6 +580,24 @@ def read_csv(path) -> list[dict]:
 
 
 # --------------------------------------------------------------------------- the vehicle stage
+def steady_problems(systems, order: int, settings: Settings, monitor_index: int = dofs.Y_W11) -> dict:
+    """The steady-state problems of the k-th approximation in each chart ({pivot: SteadyProblem}).
+
+    The monitor is max |x_monitor| over the phase, equilibrium value included (y_max of the tables).
+    """
+    v_range = tuple(settings.v_range_kmh)
+    P = systems(0.5 * (v_range[0] + v_range[1])).n_pairs
+
+    def offset(v):
+        x_eq = systems(v).info.get("x_eq")
+        return 0.0 if x_eq is None else x_eq[monitor_index]
+
+    mk = lambda pivot: steady.SteadyProblem(  # noqa: E731
+        systems, order, settings.n_phase, pivot, settings.a_scale_m, settings.a_min_m, monitor_index,
+        settings.lam_scale_kmh, offset=offset, fine=settings.fine_grid)
+    return {0: mk(0), 1: mk(1)} if P > 1 else {0: mk(0)}
+
+
 def run(systems, modes, order: int, settings: Settings, flange: float, v_cr: float, log=None,
         monitor_index: int = dofs.Y_W11) -> tuple[list, dict]:
     """All branches of the k-th approximation for one case and creep law.
@@ -594,15 +612,7 @@ def run(systems, modes, order: int, settings: Settings, flange: float, v_cr: flo
     t0 = time.perf_counter()
     v_range = tuple(settings.v_range_kmh)
     P = systems(0.5 * (v_range[0] + v_range[1])).n_pairs
-
-    def offset(v):
-        x_eq = systems(v).info.get("x_eq")
-        return 0.0 if x_eq is None else x_eq[monitor_index]
-
-    mk = lambda pivot: steady.SteadyProblem(  # noqa: E731
-        systems, order, settings.n_phase, pivot, settings.a_scale_m, settings.a_min_m, monitor_index,
-        settings.lam_scale_kmh, offset=offset, fine=settings.fine_grid)
-    problems = {0: mk(0), 1: mk(1)} if P > 1 else {0: mk(0)}
+    problems = steady_problems(systems, order, settings, monitor_index)
     v_hopf = equilibrium_hopf_speeds(modes, v_range, 0)
     v_shadow = equilibrium_hopf_speeds(modes, v_range, 1) if P > 1 else []
     seeds, seed_errors, hopf_log = [], [], {}

@@ -181,6 +181,15 @@ def _semantic_checks(cfg: dict) -> None:
                 raise ConfigError(f"config error: study.{axis}.key = {key!r}: a derived value cannot be varied")
         if st["x"]["key"] == st["y"]["key"]:
             raise ConfigError(f"config error: study: x and y vary the same key {st['x']['key']!r}")
+    t1 = cfg.get("validate", {}).get("table1")
+    if t1:
+        if t1["case"] not in cfg.get("analysis", {}).get("cases", []):
+            raise ConfigError(f"config error: validate.table1.case = {t1['case']!r}: not among analysis.cases")
+        if t1["creep"] not in cfg.get("analysis", {}).get("creep_laws", []):
+            raise ConfigError(f"config error: validate.table1.creep = {t1['creep']!r}: not among analysis.creep_laws")
+        lo, hi = t1["paper_range_kmh"]
+        if not hi > lo:
+            raise ConfigError(f"config error: validate.table1.paper_range_kmh = {[lo, hi]!r}: upper must exceed lower")
     cal = cfg.get("calibration", {})
     if cal and cal.get("case") not in cfg.get("cases", {}):
         raise ConfigError(f"config error: calibration.case = {cal.get('case')!r}: not defined under 'cases'")

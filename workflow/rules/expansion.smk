@@ -36,6 +36,9 @@ rule fig03:
     input:
         linear="results/{run}/I/linear/approx_vcr.npz",
         heuristic="results/{run}/I/heuristic/approx_vcr.npz",
+        **({"direct_linear": "results/{run}/I/linear/sim/hopf.npz",
+            "direct_heuristic": "results/{run}/I/heuristic/sim/hopf.npz"}
+           if "hopf" in config["simulate"]["runs"] else {}),
         lib=lib("figures/__init__.py", "figures/spectra.py"),
     output:
         pdf=report("results/{run}/figures/fig03.pdf", category="Multiple scales"),

@@ -76,6 +76,7 @@ rule fig04:
                    name=FIG04["run"]),
         summary=expand("results/{{run}}/{case}/{creep}/sim/{name}.json", case=FIG04["case"], creep=CREEPS,
                        name=FIG04["run"]),
+        approx=expand("results/{{run}}/{case}/{creep}/validation_traj.npz", case=FIG04["case"], creep=CREEPS),
         lib=lib("figures/__init__.py", "figures/phase.py", "simulate/runs.py"),
     output:
         pdf=report("results/{run}/figures/fig04.pdf", category="Simulation"),

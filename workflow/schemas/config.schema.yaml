@@ -18,6 +18,7 @@ required:
 - orbits
 - expansion
 - branches
+- validate
 $defs:
   study_axis:
     type: object
@@ -1312,3 +1313,34 @@ properties:
         maximum: 3
         default: 3
         description: order up to which the sizes of the successive orders are measured at each branch point
+  validate:
+    type: object
+    additionalProperties: false
+    required: [table1]
+    description: the asymptotic branches against direct integration of the full model
+    properties:
+      order: {type: integer, minimum: 1, maximum: 3, default: 2, description: approximation whose steady states are checked (1)}
+      check_s: {type: number, exclusiveMinimum: 0, maximum: 3600, default: 30.0, description: simulated time of each stability check (s)}
+      stay_tol_rel: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.15, description: largest relative change of the wheelset amplitudes that counts as staying (1)}
+      sample_step_kmh: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 25.0, description: spacing of the checked speeds on every branch (km/h)}
+      newton_tol: {type: number, exclusiveMinimum: 0, maximum: 1.0e-2, default: 1.0e-7, description: Newton tolerance of the refined steady states (1/s)}
+      examples: {type: integer, minimum: 0, maximum: 10, default: 3, description: stable and unstable states shown in Figs. 5 and 6 (1)}
+      table1:
+        type: object
+        additionalProperties: false
+        required: [case, creep, speeds_kmh, paper_range_kmh]
+        description: the paper's Table 1
+        properties:
+          case: {type: string, description: case of the table}
+          creep: {enum: [linear, heuristic], description: creep law of the table}
+          speeds_kmh:
+            type: array
+            minItems: 1
+            items: {type: number, exclusiveMinimum: 0, maximum: 2000}
+            description: the paper's speeds (km/h)
+          paper_range_kmh:
+            type: array
+            minItems: 2
+            maxItems: 2
+            items: {type: number, exclusiveMinimum: 0, maximum: 2000}
+            description: the paper's nonlinear and linear critical speeds that bracket them; our speeds at the same relative place are added (km/h)

@@ -21,4 +21,11 @@ with stage_log(sm.log[0], "fig04", inputs=list(sm.input.npz)):
             "approach": (rec[:, names.index("y_w11")], rec[:, names.index("d_y_w11")]),
             "title": f"({'ab'[k] if k < 2 else k}) {creep} creep, Case {sm.params.case}, {s['v_kmh']:.1f} km/h{flag}",
         })
-    save(phase_portraits(panels), sm.output.pdf)
+    # the first and second approximations' cycles at the same speed (validate stage), dashed
+    extra = {}
+    for creep, npz in zip(sm.params.creeps, sm.input.approx):
+        a = np.load(npz)
+        extra[creep] = [{"y": a[f"approx{k}_y"], "dy": a[f"approx{k}_dy"], "label": f"approximation {k}",
+                         "ls": "--" if k == 2 else ":", "color": f"C{k}"}
+                        for k in (1, 2) if f"approx{k}_y" in a.files]
+    save(phase_portraits(panels, extra=extra), sm.output.pdf)

@@ -30,10 +30,20 @@ def spectrum_db(t: np.ndarray, y: np.ndarray, t_skip: float = 0.0) -> tuple[np.n
 
 
 def direct_lateral(d) -> tuple[np.ndarray, np.ndarray]:
-    """(t, y_w11) of a direct-integration record (arrays t and x: (T, 62) states or (T,) y_w11)."""
-    t, x = np.asarray(d["t"], float), np.asarray(d["x"], float)
-    y = x[:, dofs.Y_W11] if x.ndim == 2 else x
-    return t, y
+    """(t, y_w11) of a direct-integration record.
+
+    Either arrays ``t`` and ``x`` ((T, 62) states or (T,) y_w11), or the simulate stage's NPZ: the converged
+    cycles ``tail_t``/``tail_x`` when present (the spectrum of the settled motion), else ``t`` with the
+    recorded components ``rec``/``rec_names``.
+    """
+    files = getattr(d, "files", d.keys())
+    if "x" in files:
+        t, x = np.asarray(d["t"], float), np.asarray(d["x"], float)
+        return t, (x[:, dofs.Y_W11] if x.ndim == 2 else x)
+    if "tail_x" in files and len(d["tail_t"]) > 8:
+        return np.asarray(d["tail_t"], float), np.asarray(d["tail_x"], float)[:, dofs.Y_W11]
+    names = [str(n) for n in d["rec_names"]]
+    return np.asarray(d["t"], float), np.asarray(d["rec"], float)[:, names.index("y_w11")]
 
 
 def spectra_figure(approx: dict, direct: dict | None = None, orders=(1, 2, 3), f_max_hz: float = 10.0,

@@ -1,0 +1,44 @@
+"""Which case parameter drives the difference between the cases' hunting speeds.
+
+For each pair of cases (a, b) and each case key k (the dampings C_pz, C_sx, C_sy, C_sz), the linear critical
+speed of case a with k set to case b's value: a one-at-a-time sensitivity that says which damper moves v_cr.
+"""
+
+from __future__ import annotations
+
+import copy
+
+from . import config as rh_config
+from . import linear, params
+
+
+def swap_one(cfg: dict, case: str, other: str, key: str) -> dict:
+    """Config with ``cases[case][key]`` replaced by ``cases[other][key]`` (validated again)."""
+    out = copy.deepcopy(cfg)
+    out["cases"][case][key] = dict(out["cases"][other][key])
+    return rh_config.validate(out)
+
+
+def one_at_a_time(model, cfg: dict, grid_kmh, settings: dict) -> dict:
+    """v_cr of every case, and of every case with one case key swapped for each other case's value."""
+    cases = list(cfg["analysis"]["cases"])
+    out = {"base": {}, "swapped": []}
+    for c in cases:
+        out["base"][c] = linear.run_linear(model, params.case_vector(cfg, c), grid_kmh, settings)["summary"]["v_cr_kmh"]
+    for c in cases:
+        for o in cases:
+            if o == c:
+                continue
+            for key in params.CASE_KEYS:
+                if cfg["cases"][c][key]["value"] == cfg["cases"][o][key]["value"]:
+                    continue
+                sw = swap_one(cfg, c, o, key)
+                try:
+                    v = linear.run_linear(model, params.case_vector(sw, c), grid_kmh, settings)["summary"]["v_cr_kmh"]
+                    err = None
+                except linear.ConvergenceError as e:
+                    v, err = None, str(e)
+                out["swapped"].append({"case": c, "key": key, "value": cfg["cases"][o][key]["value"], "from_case": o,
+                                       "v_cr_kmh": v, "change_kmh": None if v is None else v - out["base"][c],
+                                       "error": err})
+    return out

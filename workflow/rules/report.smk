@@ -1,0 +1,74 @@
+# Stages `report` (report.md beside the paper's numbers, the TeX sources of the paper) and `paper` (the PDF).
+FIGS = ["fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10"]
+EXTRA_FIGS = [f"rootlocus_{c}_{k}" for c in CASES for k in CREEPS] + [f"orbits_{c}_{k}" for c in CASES for k in CREEPS]
+
+
+def _report_inputs(wc):
+    d = {"sensitivity": f"results/{wc.run}/sensitivity.json",
+         "table1": f"results/{wc.run}/{T1['case']}/{T1['creep']}/table1.csv"}
+    for c in CASES:
+        for k in CREEPS:
+            for name in ("linear", "ramp", "orbits", "validation", "expansion"):
+                d[f"{name}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/{name}.json"
+            for o in config["branches"]["orders"]:
+                d[f"bif{o}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/bifurcation_order{o}.json"
+    for f in FIGS + EXTRA_FIGS:
+        d[f"png_{f}"] = f"results/{wc.run}/figures/{f}.png"
+    return d
+
+
+rule report:
+    input:
+        unpack(_report_inputs),
+        lib=lib("report.py"),
+    output:
+        md=report("results/{run}/report.md", category="Report"),
+        numbers="results/{run}/paper/numbers.tex",
+        results="results/{run}/paper/results.tex",
+        conclusions="results/{run}/paper/conclusions.tex",
+    params:
+        parameters=lambda wc: config["parameters"],
+        cases=CASES,
+        creeps=CREEPS,
+        figures=FIGS + EXTRA_FIGS,
+    log:
+        "logs/{run}/report.log",
+    script:
+        "../scripts/report.py"
+
+
+rule paper_sources:
+    """paper/generated/: the numbers, generated sections and figures that paper/ms.tex includes."""
+    input:
+        numbers=f"results/{RUN}/paper/numbers.tex",
+        results=f"results/{RUN}/paper/results.tex",
+        conclusions=f"results/{RUN}/paper/conclusions.tex",
+        figures=[f"results/{RUN}/figures/{f}.pdf" for f in FIGS + ["rootlocus_I_linear"]],
+    output:
+        numbers="paper/generated/numbers.tex",
+        results="paper/generated/results.tex",
+        conclusions="paper/generated/conclusions.tex",
+        figures=[f"paper/generated/figures/{f}.pdf" for f in FIGS + ["rootlocus_I_linear"]],
+    run:
+        import shutil
+
+        for src, dst in zip([input.numbers, input.results, input.conclusions] + list(input.figures),
+                            [output.numbers, output.results, output.conclusions] + list(output.figures)):
+            Path(dst).parent.mkdir(parents=True, exist_ok=True)
+            tmp = Path(dst).with_name("." + Path(dst).name + ".tmp")
+            shutil.copyfile(src, tmp)
+            tmp.replace(dst)
+
+
+rule paper:
+    """paper/ms.pdf with latexmk (needs a TeX installation; see the README). Not part of `all`."""
+    input:
+        tex="paper/ms.tex",
+        generated=rules.paper_sources.output,
+    output:
+        "paper/ms.pdf",
+    log:
+        "logs/paper_latexmk.log",
+    shell:
+        "command -v latexmk >/dev/null || {{ echo 'paper: latexmk not found; install TeX (README: TeX)' >&2; exit 1; }}; "
+        "latexmk -pdf -interaction=nonstopmode -halt-on-error -cd {input.tex} > {log} 2>&1"

@@ -1,0 +1,102 @@
+# Stage `validate`: the asymptotic branches against direct integration of the full model (Sec. 6.2):
+# stability of branch points, Table 1, Figs. 5 and 6, v_nl of the approximations against the ramp.
+VAL = config["validate"]
+T1 = VAL["table1"]
+VAL_LIB = lib("validate.py", "branches.py", "multiscale/__init__.py", "multiscale/steady.py",
+              "multiscale/expansion.py", "multiscale/vehicle.py", "multiscale/stage.py", "multiscale/system.py",
+              "multiscale/fourier.py", "continuation/newton.py") + SIM_LIB
+
+
+def _val_inputs(wc):
+    d = {
+        "manifest": f"results/{wc.run}/model/{wc.creep}/manifest.json",
+        "linear": f"results/{wc.run}/{wc.case}/{wc.creep}/linear.json",
+        "modes": f"results/{wc.run}/{wc.case}/{wc.creep}/modes.npz",
+        "ramp": f"results/{wc.run}/{wc.case}/{wc.creep}/ramp.json",
+    }
+    for k in config["branches"]["orders"]:
+        d[f"bif{k}"] = f"results/{wc.run}/{wc.case}/{wc.creep}/bifurcation_order{k}.json"
+        d[f"csv{k}"] = f"results/{wc.run}/{wc.case}/{wc.creep}/branches_order{k}.csv"
+    if "hopf" in SIM_RUNS:
+        d["hopf_sim"] = f"results/{wc.run}/{wc.case}/{wc.creep}/sim/hopf.json"
+        d["hopf_npz"] = f"results/{wc.run}/{wc.case}/{wc.creep}/sim/hopf.npz"
+    return d
+
+
+rule validate:
+    input:
+        unpack(_val_inputs),
+        lib=VAL_LIB,
+    output:
+        json="results/{run}/{case}/{creep}/validation.json",
+        traj="results/{run}/{case}/{creep}/validation_traj.npz",
+    params:
+        parameters=case_parameters,
+        settings=lambda wc: VAL,
+        simulate=lambda wc: sim_settings(),
+        branches=lambda wc: config["branches"],
+        expansion=lambda wc: config["expansion"],
+    log:
+        "logs/{run}/validate_{case}_{creep}.log",
+    script:
+        "../scripts/validate.py"
+
+
+rule table1:
+    """The paper's Table 1 for our model (the configured case, by default Case II with heuristic creep)."""
+    input:
+        manifest=f"results/{{run}}/model/{T1['creep']}/manifest.json",
+        linear=f"results/{{run}}/{T1['case']}/{T1['creep']}/linear.json",
+        modes=f"results/{{run}}/{T1['case']}/{T1['creep']}/modes.npz",
+        csv1=f"results/{{run}}/{T1['case']}/{T1['creep']}/branches_order1.csv",
+        csv2=f"results/{{run}}/{T1['case']}/{T1['creep']}/branches_order2.csv",
+        bif2=f"results/{{run}}/{T1['case']}/{T1['creep']}/bifurcation_order2.json",
+        lib=VAL_LIB,
+    output:
+        report(f"results/{{run}}/{T1['case']}/{T1['creep']}/table1.csv", category="Validation"),
+    params:
+        parameters=lambda wc: rh_params.resolve(config["parameters"], config["cases"][T1["case"]]),
+        settings=lambda wc: VAL,
+        simulate=lambda wc: sim_settings(),
+        branches=lambda wc: config["branches"],
+        expansion=lambda wc: config["expansion"],
+    log:
+        "logs/{run}/table1.log",
+    script:
+        "../scripts/table1.py"
+
+
+rule fig05_06:
+    """Figs. 5 and 6: direct integrations started on three stable and three unstable steady states."""
+    input:
+        json=f"results/{{run}}/{T1['case']}/{T1['creep']}/validation.json",
+        traj=f"results/{{run}}/{T1['case']}/{T1['creep']}/validation_traj.npz",
+        lib=lib("figures/__init__.py", "figures/validation.py"),
+    output:
+        pdf5=report("results/{run}/figures/fig05.pdf", category="Validation"),
+        png5="results/{run}/figures/fig05.png",
+        pdf6=report("results/{run}/figures/fig06.pdf", category="Validation"),
+        png6="results/{run}/figures/fig06.png",
+    params:
+        case=T1["case"],
+        creep=T1["creep"],
+    log:
+        "logs/{run}/fig05_06.log",
+    script:
+        "../scripts/fig05_06.py"
+
+
+rule sensitivity:
+    """One-at-a-time swap of the case dampings: which one moves the hunting speed (linear creep)."""
+    input:
+        manifest="results/{run}/model/linear/manifest.json",
+        lib=lib("sensitivity.py", "linear.py") + MODEL_LIB,
+    output:
+        "results/{run}/sensitivity.json",
+    params:
+        cfg=lambda wc: {k: config[k] for k in ("parameters", "cases", "analysis", "linear")},
+        grid_kmh=lambda wc: grid(config["linear"]["rootlocus_kmh"]),
+    log:
+        "logs/{run}/sensitivity.log",
+    script:
+        "../scripts/sensitivity.py"

@@ -1,0 +1,46 @@
+"""Stage `table1`: the paper's Table 1 for our model (thin wrapper)."""
+import csv
+import io
+from pathlib import Path
+
+import numpy as np
+
+from railhunt import branches, params, validate
+from railhunt.io import atomic_write_text, read_json
+from railhunt.model import compiled
+from railhunt.multiscale import stage
+from railhunt.simulate import Settings
+from railhunt.stagelog import stage_log
+
+sm = snakemake  # noqa: F821
+t1 = sm.params.settings["table1"]
+case, creep = t1["case"], t1["creep"]
+p = params.vector(sm.params.parameters)
+vs = validate.ValidateSettings.from_config(dict(sm.params.settings))
+sim = Settings.from_config(dict(sm.params.simulate))
+bst = branches.Settings.from_config(dict(sm.params.branches))
+ex = dict(sm.params.expansion)
+bst.flange_width_m = ex.get("flange_width_m", bst.flange_width_m)
+bst.fine_grid = ex.get("fine_grid", bst.fine_grid)
+ph = params.param_hash(p, creep, t1, sm.params.simulate)
+with stage_log(sm.log[0], "table1", case=case, creep=creep, param_hash=ph, table1=t1) as log:
+    model = compiled.load(creep, Path(sm.input.manifest).parent)
+    systems, _ = stage.systems_from_table(model, p, dict(np.load(sm.input.modes)), ex)
+    problems = {k: branches.steady_problems(systems, k, bst) for k in (1, 2)}
+    rows = {1: branches.read_csv(sm.input.csv1), 2: branches.read_csv(sm.input.csv2)}
+    v_cr = read_json(sm.input.linear)["v_cr_kmh"]
+    v_nl = read_json(sm.input.bif2)["v_nl_kmh"]
+    speeds = [(f"paper {v:g}", float(v)) for v in t1["speeds_kmh"]]
+    if v_nl is not None:
+        lo, hi = t1["paper_range_kmh"]
+        rel = validate.relative_speeds(t1["speeds_kmh"], lo, hi, v_nl, v_cr)
+        speeds += [(f"relative to {v:g}", float(r)) for v, r in zip(t1["speeds_kmh"], rel)]
+    else:
+        log.warning("no nonlinear critical speed of the second approximation: the relative speeds are omitted")
+    table = validate.table1(model, p, rows, problems, speeds, sim, vs, log=log.info)
+    buf = io.StringIO()
+    buf.write(f"# param_hash {ph}; case {case}, {creep} creep; v_cr {v_cr:.3f} km/h, v_nl (order 2) {v_nl}\n")
+    w = csv.DictWriter(buf, fieldnames=list(validate.TABLE1_COLUMNS), lineterminator="\n", extrasaction="ignore")
+    w.writeheader()
+    w.writerows(table)
+    atomic_write_text(sm.output[0], buf.getvalue())
