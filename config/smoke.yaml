@@ -32,7 +32,7 @@ expansion:
                 depths: [1.2]}
   fig3: {a1_m: 0.0095, t_end_s: 5.0, dt_s: 0.05, dt_slow_s: 0.25, n_phase: 32}
 branches:
-  orders: [1]
+  orders: [1, 2]
   v_range_kmh: [300.0, 460.0]
   n_phase: 32
   seed_speeds_kmh: [420.0]

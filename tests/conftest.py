@@ -52,10 +52,16 @@ def _quiet_numpy():
 
 
 @pytest.fixture(scope="session")
-def smoke_linear_dir(tmp_path_factory):
-    """A scratch workdir where the smoke overlay has run the model and linear stages."""
-    from .workflow_utils import LINEAR_TARGETS, snakemake
+def smoke_dir(tmp_path_factory):
+    """A scratch workdir where the smoke overlay has run the whole default DAG (rule all)."""
+    from .workflow_utils import snakemake
 
-    d = tmp_path_factory.mktemp("smoke_linear")
-    snakemake(d, *LINEAR_TARGETS)
+    d = tmp_path_factory.mktemp("smoke")
+    snakemake(d)
     return d
+
+
+@pytest.fixture(scope="session")
+def smoke_linear_dir(smoke_dir):
+    """A workdir where (at least) the model and linear stages of the smoke overlay have run."""
+    return smoke_dir

@@ -32,25 +32,33 @@ def _complete(path):
         return False
 
 
-def test_kill_9_mid_stage_then_rerun_completes(tmp_path, smoke_linear_dir):
+def test_kill_9_mid_stage_then_rerun_completes_identically(tmp_path, smoke_dir):
+    """kill -9 of the whole smoke DAG mid-stage; the same command completes it with the same numbers.
+
+    The comparison with the uninterrupted run of the fixture is also the determinism test of the pipeline.
+    """
     cmd = [sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "-d", str(tmp_path), "--cores", "2",
-           *LINEAR_TARGETS, "--configfile", str(SMOKE)]
+           "--configfile", str(SMOKE)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    # wait until a stage is under way (its log exists), then kill the whole process group
-    deadline = time.time() + 120
+    # wait until the model stage is done and later stages are under way, then kill the process group
+    deadline = time.time() + 240
     logs = tmp_path / "logs" / "smoke"
-    while time.time() < deadline and not (logs.exists() and any(logs.glob("model_*.log"))):
+    while time.time() < deadline and not (logs.exists() and any(logs.glob("linear_*.log"))):
         time.sleep(0.2)
-    time.sleep(2.0)
+    time.sleep(4.0)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     assert proc.returncode == -signal.SIGKILL
     results = tmp_path / "results"
     finished = [f for f in results.rglob("*") if f.is_file() and not f.name.startswith(".")] if results.exists() else []
     assert all(_complete(f) for f in finished), [f for f in finished if not _complete(f)]
-    assert not all((tmp_path / t).exists() for t in LINEAR_TARGETS)  # it really was interrupted
-    # the same command completes the work (the workflow profile sets rerun-incomplete)
-    snakemake(tmp_path, *LINEAR_TARGETS)
+    assert not (tmp_path / "results/smoke/report.md").exists()  # it really was interrupted
+    # the same command completes the work (the workflow profile sets rerun-incomplete and nolock)
+    snakemake(tmp_path)
     assert all((tmp_path / t).exists() for t in LINEAR_TARGETS)
     # and gives the same numbers as an uninterrupted run: results are deterministic
-    assert result_numbers(tmp_path) == result_numbers(smoke_linear_dir)
+    got = result_numbers(tmp_path)
+    ref = {k: v for k, v in result_numbers(smoke_dir).items() if not k.startswith("smoke/study/")}
+    assert set(got) == set(ref)
+    for k in ref:
+        assert got[k] == ref[k], f"{k} differs between two runs"

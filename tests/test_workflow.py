@@ -32,11 +32,6 @@ def test_bad_config_stops_before_any_stage(tmp_path):
     assert not (tmp_path / "results").exists()
 
 
-@pytest.fixture(scope="module")
-def smoke_dir(smoke_linear_dir):
-    return smoke_linear_dir
-
-
 def test_smoke_run_of_model_and_linear(smoke_dir):
     for t in LINEAR_TARGETS:
         d = json.loads((smoke_dir / t).read_text())

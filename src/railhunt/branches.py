@@ -671,9 +671,11 @@ def run(systems, modes, order: int, settings: Settings, flange: float, v_cr: flo
                    not_followed=[{k: e[k] for k in ("seed", "label", "lam", "status", "message") if k in e}
                                  for e in traced.seed_log if e["status"] not in ("new", "duplicate")] + seed_errors),
         chart_switches=traced.switches, failed_points=failed_points, hopf_starts=hopf_log,
-        series=series_summary(rows, flange), time_s=dict(trace=round(t_trace, 2),
-                                                          total=round(time.perf_counter() - t0, 2)),
+        series=series_summary(rows, flange),
     )
+    # wall times go to the log, not the result (results are deterministic)
+    if log is not None:
+        log.info("branches traced in %.2f s, %.2f s in all", t_trace, time.perf_counter() - t0)
     for r in rows:
         r.pop("_piece", None)
         r.pop("_index", None)

@@ -181,6 +181,12 @@ def _semantic_checks(cfg: dict) -> None:
                 raise ConfigError(f"config error: study.{axis}.key = {key!r}: a derived value cannot be varied")
         if st["x"]["key"] == st["y"]["key"]:
             raise ConfigError(f"config error: study: x and y vary the same key {st['x']['key']!r}")
+    orders = cfg.get("branches", {}).get("orders", [])
+    if "validate" in cfg and cfg["validate"].get("order", 2) not in orders:
+        raise ConfigError(f"config error: validate.order = {cfg['validate'].get('order', 2)!r}: not among "
+                          f"branches.orders = {orders!r}")
+    if "validate" in cfg and not {1, 2} <= set(orders):
+        raise ConfigError(f"config error: branches.orders = {orders!r}: Table 1 (validate.table1) needs orders 1 and 2")
     t1 = cfg.get("validate", {}).get("table1")
     if t1:
         if t1["case"] not in cfg.get("analysis", {}).get("cases", []):

@@ -247,7 +247,6 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "") -> d
             "max_abs_multiplier": sim_pt.floquet.max_abs, "stable": sim_pt.stability(st.neutral_tol) == "stable",
             "on_hopf_branch": bool(joined),
             "distance_to_hopf_branch_scaled": dist if np.isfinite(dist) else None,
-            "time_s": time.perf_counter() - ts,
         })
         log.info("simulation at %.2f km/h settled after %.1f s (amplitude %.5f mm, period %.5f s); shooting: "
                  "y_max %.5f mm, T %.6f s, %d iterations %s; on the Hopf branch: %s (distance %.2e)", v_sim,
@@ -372,8 +371,9 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "") -> d
         "numerics": {"dt_max_s": sys.dt_max, "contact_substeps": sys.contact_substeps,
                      "jacobian_nonzeros": int(sys.rowptr[-1]), "tol_scaled": st.tol,
                      "neutral_tol": st.neutral_tol},
-        "timing": {"total_s": total, "kernel_load_s": t_compile, "points": n_pts,
-                   "per_point_s": total / max(n_pts, 1)},
+        "n_points": n_pts,
     }
-    log.info("v_nl = %s km/h; %d points in %.1f s (%.3f s per point)", v_nl, n_pts, total, total / max(n_pts, 1))
+    # wall times are logged, not stored: result files are deterministic
+    log.info("v_nl = %s km/h; %d points in %.1f s (%.3f s per point; kernels loaded in %.2f s)", v_nl, n_pts, total,
+             total / max(n_pts, 1), t_compile)
     return {"rows": rows, "summary": summary, "arrays": arrays, "branches": branches, "system": sys}

@@ -1,0 +1,92 @@
+"""The smoke overlay runs the whole default DAG: every figure, table, recording and the report exist."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+
+import pytest
+
+from railhunt import paths
+from railhunt.rrlog import read_rrd
+
+from .workflow_utils import scheduled_jobs, snakemake
+
+pytestmark = pytest.mark.workflow
+
+CASES = ("I", "II")
+CREEPS = ("linear", "heuristic")
+
+
+def test_every_figure_of_the_paper_is_produced(smoke_dir):
+    figs = smoke_dir / "results/smoke/figures"
+    for n in ("03", "04", "05", "06", "07", "08", "09", "10"):
+        for ext in ("pdf", "png"):
+            assert (figs / f"fig{n}.{ext}").stat().st_size > 1000, f"fig{n}.{ext}"
+
+
+def test_stage_outputs_for_every_case_and_creep_law(smoke_dir):
+    for c in CASES:
+        for k in CREEPS:
+            d = smoke_dir / "results/smoke" / c / k
+            lin = json.loads((d / "linear.json").read_text())
+            for name in ("ramp", "orbits", "validation", "bifurcation_order1", "bifurcation_order2"):
+                j = json.loads((d / f"{name}.json").read_text())
+                assert j["param_hash"] and j["railhunt_version"]
+            ramp = json.loads((d / "ramp.json").read_text())
+            assert 100 < ramp["v_nl_kmh"] < lin["v_cr_kmh"]  # subcritical: collapse below the hunting speed
+            rows = list(csv.DictReader(open(d / "branches_order2.csv")))
+            assert rows and set(rows[0]) >= {"v_kmh", "a1", "a2", "theta", "y_max_m", "stable", "branch", "point_type"}
+            val = json.loads((d / "validation.json").read_text())
+            assert val["stability"]["n_points"] >= 1
+
+
+def test_simulations_are_recorded_for_rerun(smoke_dir):
+    rrd = smoke_dir / "results/smoke/I/linear/sim/hopf.rrd"
+    content = read_rrd(rrd)  # read back and checked for content, never compared byte for byte
+    assert any("phase" in e for e in content["entities"]) and content["views"]
+
+
+def test_table1_and_report(smoke_dir):
+    t1 = [r for r in csv.DictReader(line for line in open(smoke_dir / "results/smoke/II/heuristic/table1.csv")
+                                    if not line.startswith("#"))]
+    assert {r["speed"] for r in t1} >= {"paper 525.5", "paper 550"}
+    md = (smoke_dir / "results/smoke/report.md").read_text()
+    assert "| linear critical (hunting) speed, Case I, linear creep (km/h) |" in md
+    assert "withheld in the project's copy; checked independently" in md
+    assert "## Nonlinear critical speed by every method" in md
+    tex = (smoke_dir / "paper/generated/numbers.tex").read_text()
+    assert "\\newcommand{\\rhvcrIlinear}{37" in tex and "\\newcommand{\\rhRun}{smoke}" in tex
+    assert (smoke_dir / "paper/generated/figures/fig08.pdf").exists()
+
+
+def test_editing_one_case_II_damping_reschedules_only_case_II(smoke_dir, tmp_path):
+    """Full DAG: a Case II damping edit reruns Case II stages and the reports that gather all cases, never a
+    Case I stage or the model."""
+    edit = tmp_path / "edit.yaml"
+    edit.write_text("cases:\n  II:\n    C_sz: {value: 90.0e+3, source: paper}\n")
+    r = snakemake(smoke_dir, "-n", configfiles=(paths.CONFIG_DIR / "smoke.yaml", edit))
+    jobs = scheduled_jobs(r.output)
+    assert jobs
+    assert not [j for j in jobs if j[1].get("case") == "I"]
+    rules = {rule for rule, _ in jobs}
+    assert "model" not in rules
+    assert {"linear", "branches", "simulate", "ramp", "orbits", "validate"} <= rules
+    case_I_figures = {"fig03", "fig04", "fig07", "fig08_09"}
+    assert not rules & case_I_figures
+
+
+def test_restyling_a_figure_reschedules_no_simulation(smoke_dir):
+    """A figure rule's rerun (what editing its style triggers) reschedules only itself and the reports.
+
+    Simulation rules never take figure modules as inputs, and nothing but the reports consumes a figure.
+    """
+    r = snakemake(smoke_dir, "-n", "--forcerun", "fig04")
+    rules = {rule for rule, _ in scheduled_jobs(r.output)}
+    assert "fig04" in rules
+    assert rules <= {"fig04", "report", "paper_sources", "all"}
+    # and the simulate stage does not list any figure code among its inputs
+    r2 = snakemake(smoke_dir, "-n", "--forcerun", "simulate")
+    blocks = [b for b in r2.output.split("\n\n") if "rule simulate:" in b]
+    assert blocks and not any("railhunt/figures/" in b for b in blocks)
