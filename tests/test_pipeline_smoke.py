@@ -90,3 +90,10 @@ def test_restyling_a_figure_reschedules_no_simulation(smoke_dir):
     r2 = snakemake(smoke_dir, "-n", "--forcerun", "simulate")
     blocks = [b for b in r2.output.split("\n\n") if "rule simulate:" in b]
     assert blocks and not any("railhunt/figures/" in b for b in blocks)
+
+
+def test_snakemake_html_report(smoke_dir, tmp_path):
+    out = tmp_path / "report.html"
+    snakemake(smoke_dir, "--report", str(out))
+    text = out.read_text(errors="ignore")
+    assert out.stat().st_size > 10_000 and "fig08" in text

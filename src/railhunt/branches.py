@@ -207,7 +207,9 @@ def trace(problems: dict, seeds, lam_range, settings: Settings, log=None) -> Tra
         extend(p2, "forward", depth + 1)
 
     seeds = list(seeds)
-    for k, (pivot, u_guess, lam, label) in enumerate(seeds):
+    from .stagelog import progress
+
+    for k, (pivot, u_guess, lam, label) in enumerate(progress(seeds, "branches: seeds")):
         entry = dict(seed=k, label=label, chart=pivot, lam=float(lam), u_guess=np.asarray(u_guess).tolist(),
                      status=None, branch=None, message="")
         out.seed_log.append(entry)

@@ -76,7 +76,7 @@ def collect(run_dir: Path | str, cases=("I", "II"), creeps=("linear", "heuristic
         for creep in creeps:
             d = run_dir / case / creep
             entry = {}
-            for name in ("linear", "ramp", "orbits", "validation", "expansion", "bifurcation_order1",
+            for name in ("linear", "ramp", "orbits", "validation", "expansion", "approx_errors", "bifurcation_order1",
                          "bifurcation_order2", "bifurcation_order3"):
                 j = _read_json(d / f"{name}.json")
                 if j is not None:
@@ -267,6 +267,22 @@ def render_nonlinear(rows: list[dict]) -> list[str]:
         L.append(f"| {r['case']} | {r['creep']} | {_num(r['v_cr_kmh'])} | {_num(r['order1_kmh'])} | {_num(r['order2_kmh'])} | "
                  f"{_num(r['order3_kmh'])} | {_num(r['ramp_kmh'])} ({_num(r['ramp_halving_diff_kmh'], '{:+.2f}')}) | "
                  f"{_num(r['bisect_kmh'])} | {_num(r['orbits_kmh'], '{:.3f}')} | {_num(d, '{:+.2f}')} |")
+    return L
+
+
+def render_errors(results: dict) -> list[str]:
+    L = ["## Where each approximation holds: y_max against the exact cycles", "",
+         "Every stable exact cycle (periodic orbits of the full model) against the stable steady state of each "
+         "approximation at the same speed with the nearest y_max (`approx_errors.csv`, figures `compare_*`).", "",
+         "| case | creep | order | exact cycles | no stable counterpart | median abs. error | largest abs. error |",
+         "|---|---|---|---|---|---|---|"]
+    for (case, creep), e in sorted(results["per_case"].items()):
+        s = _g(e, "approx_errors", "summary")
+        if not s:
+            continue
+        for k, v in sorted(s.items()):
+            L.append(f"| {case} | {creep} | {k[-1]} | {v['n']} | {v['not_found']} | "
+                     f"{_num(v['median_abs_rel_error'], '{:.1%}')} | {_num(v['max_abs_rel_error'], '{:.1%}')} |")
     return L
 
 

@@ -45,3 +45,11 @@ def stage_log(path, stage: str, **context):
         for h in handlers:
             h.close()
             logger.removeHandler(h)
+
+
+def progress(iterable, desc: str, total: int | None = None):
+    """A progress bar on stderr for long loops of a stage (tqdm; updates at most every 2 s)."""
+    from tqdm import tqdm
+
+    return tqdm(iterable, desc=desc, total=total, file=sys.stderr, mininterval=2.0, leave=False,
+                disable=None if sys.stderr.isatty() else False)

@@ -198,9 +198,11 @@ def sample_speeds(v_range, step: float) -> np.ndarray:
 
 def stability_check(model, p, rows, problems, sim: Settings, vs: ValidateSettings, v_range, log=None) -> dict:
     """Every branch crossing of the sample speeds, integrated from its reconstruction; the fraction that held."""
+    from .stagelog import progress
+
     c = model.coefficients(p)
     points, traj = [], []
-    for v in sample_speeds(v_range, vs.sample_step_kmh):
+    for v in progress(sample_speeds(v_range, vs.sample_step_kmh), "validate: sampled speeds"):
         here = [refine(problems, pt, vs.newton_tol) for pt in crossings(rows, float(v))]
         for pt in here:
             x0, amps0 = initial_state(problems, pt, vs.order)

@@ -36,3 +36,24 @@ rule orbits_figure:
         "logs/{run}/orbits_figure_{case}_{creep}.log",
     script:
         "../scripts/orbits_figure.py"
+
+
+rule compare:
+    """Issue 7: exact orbit branches over the asymptotic branches and the ramp; approximation error vs speed."""
+    input:
+        orbits="results/{run}/{case}/{creep}/orbits.csv",
+        ramp="results/{run}/{case}/{creep}/ramp.json",
+        branches=expand("results/{{run}}/{{case}}/{{creep}}/branches_order{k}.csv", k=config["branches"]["orders"]),
+        lib=lib("compare.py", "validate.py", "figures/compare.py", "figures/orbits.py", "figures/__init__.py"),
+    output:
+        csv="results/{run}/{case}/{creep}/approx_errors.csv",
+        json="results/{run}/{case}/{creep}/approx_errors.json",
+        pdf=report("results/{run}/figures/compare_{case}_{creep}.pdf", category="Periodic orbits"),
+        png="results/{run}/figures/compare_{case}_{creep}.png",
+    params:
+        orders=config["branches"]["orders"],
+        v_range=config["branches"]["v_range_kmh"],
+    log:
+        "logs/{run}/compare_{case}_{creep}.log",
+    script:
+        "../scripts/compare.py"

@@ -1,6 +1,6 @@
 # Stages `report` (report.md beside the paper's numbers, the TeX sources of the paper) and `paper` (the PDF).
 FIGS = ["fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10"]
-EXTRA_FIGS = [f"rootlocus_{c}_{k}" for c in CASES for k in CREEPS] + [f"orbits_{c}_{k}" for c in CASES for k in CREEPS]
+EXTRA_FIGS = [f"{kind}_{c}_{k}" for kind in ("rootlocus", "orbits", "compare") for c in CASES for k in CREEPS]
 
 
 def _report_inputs(wc):
@@ -8,7 +8,7 @@ def _report_inputs(wc):
          "table1": f"results/{wc.run}/{T1['case']}/{T1['creep']}/table1.csv"}
     for c in CASES:
         for k in CREEPS:
-            for name in ("linear", "ramp", "orbits", "validation", "expansion"):
+            for name in ("linear", "ramp", "orbits", "validation", "expansion", "approx_errors"):
                 d[f"{name}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/{name}.json"
             for o in config["branches"]["orders"]:
                 d[f"bif{o}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/bifurcation_order{o}.json"

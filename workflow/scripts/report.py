@@ -18,7 +18,7 @@ with stage_log(sm.log[0], "report", run=run_dir.name):
     found = report.findings(res, sens, sm.params.parameters)
     prov = report.provenance_summary(sm.params.parameters)
     md = report.render_markdown(res, rows, [], prov, findings=found).split("## Parameter provenance")
-    extra = (report.render_nonlinear(nl) + [""] + report.render_branches(res) + [""] + report.render_series(res)
+    extra = (report.render_nonlinear(nl) + [""] + report.render_errors(res) + [""] + report.render_branches(res) + [""] + report.render_series(res)
              + [""] + report.render_validation(res) + [""] + report.render_table1(t1) + [""]
              + report.render_sensitivity(sens) + [""])
     figs = ["## Figures", ""] + [f"### {f}\n\n![{f}](figures/{f}.png)\n" for f in sm.params.figures]
