@@ -11,7 +11,7 @@ import pytest
 from railhunt import paths
 from railhunt.rrlog import read_rrd
 
-from .workflow_utils import scheduled_jobs, snakemake
+from .workflow_utils import job_inputs, scheduled_jobs, snakemake
 
 pytestmark = pytest.mark.workflow
 
@@ -88,8 +88,9 @@ def test_restyling_a_figure_reschedules_no_simulation(smoke_dir):
     assert rules <= {"fig04", "report", "paper_sources", "all"}
     # and the simulate stage does not list any figure code among its inputs
     r2 = snakemake(smoke_dir, "-n", "--forcerun", "simulate")
-    blocks = [b for b in r2.output.split("\n\n") if "rule simulate:" in b]
-    assert blocks and not any("railhunt/figures/" in b for b in blocks)
+    inputs = job_inputs(r2.output, "simulate")
+    assert inputs and all(any("railhunt/simulate/" in f for f in job) for job in inputs)
+    assert not [f for job in inputs for f in job if "railhunt/figures/" in f]
 
 
 def test_snakemake_html_report(smoke_dir, tmp_path):

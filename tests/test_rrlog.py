@@ -74,3 +74,22 @@ def test_resolve_speed():
     assert resolve_speed({"speed_kmh": 525.5}, None) == 525.5
     with pytest.raises(ValueError, match="hopf"):
         resolve_speed({"speed_kmh": "hopf"}, None)
+
+
+def test_recording_is_an_ordinary_file_and_no_temporary_is_left(written):
+    """Recordings share the result files' atomic path: umask permissions, no ``.tmp`` left behind."""
+    import os
+    import stat
+
+    _, paths, d = written
+    mask = os.umask(0)
+    os.umask(mask)
+    assert stat.S_IMODE(os.stat(paths["rrd"]).st_mode) == 0o666 & ~mask
+    assert not list(d.glob(".*.tmp"))
+
+
+def test_failed_recording_leaves_no_file(tmp_path):
+    out = tmp_path / "bad.rrd"
+    with pytest.raises(Exception):
+        write_simulation_rrd(out, np.arange(3.0), np.zeros(3), np.zeros(2), {})  # ragged phase columns
+    assert not out.exists() and not list(tmp_path.glob(".*.tmp"))

@@ -39,6 +39,16 @@ def scheduled_jobs(output: str) -> list[tuple[str, dict]]:
     return jobs
 
 
+def job_inputs(output: str, rule: str) -> list[list[str]]:
+    """The ``input:`` list of every job of ``rule`` a dry run lists (one list per job)."""
+    inputs = []
+    for block in re.split(r"\n(?=\[|(?:local)?rule \w+:)", output):
+        if re.match(rf"(?:local)?rule {rule}:", block.strip()):
+            m = re.search(r"^\s*input: (.*)$", block, re.M)
+            inputs.append(m.group(1).split(", ") if m else [])
+    return inputs
+
+
 def result_numbers(workdir) -> dict:
     """Every JSON and CSV result under ``workdir/results``, parsed, keyed by relative path."""
     import csv

@@ -65,9 +65,14 @@ class Settings:
     diagnostics_order: int = 3
 
     @classmethod
-    def from_config(cls, d: dict) -> "Settings":
+    def from_config(cls, d: dict, expansion: dict | None = None) -> "Settings":
+        """From the ``branches`` section; the flange width and fine grid of the ``expansion`` section, when
+        given, take precedence (the steady problems must regularise the flange as the expansion did)."""
         known = {f for f in cls.__dataclass_fields__}
         kw = {k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items() if k in known}
+        for k in ("flange_width_m", "fine_grid"):
+            if expansion and k in expansion:
+                kw[k] = expansion[k]
         return cls(**kw)
 
     def follow_kw(self) -> dict:

@@ -408,9 +408,18 @@ def findings(results: dict, sens: dict | None, parameters: dict | None = None) -
     d_ob = [r["bisect_kmh"] - r["orbits_kmh"] for r in nl if is_finite_number(r["bisect_kmh"]) and is_finite_number(r["orbits_kmh"])]
     if d_ob:
         out.append(f"The exact orbit folds and the constant-speed bisection of direct integration agree to within "
-                   f"{max(map(abs, d_ob)):.2f} km/h in all {len(d_ob)} case/creep combinations; the slow speed ramp lags "
-                   f"them by {min(r['orbits_kmh'] - r['ramp_kmh'] for r in nl if is_finite_number(r['ramp_kmh']) and is_finite_number(r['orbits_kmh'])):.2f}"
-                   f"-{max(r['orbits_kmh'] - r['ramp_kmh'] for r in nl if is_finite_number(r['ramp_kmh']) and is_finite_number(r['orbits_kmh'])):.2f} km/h.")
+                   f"{max(map(abs, d_ob)):.2f} km/h in all {len(d_ob)} case/creep combinations.")
+    lag = [(r["orbits_kmh"] - r["ramp_kmh"], r["ramp_halving_diff_kmh"], r["ramp_rate_kmh_per_s"]) for r in nl
+           if is_finite_number(r["ramp_kmh"]) and is_finite_number(r["orbits_kmh"])]
+    if lag:
+        half = [-h for _, h, _ in lag if is_finite_number(h)]
+        s = (f"The speed ramp ({lag[0][2]:g} km/h/s) collapses {min(x for x, _, _ in lag):.2f}-"
+             f"{max(x for x, _, _ in lag):.2f} km/h below the exact fold: the decaying cycle needs time to leave it, "
+             "so the ramp's speed lags the fold")
+        if half:
+            s += (f"; at half the rate the collapse comes {min(half):.2f}-{max(half):.2f} km/h closer, a lag that "
+                  "shrinks with the rate and vanishes in the constant-speed limit (the bisection)")
+        out.append(s + ".")
     d2 = [(r["case"], r["creep"], r["order2_kmh"] - r["orbits_kmh"]) for r in nl
           if is_finite_number(r["order2_kmh"]) and is_finite_number(r["orbits_kmh"])]
     if d2:

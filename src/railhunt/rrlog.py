@@ -22,11 +22,11 @@ compare content (:func:`read_rrd`), never bytes. Nothing here spawns a viewer.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
+
+from .io import atomic_path
 
 APP_ID = "railhunt_simulate"
 
@@ -63,16 +63,13 @@ def write_simulation_rrd(path, t, y, dy, series: dict, *, cycle: tuple | None = 
     import rerun as rr
 
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     sl = slice(None, None, max(1, int(every)))
     t = np.asarray(t, dtype=float)[sl]
     y = np.asarray(y, dtype=float)[sl]
     dy = np.asarray(dy, dtype=float)[sl]
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_path(path) as tmp:
         rec = rr.RecordingStream(APP_ID, send_properties=False)
-        rec.save(tmp, default_blueprint=blueprint())
+        rec.save(str(tmp), default_blueprint=blueprint())
         if recording_name:
             rec.send_recording_name(recording_name)
         if properties:
@@ -90,13 +87,6 @@ def write_simulation_rrd(path, t, y, dy, series: dict, *, cycle: tuple | None = 
             rec.send_columns(f"lateral/y_{body}", indexes=idx, columns=rr.Scalars.columns(scalars=v), strict=True)
         rec.flush()
         rec.disconnect()
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
     return path
 
 

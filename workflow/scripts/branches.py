@@ -17,10 +17,8 @@ from railhunt.stagelog import stage_log  # noqa: E402
 sm = snakemake  # noqa: F821
 case, creep, order = sm.wildcards.case, sm.wildcards.creep, int(sm.wildcards.order)
 p = params.vector(sm.params.parameters)
-st = branches.Settings.from_config(dict(sm.params.settings))
 ex = dict(sm.params.expansion)
-st.flange_width_m = ex.get("flange_width_m", st.flange_width_m)
-st.fine_grid = ex.get("fine_grid", st.fine_grid)
+st = branches.Settings.from_config(dict(sm.params.settings), ex)
 ph = params.param_hash(p, creep, order)
 with stage_log(sm.log[0], "branches", case=case, creep=creep, order=order, param_hash=ph,
                settings=st.__dict__, expansion=ex) as log:

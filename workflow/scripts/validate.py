@@ -15,10 +15,8 @@ case, creep = sm.wildcards.case, sm.wildcards.creep
 p = params.vector(sm.params.parameters)
 vs = validate.ValidateSettings.from_config(dict(sm.params.settings))
 sim = Settings.from_config(dict(sm.params.simulate))
-bst = branches.Settings.from_config(dict(sm.params.branches))
 ex = dict(sm.params.expansion)
-bst.flange_width_m = ex.get("flange_width_m", bst.flange_width_m)
-bst.fine_grid = ex.get("fine_grid", bst.fine_grid)
+bst = branches.Settings.from_config(dict(sm.params.branches), ex)
 ph = params.param_hash(p, creep, vs.__dict__, sm.params.simulate)
 with stage_log(sm.log[0], "validate", case=case, creep=creep, param_hash=ph, settings=vs.__dict__) as log:
     model = compiled.load(creep, Path(sm.input.manifest).parent)
