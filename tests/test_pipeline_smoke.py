@@ -77,6 +77,18 @@ def test_editing_one_case_II_damping_reschedules_only_case_II(smoke_dir, tmp_pat
     assert not rules & case_I_figures
 
 
+def test_adding_an_approximation_order_reruns_no_other_order(smoke_dir, tmp_path):
+    """branches.orders [1, 2] -> [1, 2, 3]: order-3 branches and their consumers, never an order-1/2 branch."""
+    edit = tmp_path / "orders.yaml"
+    edit.write_text("branches:\n  orders: [1, 2, 3]\n")
+    r = snakemake(smoke_dir, "-n", configfiles=(paths.CONFIG_DIR / "smoke.yaml", edit))
+    jobs = scheduled_jobs(r.output)
+    branch_orders = sorted({wc["order"] for rule, wc in jobs if rule == "branches"})
+    assert branch_orders == ["3"]
+    rules = {rule for rule, _ in jobs}
+    assert not rules & {"model", "linear", "expansion", "simulate", "ramp", "orbits", "table1"}
+
+
 def test_restyling_a_figure_reschedules_no_simulation(smoke_dir):
     """A figure rule's rerun (what editing its style triggers) reschedules only itself and the reports.
 

@@ -4,6 +4,12 @@ wildcard_constraints:
     order="[123]",
 
 
+def branch_settings(wc=None):
+    """The ``branches`` section without ``orders``: which orders are computed is not a setting of any one
+    order's continuation, so adding an order must not rerun the others."""
+    return {k: v for k, v in config["branches"].items() if k != "orders"}
+
+
 def fig_order():
     """The approximation the bifurcation figures show: 2 (the paper's) if computed, else the highest."""
     orders = config["branches"]["orders"]
@@ -25,7 +31,7 @@ rule branches:
         json="results/{run}/{case}/{creep}/bifurcation_order{order}.json",
     params:
         parameters=case_parameters,
-        settings=lambda wc: config["branches"],
+        settings=branch_settings,
         expansion=lambda wc: {k: config["expansion"][k] for k in ("fd_step", "jvp_step", "flange_width_m",
                                                                    "fine_grid")},
     log:

@@ -58,7 +58,7 @@ rule table1:
         parameters=lambda wc: rh_params.resolve(config["parameters"], config["cases"][T1["case"]]),
         settings=lambda wc: VAL,
         simulate=lambda wc: sim_settings(),
-        branches=lambda wc: config["branches"],
+        branches=branch_settings,  # orders 1 and 2 only, whatever else is computed
         expansion=lambda wc: config["expansion"],
     log:
         "logs/{run}/table1.log",
