@@ -183,7 +183,7 @@ expansion:                 # method of multiple scales (docs/multiscale.md)
   fig3: {a1_m: 0.0095, t_end_s: 40.0, dt_s: 0.025, dt_slow_s: 0.1, n_phase: 64}   # start just in flange contact
 
 branches:                  # steady states of the modulation equations (39a)-(39c) in speed
-  orders: [1, 2, 3]        # approximations (order 3 costs about twice order 2); the smoke overlay runs [1, 2]
+  orders: [1, 2]           # approximations; add 3 with config/order3.yaml (about 8 min more on 2 cores)
   v_range_kmh: [250.0, 750.0]
   n_phase: 64
   a_min_m: 1.0e-4          # valid domain a_pivot > a_min (the Hopf branches end there)
@@ -198,7 +198,8 @@ branches:                  # steady states of the modulation equations (39a)-(39
   ds_min: 1.0e-5
   ds_max: 1.0
   max_steps: 600
-  tol: 1.0e-7              # residual du/dt / a_scale (1/s); >= 20x its rounding floor (~5e-10)
+  tol: 1.0e-7              # residual du/dt / a_scale (1/s); its floor: ~5e-10 off the flange, ~7e-8 in contact
+  tol_order3: 2.0e-6       # the same for order 3, whose floor in deep flange contact is ~3e-7
   xtol: 1.0e-6
   dedup_tol: 1.0e-3
   fold_tol_kmh: 0.01

@@ -1276,7 +1276,13 @@ properties:
         exclusiveMinimum: 0
         maximum: 0.001
         default: 1.0e-07
-        description: residual tolerance (1/s; the residual is du/dt over a_scale); keep >= 20x its rounding floor (about 5e-10)
+        description: residual tolerance of orders 1 and 2 (1/s; the residual is du/dt over a_scale); keep above its noise floor (about 5e-10 off the flange, 7e-8 in flange contact)
+      tol_order3:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.001
+        default: 2.0e-06
+        description: residual tolerance of order 3 (1/s), whose noise floor in deep flange contact is about 3e-7 (nested finite differences of the smoothed flange)
       xtol:
         type: number
         exclusiveMinimum: 0
