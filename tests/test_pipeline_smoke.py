@@ -38,6 +38,11 @@ def test_stage_outputs_for_every_case_and_creep_law(smoke_dir):
             assert 100 < ramp["v_nl_kmh"] < lin["v_cr_kmh"]  # subcritical: collapse below the hunting speed
             rows = list(csv.DictReader(open(d / "branches_order2.csv")))
             assert rows and set(rows[0]) >= {"v_kmh", "a1", "a2", "theta", "y_max_m", "stable", "branch", "point_type"}
+            # each continuation piece is one contiguous run of rows with its own number (crossings and figures
+            # join consecutive rows of one piece only)
+            pieces = [int(r["piece"]) for r in rows]
+            starts = [q for i, q in enumerate(pieces) if i == 0 or q != pieces[i - 1]]
+            assert starts == sorted(set(starts)) and starts[0] == 1, f"{c} {k}: piece runs {starts}"
             val = json.loads((d / "validation.json").read_text())
             assert val["stability"]["n_points"] >= 1
 

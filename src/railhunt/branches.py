@@ -403,10 +403,10 @@ def _rows_of(traced: Traced, problems: dict, settings: Settings, flange: float) 
                 pt = sp.point(u, lam)
                 row["f_hz"] = pt["f_hz"]
                 sz = sp.order_sizes(u, lam, settings.diagnostics_order)
-                for k in range(3):
-                    row[f"rate{k + 1}"] = sz["rate"][k] if k < len(sz["rate"]) else float("nan")
-                for k in range(2):
-                    row[f"recon{k + 1}"] = sz["recon"][k] if k < len(sz["recon"]) else float("nan")
+                for j in range(3):
+                    row[f"rate{j + 1}"] = sz["rate"][j] if j < len(sz["rate"]) else float("nan")
+                for j in range(2):
+                    row[f"recon{j + 1}"] = sz["recon"][j] if j < len(sz["recon"]) else float("nan")
             row["_piece"] = p
             row["_index"] = i
             rows.append(row)
