@@ -10,6 +10,7 @@ and prints v_nl (ramp at rate r, at r/2) and the bisection value for each.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 
 from railhunt import config, params
@@ -30,7 +31,7 @@ def main(argv=None):
     rs0 = RampSettings.from_config(cfg["ramp"])
     variants = {
         "config": (base, rs0),
-        "dt/2": (base.replace(dt=base.dt / 2, save_every=2 * base.save_every), rs0),
+        "dt/2": (dataclasses.replace(base, dt=base.dt / 2, save_every=2 * base.save_every), rs0),
         "hold x2": (base, RampSettings(**{**rs0.__dict__, "hold_s": 2 * rs0.hold_s})),
     }
     for case in a.case or ["I", "II"]:

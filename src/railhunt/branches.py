@@ -162,14 +162,6 @@ def trace(problems: dict, seeds, lam_range, settings: Settings, log=None) -> Tra
             v = convert(u, pivot, p.pivot)
             if v[0] <= settings.a_min_m:
                 continue
-            if not p.branch.segments():
-                # a one-point piece (railhunt.continuation.on_branch needs a segment): compare with its point
-                ok = np.flatnonzero(p.branch.ok)
-                sc = np.append(np.full(len(v), settings.a_scale_m), settings.lam_scale_kmh)
-                if ok.size and np.linalg.norm((np.append(v, lam) - np.append(p.branch.u[ok[0]], p.branch.lam[ok[0]]))
-                                              / sc) <= settings.dedup_tol:
-                    return p.id
-                continue
             if ct.on_branch(cproblems[p.pivot], p.branch, v, lam, settings.dedup_tol, settings.tol, settings.xtol):
                 return p.id
         return None
@@ -392,7 +384,7 @@ def _rows_of(traced: Traced, problems: dict, settings: Settings, flange: float) 
         br = p.branch
         for i in range(len(br)):
             u, lam = br.u[i], float(br.lam[i])
-            a1, a2, th = steady.chart_to_polar(u, p.pivot) if len(u) > 1 else (float(u[0]), 0.0, 0.0)
+            a1, a2, th = steady.chart_to_polar(u, p.pivot)
             row = dict(v_kmh=lam, a1=a1, a2=a2, theta=th, y_max_m=float(br.monitor[i]), stable=bool(br.stable[i]),
                        branch=p.id + 1, point_type=str(br.point_type[i]), label="", chart=p.pivot, piece=k + 1,
                        lead_re=float(br.leading_real[i]) if np.isfinite(br.leading_real[i]) else float("nan"))

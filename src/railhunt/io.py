@@ -90,10 +90,7 @@ def read_json(path) -> dict:
     return json.loads(Path(path).read_text())
 
 
-def write_npz(path, **arrays) -> None:
-    """Write an NPZ atomically."""
-    import io as _io
-
-    buf = _io.BytesIO()
-    np.savez(buf, **arrays)
-    atomic_write_bytes(path, buf.getvalue())
+def write_npz(path, compressed: bool = False, **arrays) -> None:
+    """Write an NPZ atomically (``np.savez``, or ``np.savez_compressed`` with ``compressed``)."""
+    save = np.savez_compressed if compressed else np.savez
+    _atomic(Path(path), lambda fh: save(fh, **arrays))

@@ -95,15 +95,19 @@ def refine(problems: dict, pt: dict, tol: float = 1e-7) -> dict:
     return out
 
 
+def reconstruction(problems: dict, pt: dict, order: int):
+    """The ``order``-th reconstruction (Eq. 36a) of a refined point: its ModalSystem and the physical states
+    (N phase points, 62) over one period, equilibrium included."""
+    sp = problems[pt["chart"]]
+    ex = sp.expansion(pt["v_kmh"], order)
+    t = ex.terms(sp.amplitudes(np.asarray(pt["u"], float)), order)
+    return ex.sys, ex.sys.info["x_eq"][None, :] + ex.sys.physical(ex.modal_series(t, order))
+
+
 def initial_state(problems: dict, pt: dict, order: int) -> tuple[np.ndarray, dict]:
     """Physical state (62) at phase zero of the ``order``-th reconstruction, and its wheelset amplitudes."""
-    sp = problems[pt["chart"]]
-    u = np.asarray(pt["u"], float)
-    ex = sp.expansion(pt["v_kmh"], order)
-    t = ex.terms(sp.amplitudes(u), order)
-    xi = ex.modal_series(t, order)
-    x_eq = ex.sys.info["x_eq"]
-    X = x_eq[None, :] + ex.sys.physical(xi)  # (N phase points, 62)
+    sysm, X = reconstruction(problems, pt, order)
+    x_eq = sysm.info["x_eq"]
     amps = {ws: float(np.abs(X[:, dofs.q_index(f"y_{ws}")] - x_eq[dofs.q_index(f"y_{ws}")]).max()) for ws in WHEELSETS}
     return X[0].copy(), amps
 
@@ -162,9 +166,11 @@ def check(model, p, pt: dict, x0: np.ndarray, amps0: dict, sim: Settings, vs: Va
            "y_max_sim_m": float(r.amp_m["w11"] + abs(r.y_ref)) if np.isfinite(r.amp_m["w11"]) else None,
            "period_s": float(r.period_s) if r.period_s is not None and np.isfinite(r.period_s) else None,
            "_result": r}
+    # the amplitude criterion: amplitudes within stay_tol_rel of the start, not settled
+    stays_amp = r.status != "equilibrium" and dev <= vs.stay_tol_rel
     if sysm is None:
-        stays = r.status != "equilibrium" and dev <= vs.stay_tol_rel
-        out.update(verdict="stays" if stays else "leaves", stays=bool(stays), held=bool(stays == pt["stable"]))
+        out.update(verdict="stays" if stays_amp else "leaves", stays=bool(stays_amp),
+                   held=bool(stays_amp == pt["stable"]))
         return out
     A_sim = modal_amplitudes(sysm, sysm.info["x_eq"], r.tail_t, r.tail_x, r.period_s)
     A0 = amplitudes_of(pt)
@@ -181,8 +187,6 @@ def check(model, p, pt: dict, x0: np.ndarray, amps0: dict, sim: Settings, vs: Va
         verdict, held = "indistinguishable", None
     else:
         verdict, held = ("stays" if stays else "leaves"), bool(stays == pt["stable"])
-    # the simpler criterion, for comparison: amplitudes within stay_tol_rel of the start, not settled
-    stays_amp = r.status != "equilibrium" and dev <= vs.stay_tol_rel
     out.update(verdict=verdict, stays=bool(stays), held=held, modal_amplitudes_sim=[[z.real, z.imag] for z in A_sim],
                stays_amplitude=bool(stays_amp), held_amplitude=bool(stays_amp == pt["stable"]),
                distance_to_start_rel=d_start / scale,
@@ -206,7 +210,7 @@ def stability_check(model, p, rows, problems, sim: Settings, vs: ValidateSetting
         here = [refine(problems, pt, vs.newton_tol) for pt in crossings(rows, float(v))]
         for pt in here:
             x0, amps0 = initial_state(problems, pt, vs.order)
-            sysm = problems[pt["chart"]].expansion(pt["v_kmh"], vs.order).sys
+            sysm = problems[pt["chart"]].expansion(pt["v_kmh"], vs.order).sys  # cached: built by initial_state
             res = check(model, p, pt, x0, amps0, sim, vs, c=c, neighbours=here, sysm=sysm)
             r = res.pop("_result", None)
             traj.append(None if r is None else (r.traj.t, r.traj["y_w11"], r.traj["d_y_w11"]))
@@ -313,10 +317,7 @@ def cycle_curve(problems: dict, rows: list[dict], v_kmh: float, order: int, tol:
     if not cands:
         return None
     pt = max(cands, key=lambda q: q["y_max_m"])
-    sp = problems[pt["chart"]]
-    ex = sp.expansion(pt["v_kmh"], order)
-    t = ex.terms(sp.amplitudes(np.asarray(pt["u"], float)), order)
-    X = ex.sys.info["x_eq"][None, :] + ex.sys.physical(ex.modal_series(t, order))
+    _, X = reconstruction(problems, pt, order)
     y, dy = X[:, dofs.Y_W11], X[:, dofs.DY_W11]
     return np.r_[y, y[:1]], np.r_[dy, dy[:1]], pt
 

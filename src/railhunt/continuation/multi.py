@@ -34,8 +34,9 @@ class BranchList(list):
 def distance_to_branch(problem: Problem, branch: Branch, u, lam: float) -> tuple[float, int]:
     """Scaled distance from (u, lam) to the polyline of a branch (angles mod 2 pi).
 
-    Returns (distance, index of the nearest segment's first row); (inf, -1) for a
-    branch without segments (then the distance to its only point is not used).
+    Returns (distance, index of the nearest segment's first row); for a branch without
+    segments, the distance to its first valid point and that point's index; (inf, -1)
+    if it has none.
     """
     u = np.asarray(u, dtype=float).reshape(-1)
     sc = Scaled(problem, len(u))
@@ -43,8 +44,9 @@ def distance_to_branch(problem: Problem, branch: Branch, u, lam: float) -> tuple
     pairs = branch.segments()
     Xb = np.column_stack([branch.u / sc.su, branch.lam / sc.sl])
     if not pairs:
-        if len(Xb) and branch.ok[0]:
-            return float(np.linalg.norm(sc.diff(X, Xb[0]))), 0
+        ok = np.flatnonzero(branch.ok)
+        if ok.size:
+            return float(np.linalg.norm(sc.diff(X, Xb[ok[0]]))), int(ok[0])
         return np.inf, -1
     ia, ib = np.array(pairs).T
     dist, _, _ = segment_distance(sc, X, Xb[ia], Xb[ib])

@@ -87,7 +87,9 @@ def chart_rates_batch(ex: Expansion, U: np.ndarray, pivot: int = 0, order: int |
 
 
 def chart_to_polar(u: np.ndarray, pivot: int) -> tuple[float, float, float]:
-    """(a1, a2, theta-hat in [-pi, pi)) of chart coordinates."""
+    """(a1, a2, theta-hat in [-pi, pi)) of chart coordinates; (a1, 0, 0) for one pair (u = (a1,))."""
+    if len(u) == 1:
+        return float(u[0]), 0.0, 0.0
     Z = u[1] + 1j * u[2]
     if pivot == 0:  # Z = a2 e^{i (theta_2 - theta_1)}
         a1, a2, th = u[0], abs(Z), -np.angle(Z)
@@ -219,10 +221,7 @@ class SteadyProblem:
         u = np.asarray(u, float)
         ex = self.expansion(lam)
         rates, nu = chart_rates(ex, u, self.pivot, with_nu=True)
-        if len(u) == 1:
-            a1, a2, th = float(u[0]), 0.0, 0.0
-        else:
-            a1, a2, th = chart_to_polar(u, self.pivot)
+        a1, a2, th = chart_to_polar(u, self.pivot)
         return dict(a1=a1, a2=a2, theta=th, nu=float(nu), omega=float(ex.sys.omega),
                     f_hz=float((ex.sys.omega + nu) / (2 * np.pi)))
 

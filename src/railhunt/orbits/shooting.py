@@ -253,11 +253,6 @@ def tangent(Ju: np.ndarray, r: np.ndarray) -> np.ndarray:
     return t / np.linalg.norm(t)
 
 
-def null_tangent(Ju: np.ndarray) -> np.ndarray:
-    """Unit null vector of ``Ju`` from the SVD (sign arbitrary)."""
-    return np.linalg.svd(Ju)[2][-1]
-
-
 # --------------------------------------------------------------------------- Floquet
 @dataclass
 class Floquet:

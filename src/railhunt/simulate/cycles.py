@@ -121,11 +121,3 @@ def find_cycles(t, y, dy, y_ref: float = 0.0, hyst_frac: float = 0.1, window: in
     idx = np.searchsorted(t, tc)
     amp = np.array([_peak(t, u, idx[k], idx[k + 1]) for k in range(tc.size - 1)])
     return Cycles(t_start=tc[:-1], period=np.diff(tc), amplitude=amp)
-
-
-def max_abs_over(t, y, t0: float, t1: float, y_ref: float = 0.0) -> float:
-    """``max |y - y_ref|`` over samples with ``t0 <= t <= t1``."""
-    sel = (t >= t0) & (t <= t1)
-    if not np.any(sel):
-        return np.nan
-    return float(np.max(np.abs(np.asarray(y)[sel] - y_ref)))

@@ -18,7 +18,7 @@ A diverging run raises :class:`~railhunt.simulate.integrate.SimulationError`.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -76,9 +76,6 @@ class Settings:
             kw[k] = v
         return cls(**kw)
 
-    def replace(self, **kw) -> "Settings":
-        return Settings(**{**asdict(self), **kw})
-
     @property
     def record_dt(self) -> float:
         return self.dt * self.save_every
@@ -124,6 +121,10 @@ class CycleResult:
     def y_w11_max_m(self) -> float:
         """The paper's "maximum lateral displacement": max |y_w11 - y_eq| over the converged cycles (m)."""
         return self.amp_m["w11"]
+
+    def lost(self, min_amp_m: float) -> bool:
+        """The motion settled, or its y_w11 amplitude is below ``min_amp_m``: no (large) cycle here."""
+        return self.status == "equilibrium" or self.amp_m["w11"] < min_amp_m
 
     def summary(self) -> dict:
         """JSON-able summary (units in the keys; undefined values, e.g. the period of a settled run, are None)."""
@@ -297,7 +298,7 @@ def start_on_cycle(model, p, v_target_kmh: float, v_start_kmh: float, step_kmh: 
     for v in speeds:
         r = run_to_cycle(model, p, float(v), x, settings, c=c, label=label)
         path.append(r)
-        if (r.status == "equilibrium" or r.amp_m["w11"] < min_amp_m) and raise_on_loss:
+        if raise_on_loss and r.lost(min_amp_m):
             raise CycleLost(f"{label + ': ' if label else ''}the cycle was lost at {v:.2f} km/h "
                             f"(status {r.status}, amplitude y_w11 {r.amp_m['w11']:.3g} m) while stepping "
                             f"down from {v_start_kmh:.2f} km/h to {v_target_kmh:.2f} km/h")

@@ -286,7 +286,7 @@ def run_ramp(model, p, v_cr_kmh: float, settings: Settings, rs: RampSettings, *,
     v0 = v_cr_kmh + rs.start_above_kmh
     x0 = perturbed_state(model, p, v0, {"y_w11": rs.perturb_m}, c)
     start = run_to_cycle(model, p, v0, x0, settings, c=c, label=label)
-    if start.status == "equilibrium" or start.amp_m["w11"] < rs.collapse_amp_m:
+    if start.lost(rs.collapse_amp_m):
         raise CycleLost(f"{label + ': ' if label else ''}no large cycle at the ramp start {v0:.2f} km/h "
                         f"(status {start.status}, amplitude {start.amp_m['w11']:.3g} m)")
     log(f"start cycle at {v0:.2f} km/h: amplitude {start.amp_m['w11']:.4g} m, period {start.period_s:.4f} s")

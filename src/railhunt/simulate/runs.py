@@ -12,13 +12,12 @@ A run spec (``config["simulate"]["runs"][name]``)::
 
 from __future__ import annotations
 
-import io as _io
 from pathlib import Path
 
 import numpy as np
 
 from .. import dofs
-from ..io import atomic_write_bytes, write_json
+from ..io import write_json, write_npz
 from .limitcycle import CycleResult, Settings, perturbed_state, run_to_cycle, start_on_cycle
 
 
@@ -71,7 +70,7 @@ def simulate_run(model, p, spec: dict, settings: Settings, *, v_cr_kmh: float | 
                                    perturb_m=float(init.get("perturb_m", 0.01)), raise_on_loss=False)
         info["path"] = [r.summary() for r in path]
         # where the large cycle was lost on the way down (None: it survived to the run's speed)
-        lost = [r.v_kmh for r in path + [res] if r.status == "equilibrium" or r.y_w11_max_m < 1e-3]
+        lost = [r.v_kmh for r in path + [res] if r.lost(1e-3)]  # start_on_cycle's min_amp_m
         info["cycle_lost_at_kmh"] = lost[0] if lost else None
     else:
         raise ValueError(f"initial state kind {kind!r}: expected perturb, cycle or file")
@@ -105,9 +104,7 @@ def write_outputs(res: CycleResult, info: dict, *, npz, rrd, summary, meta: dict
     }
     if res.spectrum is not None:
         arrays.update(spec_f_hz=res.spectrum.f_hz, spec_db=res.spectrum.db)
-    buf = _io.BytesIO()
-    np.savez_compressed(buf, **arrays)
-    atomic_write_bytes(npz, buf.getvalue())
+    write_npz(npz, compressed=True, **arrays)
     _, yc, dyc = last_cycle(res)
     series = {b: tr[f"y_{b}"] for b in ("w11", "w12", "w21", "w22", "t1", "t2", "c") if f"y_{b}" in tr.names}
     rrlog.write_simulation_rrd(
