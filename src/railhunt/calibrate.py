@@ -13,7 +13,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from . import linear
-from .params import P_INDEX, ConfigError, case_vector
+from .params import P_INDEX, ConfigError, case_vector, speed_grid
 
 
 @dataclass
@@ -38,8 +38,7 @@ def calibrate(model, cfg: dict, grid_kmh=None) -> Calibration:
     target = float(cal["target_kmh"])
     lo, hi = map(float, cal["k_bracket"])
     if grid_kmh is None:
-        g = cfg["linear"]["rootlocus_kmh"]
-        grid_kmh = np.arange(g["start"], g["stop"] + 0.5 * g["step"], g["step"])
+        grid_kmh = speed_grid(cfg["linear"]["rootlocus_kmh"])
     tol_v = cfg["linear"].get("tol_kmh", 0.01)
     count = [0]
 

@@ -27,8 +27,6 @@ def _add_config_args(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_linear(args) -> int:
-    import numpy as np
-
     from . import linear, params
     from .model import load
 
@@ -50,8 +48,7 @@ def cmd_linear(args) -> int:
         where[key]["value"] = value
     cfg = config.validate(cfg)
     p = params.case_vector(cfg, args.case)
-    g = cfg["linear"]["rootlocus_kmh"]
-    grid = np.arange(g["start"], g["stop"] + 0.5 * g["step"], g["step"])
+    grid = params.speed_grid(cfg["linear"]["rootlocus_kmh"])
     model = load(args.creep)
     res = linear.run_linear(model, p, grid, cfg["linear"])
     s = res["summary"]

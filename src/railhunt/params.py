@@ -51,6 +51,11 @@ def kmh_to_ms(v_kmh):
     return np.asarray(v_kmh, dtype=float) / 3.6 if np.ndim(v_kmh) else float(v_kmh) / 3.6
 
 
+def speed_grid(spec: Mapping) -> np.ndarray:
+    """A config speed grid ``{start, stop, step}`` (km/h) as an array, ``stop`` included."""
+    return np.arange(spec["start"], spec["stop"] + 0.5 * spec["step"], spec["step"])
+
+
 def ms_to_kmh(v_ms):
     """Speed in m/s to km/h."""
     return np.asarray(v_ms, dtype=float) * 3.6 if np.ndim(v_ms) else float(v_ms) * 3.6

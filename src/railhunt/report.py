@@ -19,6 +19,8 @@ from pathlib import Path
 from . import __version__
 
 WITHHELD = None
+PAPER_TABLE1 = ("II", "heuristic")  # the case and creep law of the paper's Table 1
+CASE_RESULTS = ("linear", "ramp", "orbits", "validation", "expansion", "approx_errors")  # <name>.json per case
 
 
 @dataclass(frozen=True)
@@ -76,8 +78,7 @@ def collect(run_dir: Path | str, cases=("I", "II"), creeps=("linear", "heuristic
         for creep in creeps:
             d = run_dir / case / creep
             entry = {}
-            for name in ("linear", "ramp", "orbits", "validation", "expansion", "approx_errors", "bifurcation_order1",
-                         "bifurcation_order2", "bifurcation_order3"):
+            for name in CASE_RESULTS + tuple(f"bifurcation_order{k}" for k in (1, 2, 3)):
                 j = _read_json(d / f"{name}.json")
                 if j is not None:
                     entry[name] = j
@@ -113,7 +114,7 @@ def _ours(results: dict, key: str):
         sims = [s for s in sims if s is not None]
         return min(sims) if sims else None
     if parts[0] == "table1":
-        rows = [r for r in (pc.get(("II", "heuristic"), {}).get("table1") or []) if r["speed"].startswith("paper")]
+        rows = [r for r in (pc.get(PAPER_TABLE1, {}).get("table1") or []) if r["speed"].startswith("paper")]
         col = {"err1_max": "err_first_pct", "err2_max": "err_second_pct"}[parts[1]]
         vals = [abs(float(r[col])) for r in rows if r.get(col) not in (None, "", "nan")]
         if rows and not vals:
@@ -168,8 +169,8 @@ def provenance_summary(parameters: dict) -> dict:
 
 # --------------------------------------------------------------------------- rendering
 def render_markdown(results: dict, rows: list[dict], figures: list[tuple[str, str]], provenance: dict,
-                    findings: list[str] = ()) -> str:
-    """``report.md``: the comparison table, findings, the figures, provenance."""
+                    findings: list[str] = (), sections: list[str] = ()) -> str:
+    """``report.md``: the comparison table, findings, further ``sections`` (lines), the figures, provenance."""
     L = [f"# railhunt reproduction report: run `{results['run']}`", "",
          f"railhunt {__version__}. Kim & Seok (2010), J. Sound Vib. 329:4017-4039, reproduced with the 31-DOF model of "
          "`docs/model.md`; parameters not printed in the paper come from `../shared/parameters.md` (provenance below). "
@@ -181,14 +182,13 @@ def render_markdown(results: dict, rows: list[dict], figures: list[tuple[str, st
         L.append(f"| {r['quantity']}{unit} | {r['where']} | {r['paper']} | {r['ours']} | {r['difference']} | {r['note']} |")
     L += ["", "## Linear stability of all cases", "",
           "| case | creep | v_cr (km/h) | f_hopf (Hz) | shadow pair (1/s) | kappa |", "|---|---|---|---|---|---|"]
-    for (case, creep), e in sorted(results["per_case"].items()):
-        lin = e.get("linear")
-        if lin:
-            sp, ka = lin["shadow_pair"], lin["kappa"]
-            L.append(f"| {case} | {creep} | {lin['v_cr_kmh']:.2f} | {lin['f_hopf_hz']:.4f} | "
-                     f"{sp[0]:+.4f} {sp[1]:+.4f}i | {ka[0]:+.5f} {ka[1]:+.5f}i |")
+    for case, creep, lin in _per_case(results, "linear"):
+        sp, ka = lin["shadow_pair"], lin["kappa"]
+        L.append(f"| {case} | {creep} | {lin['v_cr_kmh']:.2f} | {lin['f_hopf_hz']:.4f} | "
+                 f"{sp[0]:+.4f} {sp[1]:+.4f}i | {ka[0]:+.5f} {ka[1]:+.5f}i |")
     if findings:
         L += ["", "## Findings", ""] + [f"- {f}" for f in findings] + [""]
+    L += list(sections)
     if figures:
         L += ["", "## Figures", ""]
         for title, rel in figures:
@@ -250,6 +250,29 @@ def nonlinear_speeds(results: dict) -> list[dict]:
     return rows
 
 
+def _mm(v, missing: str) -> str:
+    """A length in m as mm (3 decimals); ``missing`` for an empty or non-numeric cell."""
+    try:
+        return f"{float(v) * 1e3:.3f}"
+    except (TypeError, ValueError):
+        return missing
+
+
+def _pct(v, fmt: str, missing: str) -> str:
+    try:
+        return fmt.format(float(v))
+    except (TypeError, ValueError):
+        return missing
+
+
+def _per_case(results: dict, *keys):
+    """(case, creep, value) for every case whose result has ``keys`` (sorted; cases without it skipped)."""
+    for (case, creep), e in sorted(results["per_case"].items()):
+        v = _g(e, *keys)
+        if v:
+            yield case, creep, v
+
+
 def _num(v, fmt="{:.2f}"):
     return "-" if not is_finite_number(v) else fmt.format(v)
 
@@ -276,10 +299,7 @@ def render_errors(results: dict) -> list[str]:
          "approximation at the same speed with the nearest y_max (`approx_errors.csv`, figures `compare_*`).", "",
          "| case | creep | order | exact cycles | no stable counterpart | median abs. error | largest abs. error |",
          "|---|---|---|---|---|---|---|"]
-    for (case, creep), e in sorted(results["per_case"].items()):
-        s = _g(e, "approx_errors", "summary")
-        if not s:
-            continue
+    for case, creep, s in _per_case(results, "approx_errors", "summary"):
         for k, v in sorted(s.items()):
             L.append(f"| {case} | {creep} | {k[-1]} | {v['n']} | {v['not_found']} | "
                      f"{_num(v['median_abs_rel_error'], '{:.1%}')} | {_num(v['max_abs_rel_error'], '{:.1%}')} |")
@@ -290,10 +310,7 @@ def render_branches(results: dict) -> list[str]:
     L = ["## Branches of the second approximation", "",
          "| case | creep | branches | coexisting below v_cr (stable / unstable) | Hopf point A | special points |",
          "|---|---|---|---|---|---|"]
-    for (case, creep), e in sorted(results["per_case"].items()):
-        b = e.get("bifurcation_order2")
-        if not b:
-            continue
+    for case, creep, b in _per_case(results, "bifurcation_order2"):
         co = b.get("coexisting_below_v_cr") or {}
         hopf = "; ".join(f"{h['kind']} {h['v_kmh']:.2f} km/h: {h.get('criticality')}" for h in b.get("hopf_points", []))
         lab = ", ".join(f"{k} {v['v_kmh']:.1f}" for k, v in sorted(b.get("labels", {}).items()) if k != "A")
@@ -308,10 +325,7 @@ def render_series(results: dict) -> list[str]:
          "the branch points of the second approximation (`series` of bifurcation_order2.json).", "",
          "| case | creep | order 2 / order 1 (no contact) | order 2 / order 1 (flange contact) | order 3 / order 2 (flange contact) |",
          "|---|---|---|---|---|"]
-    for (case, creep), e in sorted(results["per_case"].items()):
-        s = _g(e, "bifurcation_order2", "series")
-        if not s:
-            continue
+    for case, creep, s in _per_case(results, "bifurcation_order2", "series"):
         L.append(f"| {case} | {creep} | {_num(_g(s, 'order2_over_order1', 'median_without_contact'), '{:.3f}')} | "
                  f"{_num(_g(s, 'order2_over_order1', 'median_in_flange_contact'), '{:.2f}')} | "
                  f"{_num(_g(s, 'order3_over_order2', 'median_in_flange_contact'), '{:.2f}')} |")
@@ -327,10 +341,7 @@ def render_validation(results: dict) -> list[str]:
          "the start's.", "",
          "| case | creep | points | held (nearest state) | stable held | unstable held | indistinguishable | held (amplitude criterion) |",
          "|---|---|---|---|---|---|---|---|"]
-    for (case, creep), e in sorted(results["per_case"].items()):
-        s = _g(e, "validation", "stability")
-        if not s:
-            continue
+    for case, creep, s in _per_case(results, "validation", "stability"):
         L.append(f"| {case} | {creep} | {s['n_points']} | {_num(s['fraction_held'], '{:.0%}')} | "
                  f"{_num(s['fraction_held_stable'], '{:.0%}')} | {_num(s['fraction_held_unstable'], '{:.0%}')} | "
                  f"{s.get('n_indistinguishable', 0)} | {_num(s.get('fraction_held_amplitude_criterion'), '{:.0%}')} |")
@@ -347,18 +358,8 @@ def render_table1(rows: list[dict] | None) -> list[str]:
          "| speed | v (km/h) | cycle | direct integration (mm) | first approx. (mm) | error | second approx. (mm) | error |",
          "|---|---|---|---|---|---|---|---|"]
 
-    def mm(v):
-        try:
-            return f"{float(v) * 1e3:.3f}"
-        except (TypeError, ValueError):
-            return "-"
-
-    def pct(v, note):
-        try:
-            return f"{float(v):+.1f} %"
-        except (TypeError, ValueError):
-            return note or "-"
-
+    mm = lambda v: _mm(v, "-")  # noqa: E731
+    pct = lambda v, note: _pct(v, "{:+.1f} %", note or "-")  # noqa: E731
     for r in rows:
         L.append(f"| {r['speed']} | {float(r['v_kmh']):.2f} | {r['cycle']} | {mm(r['y_max_sim_m'])} ({r['sim_status']}) | "
                  f"{mm(r['y_max_first_m'])} | {pct(r['err_first_pct'], r.get('note_first'))} | {mm(r['y_max_second_m'])} | "
@@ -380,8 +381,19 @@ def render_sensitivity(sens: dict | None) -> list[str]:
     return L
 
 
-def findings(results: dict, sens: dict | None, parameters: dict | None = None) -> list[str]:
-    """Statements computed from the results (each cites its numbers)."""
+def detail_sections(results: dict, nl: list[dict], table1_rows: list[dict] | None, sens: dict | None) -> list[str]:
+    """The report's tables after the findings: critical speeds by method, errors, branches, series, validation,
+    Table 1, sensitivity (each followed by a blank line)."""
+    L = []
+    for part in (render_nonlinear(nl), render_errors(results), render_branches(results), render_series(results),
+                 render_validation(results), render_table1(table1_rows), render_sensitivity(sens)):
+        L += part + [""]
+    return L
+
+
+def findings(results: dict, sens: dict | None, parameters: dict | None = None, nl: list[dict] | None = None
+             ) -> list[str]:
+    """Statements computed from the results (each cites its numbers); ``nl``: :func:`nonlinear_speeds`, if at hand."""
     out = []
     pc = results["per_case"]
     lin = {k: _g(e, "linear", "v_cr_kmh") for k, e in pc.items()}
@@ -404,7 +416,7 @@ def findings(results: dict, sens: dict | None, parameters: dict | None = None) -
                 out.append(f"Case {c}: v_cr = {base[c]:.2f} km/h; of the case dampings, {top['key']} moves it most: set "
                            f"to case {top['from_case']}'s {top['value']:.0f} N s/m it becomes {top['v_cr_kmh']:.2f} km/h "
                            f"({top['change_kmh']:+.1f}).")
-    nl = nonlinear_speeds(results)
+    nl = nonlinear_speeds(results) if nl is None else nl
     d_ob = [r["bisect_kmh"] - r["orbits_kmh"] for r in nl if is_finite_number(r["bisect_kmh"]) and is_finite_number(r["orbits_kmh"])]
     if d_ob:
         out.append(f"The exact orbit folds and the constant-speed bisection of direct integration agree to within "
@@ -435,7 +447,7 @@ def findings(results: dict, sens: dict | None, parameters: dict | None = None) -
                    f"{min(s[3] for s in ser if is_finite_number(s[3])):.1%}-{max(s[3] for s in ser if is_finite_number(s[3])):.1%} "
                    "without contact: the expansion is not asymptotic in flange contact, where the stiff flange "
                    "(K_ry = 14.6 MN/m) dominates.")
-    t1 = pc.get(("II", "heuristic"), {}).get("table1") or []
+    t1 = pc.get(PAPER_TABLE1, {}).get("table1") or []
     paper_rows = [r for r in t1 if r["speed"].startswith("paper")]
     if paper_rows:
         e2 = [float(r["err_second_pct"]) for r in paper_rows if r["err_second_pct"] not in ("", None)]
@@ -466,18 +478,9 @@ def render_results_tex(results: dict, nl: list[dict], table1_rows: list[dict] | 
         L += ["\\subsection{Maximum lateral displacement (Table 1)}", "\\begin{table}[h]\\centering\\small",
               "\\begin{tabular}{lrrrrrr}\\toprule",
               "speed (km/h) & cycle & direct (mm) & first (mm) & error & second (mm) & error\\\\\\midrule"]
+        mm = lambda v: _mm(v, "--")  # noqa: E731
+        pc_ = lambda v: _pct(v, "{:+.1f}\\,\\%", "n/f")  # noqa: E731
         for r in table1_rows:
-            def mm(v):
-                try:
-                    return f"{float(v) * 1e3:.3f}"
-                except (TypeError, ValueError):
-                    return "--"
-
-            def pc_(v):
-                try:
-                    return f"{float(v):+.1f}\\,\\%"
-                except (TypeError, ValueError):
-                    return "n/f"
             L.append(f"{float(r['v_kmh']):.1f} & {r['cycle']} & {mm(r['y_max_sim_m'])} & {mm(r['y_max_first_m'])} & "
                      f"{pc_(r['err_first_pct'])} & {mm(r['y_max_second_m'])} & {pc_(r['err_second_pct'])}\\\\")
         L += ["\\bottomrule\\end{tabular}", "\\caption{Case II with heuristic creep: every stable cycle of the first and "

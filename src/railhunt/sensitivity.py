@@ -8,15 +8,17 @@ from __future__ import annotations
 
 import copy
 
-from . import config as rh_config
 from . import linear, params
 
 
 def swap_one(cfg: dict, case: str, other: str, key: str) -> dict:
-    """Config with ``cases[case][key]`` replaced by ``cases[other][key]`` (validated again)."""
+    """Config with ``cases[case][key]`` replaced by ``cases[other][key]``.
+
+    ``cfg`` is a validated config; the swapped entry comes from another validated case, so it is in range.
+    """
     out = copy.deepcopy(cfg)
     out["cases"][case][key] = dict(out["cases"][other][key])
-    return rh_config.validate(out)
+    return out
 
 
 def one_at_a_time(model, cfg: dict, grid_kmh, settings: dict) -> dict:

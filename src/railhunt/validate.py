@@ -46,6 +46,15 @@ class ValidateSettings:
         return cls(**{k: v for k, v in d.items() if k in known})
 
 
+def problems_by_order(model, p, modes_path, expansion: dict, branch_settings, orders) -> dict:
+    """``{k: steady problems of the k-th approximation}`` from the expansion stage's tracked modes (modes.npz)."""
+    from . import branches
+    from .multiscale import stage
+
+    systems, _ = stage.systems_from_table(model, p, dict(np.load(modes_path)), expansion)
+    return {k: branches.steady_problems(systems, k, branch_settings) for k in orders}
+
+
 # --------------------------------------------------------------------------- steady states at a speed
 def crossings(rows: list[dict], v_kmh: float, stable: bool | None = None) -> list[dict]:
     """Steady states of a branch table at speed ``v_kmh``: one per segment of a piece that brackets it.

@@ -44,6 +44,4 @@ def case_parameters(wc):
 
 def grid(spec):
     """Speed grid dict -> list of km/h values (inclusive stop)."""
-    import numpy as np
-
-    return np.arange(spec["start"], spec["stop"] + 0.5 * spec["step"], spec["step"]).round(9).tolist()
+    return rh_params.speed_grid(spec).round(9).tolist()

@@ -1,4 +1,6 @@
 # Stages `report` (report.md beside the paper's numbers, the TeX sources of the paper) and `paper` (the PDF).
+from railhunt import report as rh_report
+
 FIGS = ["fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10"]
 EXTRA_FIGS = [f"{kind}_{c}_{k}" for kind in ("rootlocus", "orbits", "compare") for c in CASES for k in CREEPS]
 
@@ -8,7 +10,7 @@ def _report_inputs(wc):
          "table1": f"results/{wc.run}/{T1['case']}/{T1['creep']}/table1.csv"}
     for c in CASES:
         for k in CREEPS:
-            for name in ("linear", "ramp", "orbits", "validation", "expansion", "approx_errors"):
+            for name in rh_report.CASE_RESULTS:
                 d[f"{name}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/{name}.json"
             for o in config["branches"]["orders"]:
                 d[f"bif{o}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/bifurcation_order{o}.json"
@@ -50,14 +52,11 @@ rule paper_sources:
         conclusions="paper/generated/conclusions.tex",
         figures=[f"paper/generated/figures/{f}.pdf" for f in FIGS + ["rootlocus_I_linear"]],
     run:
-        import shutil
+        from railhunt.io import atomic_write_bytes
 
         for src, dst in zip([input.numbers, input.results, input.conclusions] + list(input.figures),
                             [output.numbers, output.results, output.conclusions] + list(output.figures)):
-            Path(dst).parent.mkdir(parents=True, exist_ok=True)
-            tmp = Path(dst).with_name("." + Path(dst).name + ".tmp")
-            shutil.copyfile(src, tmp)
-            tmp.replace(dst)
+            atomic_write_bytes(dst, Path(src).read_bytes())
 
 
 rule paper:

@@ -1,18 +1,14 @@
 """Stage `branches`: steady states of the k-th approximation followed in speed (thin wrapper)."""
-import os
+from pathlib import Path
 
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # tiny matrices: threads only contend
+import numpy as np
 
-from pathlib import Path  # noqa: E402
-
-import numpy as np  # noqa: E402
-
-from railhunt import branches, params  # noqa: E402
-from railhunt.io import read_json, write_json  # noqa: E402
-from railhunt.model import compiled  # noqa: E402
-from railhunt.multiscale import stage  # noqa: E402
-from railhunt.params import P_INDEX  # noqa: E402
-from railhunt.stagelog import stage_log  # noqa: E402
+from railhunt import branches, params
+from railhunt.io import read_json, write_json
+from railhunt.model import compiled
+from railhunt.multiscale import stage
+from railhunt.params import P_INDEX
+from railhunt.stagelog import stage_log
 
 sm = snakemake  # noqa: F821
 case, creep, order = sm.wildcards.case, sm.wildcards.creep, int(sm.wildcards.order)

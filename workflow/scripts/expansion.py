@@ -1,25 +1,20 @@
 """Stage `expansion`: tracked principal modes, checks of the expansion, Fig. 3 series (thin wrapper)."""
-import os
+from pathlib import Path
 
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # tiny matrices: threads only contend
+import numpy as np
 
-from pathlib import Path  # noqa: E402
-
-import numpy as np  # noqa: E402
-
-from railhunt import params  # noqa: E402
-from railhunt.io import read_json, write_json, write_npz  # noqa: E402
-from railhunt.model import compiled  # noqa: E402
-from railhunt.multiscale import stage  # noqa: E402
-from railhunt.stagelog import stage_log  # noqa: E402
+from railhunt import params
+from railhunt.io import read_json, write_json, write_npz
+from railhunt.model import compiled
+from railhunt.multiscale import stage
+from railhunt.stagelog import stage_log
 
 sm = snakemake  # noqa: F821
 case, creep = sm.wildcards.case, sm.wildcards.creep
 p = params.vector(sm.params.parameters)
 ph = params.param_hash(p, creep)
 st = dict(sm.params.settings)
-g = st["modes_kmh"]
-grid = np.arange(g["start"], g["stop"] + 0.5 * g["step"], g["step"])
+grid = params.speed_grid(st["modes_kmh"])
 lo, hi = sm.params.v_range_kmh
 with stage_log(sm.log[0], "expansion", case=case, creep=creep, param_hash=ph, settings=st) as log:
     if not (grid[0] < lo and grid[-1] > hi):

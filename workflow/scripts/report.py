@@ -1,28 +1,23 @@
 """Stage `report`: report.md with every published number beside ours, and the paper's generated TeX."""
-import csv
-import json
 from pathlib import Path
 
 from railhunt import report
-from railhunt.io import atomic_write_text
+from railhunt.io import atomic_write_text, read_json
 from railhunt.stagelog import stage_log
 
 sm = snakemake  # noqa: F821
 run_dir = Path(sm.output.md).parent
 with stage_log(sm.log[0], "report", run=run_dir.name):
     res = report.collect(run_dir, sm.params.cases, sm.params.creeps)
-    sens = json.loads(Path(sm.input.sensitivity).read_text())
+    sens = read_json(sm.input.sensitivity)
     rows = report.comparison_rows(res)
-    t1 = res["per_case"].get(("II", "heuristic"), {}).get("table1")
+    t1 = res["per_case"].get(report.PAPER_TABLE1, {}).get("table1")
     nl = report.nonlinear_speeds(res)
-    found = report.findings(res, sens, sm.params.parameters)
+    found = report.findings(res, sens, sm.params.parameters, nl=nl)
     prov = report.provenance_summary(sm.params.parameters)
-    md = report.render_markdown(res, rows, [], prov, findings=found).split("## Parameter provenance")
-    extra = (report.render_nonlinear(nl) + [""] + report.render_errors(res) + [""] + report.render_branches(res) + [""] + report.render_series(res)
-             + [""] + report.render_validation(res) + [""] + report.render_table1(t1) + [""]
-             + report.render_sensitivity(sens) + [""])
-    figs = ["## Figures", ""] + [f"### {f}\n\n![{f}](figures/{f}.png)\n" for f in sm.params.figures]
-    text = md[0] + "\n".join(extra) + "\n" + "\n".join(figs) + "\n## Parameter provenance" + md[1]
+    figs = [(f, f"figures/{f}.png") for f in sm.params.figures]
+    text = report.render_markdown(res, rows, figs, prov, findings=found,
+                                  sections=report.detail_sections(res, nl, t1, sens)[:-1])
     atomic_write_text(sm.output.md, text)
     macros = {"k_creep": f"{sm.params.parameters['k_creep']['value']:g}"}
     for r in nl:

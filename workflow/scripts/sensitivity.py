@@ -3,14 +3,13 @@ from pathlib import Path
 
 import numpy as np
 
-from railhunt import config as rh_config
 from railhunt import sensitivity
 from railhunt.io import write_json
 from railhunt.model import compiled
 from railhunt.stagelog import stage_log
 
 sm = snakemake  # noqa: F821
-cfg = rh_config.validate({**rh_config.read_yaml(rh_config.paths.DEFAULT_CONFIG), **sm.params.cfg})
+cfg = sm.params.cfg  # the sections of the validated workflow config that this stage uses
 with stage_log(sm.log[0], "sensitivity") as log:
     model = compiled.load("linear", Path(sm.input.manifest).parent)
     out = sensitivity.one_at_a_time(model, cfg, np.asarray(sm.params.grid_kmh), cfg["linear"])

@@ -3,12 +3,10 @@ import csv
 import io
 from pathlib import Path
 
-import numpy as np
 
 from railhunt import branches, params, validate
 from railhunt.io import atomic_write_text, read_json
 from railhunt.model import compiled
-from railhunt.multiscale import stage
 from railhunt.simulate import Settings
 from railhunt.stagelog import stage_log
 
@@ -23,8 +21,7 @@ bst = branches.Settings.from_config(dict(sm.params.branches), ex)
 ph = params.param_hash(p, creep, t1, sm.params.simulate)
 with stage_log(sm.log[0], "table1", case=case, creep=creep, param_hash=ph, table1=t1) as log:
     model = compiled.load(creep, Path(sm.input.manifest).parent)
-    systems, _ = stage.systems_from_table(model, p, dict(np.load(sm.input.modes)), ex)
-    problems = {k: branches.steady_problems(systems, k, bst) for k in (1, 2)}
+    problems = validate.problems_by_order(model, p, sm.input.modes, ex, bst, (1, 2))
     rows = {1: branches.read_csv(sm.input.csv1), 2: branches.read_csv(sm.input.csv2)}
     v_cr = read_json(sm.input.linear)["v_cr_kmh"]
     v_nl = read_json(sm.input.bif2)["v_nl_kmh"]

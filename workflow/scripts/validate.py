@@ -6,7 +6,6 @@ import numpy as np
 from railhunt import branches, params, validate
 from railhunt.io import read_json, write_json, write_npz
 from railhunt.model import compiled
-from railhunt.multiscale import stage
 from railhunt.simulate import Settings
 from railhunt.stagelog import stage_log
 
@@ -20,9 +19,8 @@ bst = branches.Settings.from_config(dict(sm.params.branches), ex)
 ph = params.param_hash(p, creep, vs.__dict__, sm.params.simulate)
 with stage_log(sm.log[0], "validate", case=case, creep=creep, param_hash=ph, settings=vs.__dict__) as log:
     model = compiled.load(creep, Path(sm.input.manifest).parent)
-    systems, _ = stage.systems_from_table(model, p, dict(np.load(sm.input.modes)), ex)
     orders = list(sm.params.branches["orders"])
-    problems_k = {k: branches.steady_problems(systems, k, bst) for k in orders}
+    problems_k = validate.problems_by_order(model, p, sm.input.modes, ex, bst, orders)
     rows_k = {k: branches.read_csv(sm.input[f"csv{k}"]) for k in orders}
     problems, rows = problems_k[vs.order], rows_k[vs.order]
     chk = validate.stability_check(model, p, rows, problems, sim, vs, bst.v_range_kmh, log=log.info)

@@ -310,16 +310,6 @@ class VehicleSystems:
             _batch_rhs(rhs, X, x_eq, c0, V, indptr, indices, data, out)
             return out
 
-        chiT = md.chi[:, 0::2].T.copy()
-        phi = md.phi.copy()
-        base = chiT @ A @ phi
-
-        def modal_jac(X):
-            X = np.ascontiguousarray(X, dtype=np.float64)
-            out = np.empty((X.shape[0], chiT.shape[0], phi.shape[1]), dtype=np.complex128)
-            _batch_modal_jac(jac, X, x_eq, c0, V, chiT, phi, base, out)
-            return out
-
         if self._db is None:  # influence vectors are state- and speed-independent (checked once)
             self._db = flange_deadbands(self.model, self.p, x_eq, V, c=self.c, c0=self.c0)
         dbs = tuple(DeadBand(d.c, float(d.c @ x_eq), d.b, d.K, d.delta, d.name, self.flange_width) for d in self._db)
@@ -327,6 +317,16 @@ class VehicleSystems:
                            jvp_step=self.jvp_step, info={"v_kmh": v_kmh, "x_eq": x_eq, "mac": md.mac})
         if self.exact_jacobian:
             # the compiled Jacobian (one-sided at kinks; the flange is not in c0)
+            chiT = md.chi[:, 0::2].T.copy()
+            phi = md.phi.copy()
+            base = chiT @ A @ phi
+
+            def modal_jac(X):
+                X = np.ascontiguousarray(X, dtype=np.float64)
+                out = np.empty((X.shape[0], chiT.shape[0], phi.shape[1]), dtype=np.complex128)
+                _batch_modal_jac(jac, X, x_eq, c0, V, chiT, phi, base, out)
+                return out
+
             sysm.modal_jacobian = modal_jac
             sysm.jvp = lambda X, Y: np.einsum("npr,rn->np", modal_jac(X), _modal_coords(sysm, Y))
         return sysm

@@ -253,8 +253,7 @@ def _amplitude_step(sys: OrbitSystem, a: OrbitPoint, st: Settings, log=None):
     hyperplane at ``ds_min`` may miss it; the amplitude of y_w11 at the start of the
     cycle keeps growing through such corners. Returns ``(point, chart row)`` or None.
     """
-    r = np.zeros(sys.n + 2)
-    r[sys.amp_index] = 1.0
+    r = sh.unit_row(sys, sys.amp_index)
     sgn0 = 1.0 if a.tau[sys.amp_index] >= 0 else -1.0
     for sgn in (sgn0, -sgn0):
         for dA in (4 * st.ds_min, 16 * st.ds_min, 64 * st.ds_min):

@@ -60,6 +60,7 @@ def _on_branch(sys: OrbitSystem, pt: OrbitPoint, br: OrbitBranch, st: Settings, 
     """
     best = np.inf
     pts = br.points
+    r = sh.unit_row(sys, -1)  # fix the speed at pt's
     for a, b in zip(pts[:-1], pts[1:]):
         Va, Vb = a.cycle.V, b.cycle.V
         if not (min(Va, Vb) <= pt.cycle.V <= max(Va, Vb)) or Va == Vb:
@@ -68,8 +69,6 @@ def _on_branch(sys: OrbitSystem, pt: OrbitPoint, br: OrbitBranch, st: Settings, 
         guess = a.u + w * (b.u - a.u)
         if np.max(np.abs(guess - pt.u)) > 50 * st.ds_max:
             continue
-        r = np.zeros(sys.n + 2)
-        r[-1] = 1.0
         try:
             cyc = sh.correct(sys, guess, r, float(pt.u[-1]), N=pt.cycle.N, tol=st.tol, max_iter=3 * st.max_iter)
         except sh.ShootingError:
@@ -140,8 +139,7 @@ def relocate_fold(sys: OrbitSystem, br: OrbitBranch, fold: OrbitPoint, st: Setti
     i = next(k for k, q in enumerate(br.points) if q is fold)
     a, b = br.points[i - 1], br.points[i + 1]
     fine = replace(sys, dt_max=sys.dt_max * dt_factor)
-    r = np.zeros(sys.n + 2)
-    r[sys.amp_index] = 1.0  # the amplitude is monotone through a fold of the hunting branch
+    r = sh.unit_row(sys, sys.amp_index)  # the amplitude is monotone through a fold of the hunting branch
     pts = []
     for q in (a, b):
         cyc = sh.correct(fine, q.u, r, float(r @ q.u), N=fine.steps(q.cycle.T), tol=st.tol, max_iter=3 * st.max_iter)

@@ -29,6 +29,13 @@ import scipy.linalg
 from .system import OrbitSystem
 
 
+def unit_row(sys: OrbitSystem, index: int) -> np.ndarray:
+    """The chart row that picks component ``index`` of u = (x0, T, V) (negative indices count from the end)."""
+    r = np.zeros(sys.n + 2)
+    r[index] = 1.0
+    return r
+
+
 class ShootingError(RuntimeError):
     """A shooting Newton iteration that did not converge; the message names speed, period and residuals."""
 

@@ -28,12 +28,6 @@ class NoCycle(RuntimeError):
     """The simulation settled to the equilibrium, or did not settle, or left the physical range."""
 
 
-def unit_row(sys: OrbitSystem, index: int) -> np.ndarray:
-    r = np.zeros(sys.n + 2)
-    r[index] = 1.0
-    return r
-
-
 def hopf_start(sys: OrbitSystem, V_cr: float, omega: float, phi1: np.ndarray, x_eq: np.ndarray,
                amplitude: float, tol: float = 1e-9, max_iter: int = 20) -> OrbitPoint:
     """The cycle of amplitude ``amplitude`` (of state ``amp_index``) on the branch from the Hopf point.
@@ -44,7 +38,7 @@ def hopf_start(sys: OrbitSystem, V_cr: float, omega: float, phi1: np.ndarray, x_
     """
     x0 = x_eq + amplitude * np.real(phi1)
     u0 = sys.pack(x0, 2 * np.pi / omega, V_cr)
-    r = unit_row(sys, sys.amp_index)
+    r = sh.unit_row(sys, sys.amp_index)
     sigma = (x_eq[sys.amp_index] + amplitude) / sys.x_scale[sys.amp_index]
     cyc = sh.correct(sys, u0, r, sigma, tol=tol, max_iter=max_iter)
     _check_cycle(sys, cyc)
@@ -53,7 +47,7 @@ def hopf_start(sys: OrbitSystem, V_cr: float, omega: float, phi1: np.ndarray, x_
 
 def shoot_at_speed(sys: OrbitSystem, x0, T, V, tol: float = 1e-9, max_iter: int = 20, kind="start", **info):
     """Shooting at fixed speed V from the guess (x0, T); the tangent points to increasing V."""
-    r = unit_row(sys, sys.n + 1)
+    r = sh.unit_row(sys, sys.n + 1)
     cyc = sh.correct(sys, sys.pack(x0, T, V), r, V / sys.V_scale, tol=tol, max_iter=max_iter)
     _check_cycle(sys, cyc)
     return make_point(sys, cyc, r, kind=kind, **info)
