@@ -8,6 +8,7 @@
 # Units are SI; stiffness and damping are per element (one axle box, one side).
 # Validated against workflow/schemas/config.schema.yaml.
 
+complete: true             # a whole config: checked on its own; files without this line are overlays on it
 run: paper                 # results go to results/<run>/
 
 parameters:

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from railhunt import paths
 from railhunt.cli import main
 
 
@@ -62,3 +63,25 @@ def test_console_script_entry_point():
     assert exe.exists(), "the railhunt console script is installed beside the interpreter"
     r = subprocess.run([str(exe), "--version"], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.startswith("railhunt ")
+
+
+def test_config_prints_every_value_and_its_file(capsys, tmp_path):
+    over = tmp_path / "over.yaml"
+    over.write_text("ramp:\n  hold_s: 30.0\n")
+    assert main(["config", str(paths.CONFIG_DIR / "smoke.yaml"), str(over)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0] == f"# effective config: config/config.yaml (base), then config/smoke.yaml (overlay), then {over} (overlay)"
+    assert any(re.match(rf"ramp.hold_s = 30.0 +# {re.escape(str(over))}$", ln) for ln in out)
+    assert any(re.match(r"ramp.rate_kmh_per_s = 2.0 +# config/smoke.yaml$", ln) for ln in out)
+    assert any(re.match(r"parameters.K_py.value = 5000000.0 +# config/config.yaml$", ln) for ln in out)
+    assert main(["config", "--overlaid", str(over)]) == 0
+    assert capsys.readouterr().out.splitlines()[1:] == [f"ramp.hold_s = 30.0   # {over}"]
+
+
+def test_config_refuses_broken_yaml_with_file_line_and_column(capsys, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("ramp:\n  hold_s: [1.0\n")
+    assert main(["config", str(bad)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"config error: {bad}:3:1: not valid YAML: while parsing a flow sequence (line 2, column 11)")
+    assert "\n" not in err

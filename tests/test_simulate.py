@@ -196,6 +196,6 @@ def test_initial_state_from_file(model_linear, p_I, tmp_path):
     assert info["initial"]["kind"] == "file" and res.traj.t[0] == 0.0
     assert res.traj["y_w11"][0] == x0[dofs.Y_W11] and res.traj["d_y_w11"][0] == x0[dofs.DY_W11]
     np.savez(tmp_path / "short.npz", x0=x0[:10])
-    with pytest.raises(ValueError, match="expected 62 finite values"):
+    with pytest.raises(ValueError, match=r"array 'x0' has shape \(10,\); a state is 62 values"):
         simulate_run(model_linear, p_I, {**spec, "initial": {"kind": "file", "path": "short.npz"}}, Settings(),
                      base_dir=tmp_path)

@@ -38,7 +38,7 @@ def test_point_values_get_the_config_range_checks(smoke_cfg):
     "mutate, message",
     [
         (lambda s: s["x"].__setitem__("key", "m_cx"), "study.x.key = 'm_cx': not a parameter of the config"),
-        (lambda s: s["y"].__setitem__("key", "conicity"), "x and y vary the same key 'conicity'"),
+        (lambda s: s["y"].__setitem__("key", "conicity"), "study.y.key = 'conicity': must differ from study.x.key"),
         (lambda s: s.__setitem__("case", "III"), "study.case = 'III': not defined"),
         (lambda s: s["x"].__setitem__("key", "delta_0"), "a derived value cannot be varied"),
     ],

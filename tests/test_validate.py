@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from railhunt import compare, validate
+from railhunt import compare, params, validate
 
 
 def row(v, a1, theta=0.0, stable=True, branch=0, piece=0, point_type="regular", y=None):
@@ -75,7 +75,7 @@ def test_relative_speeds_keep_the_place_between_v_nl_and_v_cr():
 
 
 def test_sample_speeds_start_on_the_step_grid():
-    assert validate.sample_speeds((260.0, 360.0), 25.0).tolist() == [275.0, 300.0, 325.0, 350.0]
+    assert params.sample_speeds((260.0, 360.0), 25.0).tolist() == [275.0, 300.0, 325.0, 350.0]
 
 
 def test_spectrum_margin():

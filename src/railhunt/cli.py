@@ -3,6 +3,8 @@
     railhunt linear --case I --creep linear     hunting speed and Hopf frequency
     railhunt calibrate                          the creep factor that puts Case I/linear at 377 km/h
     railhunt info                               version, model hash, cache location, config in use
+    railhunt config [FILES...]                  the effective config of `snakemake --configfile FILES...`,
+                                                with the file each value came from
 """
 
 from __future__ import annotations
@@ -91,6 +93,15 @@ def cmd_info(args) -> int:
     return 0
 
 
+def cmd_config(args) -> int:
+    from . import config
+
+    lay = config.layered(args.files, base=None if args.no_base else config.paths.DEFAULT_CONFIG)
+    print(f"# {lay.header()}")
+    print("\n".join(lay.lines(only_overlaid=args.overlaid)))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="railhunt", description="Nonlinear hunting of a 31-DOF dual-bogie railway vehicle.")
     ap.add_argument("--version", action="version", version=f"railhunt {__version__}")
@@ -112,6 +123,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--full", action="store_true", help="also print the whole validated config")
     _add_config_args(p)
     p.set_defaults(func=cmd_info)
+
+    p = sub.add_parser("config", help="the effective config of `snakemake --configfile FILES...` and the file each "
+                                      "value came from (broken YAML: file, line and column)")
+    p.add_argument("files", nargs="*", help="config files in the order given to snakemake --configfile: overlays "
+                                            "on config/config.yaml; one with `complete: true` replaces what precedes it")
+    p.add_argument("--overlaid", action="store_true", help="only the values not from a whole config or the schema")
+    p.add_argument("--no-base", action="store_true", help="without config/config.yaml (snakemake "
+                                                          "--replace-workflow-config): the first file must be whole")
+    p.set_defaults(func=cmd_config)
     return ap
 
 

@@ -56,6 +56,13 @@ def speed_grid(spec: Mapping) -> np.ndarray:
     return np.arange(spec["start"], spec["stop"] + 0.5 * spec["step"], spec["step"])
 
 
+def sample_speeds(v_range, step: float) -> np.ndarray:
+    """The multiples of ``step`` (km/h) inside ``v_range = (lo, hi)``: the speeds where branches are sampled."""
+    lo, hi = v_range
+    first = math.ceil(lo / step) * step
+    return np.arange(first, hi + 1e-9, step)
+
+
 def ms_to_kmh(v_ms):
     """Speed in m/s to km/h."""
     return np.asarray(v_ms, dtype=float) * 3.6 if np.ndim(v_ms) else float(v_ms) * 3.6

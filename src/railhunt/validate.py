@@ -24,6 +24,7 @@ import numpy as np
 
 from . import continuation as ct
 from . import dofs
+from .params import sample_speeds
 from .multiscale import steady
 from .simulate import Settings, SimulationError, run_to_cycle
 
@@ -201,12 +202,6 @@ def check(model, p, pt: dict, x0: np.ndarray, amps0: dict, sim: Settings, vs: Va
                distance_to_start_rel=d_start / scale,
                nearest_other=cands[k][0], distance_to_nearest_other_rel=d_other[k] / scale)
     return out
-
-
-def sample_speeds(v_range, step: float) -> np.ndarray:
-    lo, hi = v_range
-    first = math.ceil(lo / step) * step
-    return np.arange(first, hi + 1e-9, step)
 
 
 def stability_check(model, p, rows, problems, sim: Settings, vs: ValidateSettings, v_range, log=None) -> dict:

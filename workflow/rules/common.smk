@@ -4,15 +4,22 @@ from railhunt import params as rh_params
 from railhunt.params import ConfigError
 
 try:
-    # `--configfile` replaces the configfile directive: overlays (config/smoke.yaml) go on top of the base
-    _merged = rh_config.deep_merge(rh_config.read_yaml(REPO / "config" / "config.yaml"), config)
-    _validated = rh_config.validate(_merged)
+    # config/config.yaml (a whole config), then every --configfile in order: overlays are merged over it, a file
+    # with `complete: true` is checked on its own and replaces what came before; then --config values.
+    # Snakemake has merged the same files into `config`; they are read again here for the checks and for the
+    # source of every value (logs/<run>/config.log).
+    _cs = workflow.config_settings
+    CONFIG_LAYERS = rh_config.layered(
+        [Path(f) for f in _cs.configfiles],
+        base=None if _cs.replace_workflow_config else REPO / "config" / "config.yaml",
+        overrides=dict(_cs.config or {}),
+    )
 except ConfigError as _e:
     # one line naming the key, the value and the allowed range; nothing runs
     sys.stderr.write(f"{_e}\n")
     raise SystemExit(1)
 config.clear()
-config.update(_validated)
+config.update(CONFIG_LAYERS.config)
 
 RUN = config["run"]
 CASES = list(config["analysis"]["cases"])

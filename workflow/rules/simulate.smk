@@ -4,12 +4,10 @@ from railhunt.simulate import runs as rh_runs
 SIM_RUNS = list(config["simulate"]["runs"])
 SIM_LIB = lib(
     "simulate/__init__.py", "simulate/integrate.py", "simulate/cycles.py", "simulate/spectrum.py",
-    "simulate/limitcycle.py", "simulate/runs.py", "simulate/ramp.py", "rrlog.py", "linear.py", "io.py",
+    "simulate/limitcycle.py", "simulate/runs.py", "simulate/ramp.py", "initial_state.py", "rrlog.py", "linear.py",
+    "io.py",
 ) + MODEL_LIB
-FIG04 = config["simulate"].get("figure04", {"run": SIM_RUNS[0], "case": CASES[0]})
-if FIG04["run"] not in SIM_RUNS or FIG04["case"] not in CASES:
-    sys.stderr.write(f"config error: simulate.figure04 = {FIG04!r}: run must be one of {SIM_RUNS}, case one of {CASES}\n")
-    raise SystemExit(1)
+FIG04 = config["simulate"].get("figure04", {"run": SIM_RUNS[0], "case": CASES[0]})  # names checked in railhunt.config
 
 
 wildcard_constraints:

@@ -25,7 +25,7 @@ $defs:
     additionalProperties: false
     required: [key, values]
     properties:
-      key: {type: string, pattern: '^[A-Za-z_][A-Za-z0-9_]*$', description: parameter key (from `parameters` or the case)}
+      key: {type: string, pattern: '^[A-Za-z_][A-Za-z0-9_]*$', description: parameter key (from `parameters` or the case; a letter or _ then letters, digits and _)}
       values:
         type: array
         minItems: 1
@@ -122,8 +122,6 @@ $defs:
         - kind
         description: 'initial state: perturb (equilibrium plus offsets by state name, SI: m, rad, m/s, rad/s),
           cycle (on the large cycle, reached from v_cr + simulate.start_above_kmh), file (a 62-vector in an .npz)'
-        propertyNames:
-          pattern: ^(kind|path|key|perturb_m|(d_)?(y|z|psi|phi|gamma)_(c|t[12]|w[12][12]))$
         properties:
           kind:
             enum:
@@ -145,12 +143,16 @@ $defs:
           type: number
           minimum: -1
           maximum: 1
-          description: offset of a state from equilibrium (m, rad, m/s or rad/s)
+          description: kind perturb - offset of a state (by its name in railhunt.dofs) from equilibrium (m, rad, m/s or rad/s)
 properties:
+  complete:
+    type: boolean
+    description: 'true: this file is a whole config (config/config.yaml and its copies), checked on its own
+      and replacing the files before it; absent or false: an overlay merged over them (README, Configuration)'
   run:
     type: string
     pattern: ^[A-Za-z0-9_-]+$
-    description: 'run name: results go to results/<run>/'
+    description: 'run name: letters, digits, _ and - (results go to results/<run>/)'
   parameters:
     type: object
     additionalProperties: false
@@ -578,6 +580,7 @@ properties:
     description: damping cases (the paper's Case I and Case II)
     propertyNames:
       pattern: ^[A-Za-z0-9]+$
+      description: 'case names: letters and digits'
     additionalProperties:
       type: object
       additionalProperties: false
@@ -713,7 +716,7 @@ properties:
     properties:
       dt_s:
         type: number
-        exclusiveMinimum: 0
+        minimum: 1.0e-05
         maximum: 0.002
         default: 0.001
         description: RK4 step (s); the wheel-rail contact modes (~1300 rad/s) make RK4 unstable above ~2.1e-3 s
@@ -825,6 +828,7 @@ properties:
         description: named simulation runs, each for every case and creep law
         propertyNames:
           pattern: ^[A-Za-z0-9_]+$
+          description: 'run names: letters, digits and _'
         additionalProperties:
           $ref: '#/$defs/sim_run'
   ramp:
@@ -916,7 +920,7 @@ properties:
     properties:
       dt_max_s:
         type: number
-        exclusiveMinimum: 0
+        minimum: 1.0e-05
         maximum: 0.002
         description: largest RK4 step on a cycle; explicit RK4 is unstable above ~2e-3 s for the wheel-rail contact modes (s)
       contact_substeps:
@@ -1110,6 +1114,7 @@ properties:
       convergence:
         type: object
         additionalProperties: false
+        default: {}
         description: numerical convergence study of the expansion at the hunting speed
         properties:
           n_phase:
@@ -1145,6 +1150,7 @@ properties:
       fig3:
         type: object
         additionalProperties: false
+        default: {}
         description: time series of the approximations at the hunting speed (Fig. 3)
         properties:
           a1_m:
@@ -1187,6 +1193,7 @@ properties:
       orders:
         type: array
         minItems: 1
+        uniqueItems: true
         items: {type: integer, minimum: 1, maximum: 3}
         description: approximations computed (1, 2, 3); each writes branches_order<k>.csv and bifurcation_order<k>.json
       v_range_kmh:

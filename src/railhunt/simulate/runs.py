@@ -7,7 +7,7 @@ A run spec (``config["simulate"]["runs"][name]``)::
     initial: {kind: perturb, y_w11: 0.001}   # equilibrium plus offsets by state name (SI)
     initial: {kind: cycle}                   # on the large cycle, reached from above (start_on_cycle);
                                              # if it is lost on the way, the run says where (cycle_lost_at_kmh)
-    initial: {kind: file, path: x.npz, key: x0}   # a 62-state vector from a file
+    initial: {kind: file, path: x.npz, key: x0}   # a 62-state vector from a file (railhunt.initial_state)
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import dofs
+from ..initial_state import read_state_file
 from ..io import write_json, write_npz
 from .limitcycle import CycleResult, Settings, perturbed_state, run_to_cycle, start_on_cycle
 
@@ -36,17 +37,6 @@ def needs_linear(spec: dict) -> bool:
     return spec["speed_kmh"] == "hopf" or spec.get("initial", {}).get("kind") == "cycle"
 
 
-def state_from_file(path, key: str = "x0") -> np.ndarray:
-    """A 62-state vector stored under ``key`` in an .npz file."""
-    with np.load(path) as d:
-        if key not in d:
-            raise KeyError(f"initial state file {path}: no array {key!r} (has {', '.join(d.files)})")
-        x = np.asarray(d[key], dtype=float)
-    if x.shape != (dofs.N_STATES,) or not np.all(np.isfinite(x)):
-        raise ValueError(f"initial state file {path}[{key!r}]: expected 62 finite values, got shape {x.shape}")
-    return x
-
-
 def simulate_run(model, p, spec: dict, settings: Settings, *, v_cr_kmh: float | None = None,
                  start_above_kmh: float = 50.0, step_down_kmh: float = 10.0, label: str = "",
                  base_dir: Path | str = ".") -> tuple[CycleResult, dict]:
@@ -60,7 +50,7 @@ def simulate_run(model, p, spec: dict, settings: Settings, *, v_cr_kmh: float | 
         x0 = perturbed_state(model, p, v, init, c)
         res = run_to_cycle(model, p, v, x0, settings, c=c, label=label)
     elif kind == "file":
-        x0 = state_from_file(Path(base_dir) / init["path"], init.get("key", "x0"))
+        x0 = read_state_file(Path(base_dir) / init["path"], init.get("key", "x0"))
         res = run_to_cycle(model, p, v, x0, settings, c=c, label=label)
     elif kind == "cycle":
         if v_cr_kmh is None:
