@@ -205,6 +205,13 @@ branches:                  # steady states of the modulation equations (39a)-(39
   dedup_tol: 1.0e-3
   fold_tol_kmh: 0.01
 
+budget_s:                    # wall-clock budget of one job of each long stage (s); on reaching it the stage stops
+  expansion: 3600            # and writes status "budget_exhausted" with what it found (the longest job of a
+  branches: 3600             # default run takes about 5 min, order 3 branches up to 5.5 min)
+  ramp: 3600
+  orbits: 3600
+  validate: 3600
+
 validate:                    # the asymptotic branches against direct integration (Sec. 6.2)
   order: 2                   # approximation whose steady states are checked (the paper's choice)
   check_s: 30.0              # simulated time of each stability check (s)

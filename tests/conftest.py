@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import collections
 import warnings
 
 import numpy as np
@@ -65,3 +66,20 @@ def smoke_dir(tmp_path_factory):
 def smoke_linear_dir(smoke_dir):
     """A workdir where (at least) the model and linear stages of the smoke overlay have run."""
     return smoke_dir
+
+
+def pytest_terminal_summary(terminalreporter):
+    """The schema leaves the config property tests exercised (tests/test_config_fuzz.py)."""
+    import sys
+
+    fuzz = sys.modules.get("tests.test_config_fuzz")
+    if fuzz is None or not fuzz.EXERCISED:
+        return
+    done = [p for p, _ in fuzz.LEAVES if sum(fuzz.EXERCISED[p].values())]
+    total = collections.Counter()
+    for c in fuzz.EXERCISED.values():
+        total.update(c)
+    terminalreporter.write_line(
+        f"config property tests: {len(done)} of {len(fuzz.LEAVES)} schema leaves exercised with "
+        f"{sum(total.values())} bad values ({total['refused']} refused in one line naming the key, "
+        f"{total['accepted']} accepted and every stage's settings built)")

@@ -132,3 +132,26 @@ def test_vehicle_fold_passed_and_reversed(model_linear, p_I):
         if lam < 291.0:
             assert ct.on_branch(pr, fwd, u, lam, tol=1e-3, newton_tol=1e-7, xtol=1e-6)
     assert back.stable[-1]
+
+
+def test_outcome_of_v_nl_is_stated(bautin_run):
+    """v_nl is a number with status found, or null with status not_found and the reason (never a bare null)."""
+    _, s = bautin_run
+    assert s["v_nl_kmh"] is not None and s["status"] == "found" and "branch" in s["reason"]
+    modes = lambda mu: SimpleNamespace(lam=np.array([mu + 1j, mu - 1j]))  # noqa: E731
+    # the large cycles (r ~ 1) are below a 2-unit 'flange': no fold qualifies
+    _, s2 = branches.run(bautin, modes, 1, SETTINGS, flange=2.0, v_cr=0.0, monitor_index=0)
+    assert s2["v_nl_kmh"] is None and s2["status"] == "not_found"
+    assert s2["reason"].startswith("no fold with a stable side on a branch with stable cycles in flange contact "
+                                   "(y_max > 2000.0 mm) in -0.5-0.3 km/h: 1 branches")
+
+
+def test_a_spent_budget_stops_the_stage_with_what_it_found():
+    from railhunt.stagelog import Watch
+
+    modes = lambda mu: SimpleNamespace(lam=np.array([mu + 1j, mu - 1j]))  # noqa: E731
+    with Watch(None, budget_s=1e-9, stage="branches") as w:
+        rows, s = branches.run(bautin, modes, 1, SETTINGS, flange=0.5, v_cr=0.0, monitor_index=0, watch=w)
+    assert s["status"] == "budget_exhausted" and s["v_nl_kmh"] is None
+    assert "(budget_s.branches) reached" in s["reason"] and "0 branches traced, no such fold so far" in s["reason"]
+    assert {e["status"] for e in s["seeds"]["not_followed"]} == {"budget"}

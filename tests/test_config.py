@@ -263,7 +263,7 @@ def test_a_whole_copy_is_checked_on_its_own(tmp_path):
     copy_ = tmp_path / "mine.yaml"
     copy_.write_text("\n".join(ln for ln in text.splitlines() if not ln.startswith("  K_py:")))
     with pytest.raises(ConfigError, match=r"^config error: parameters: missing required key 'K_py' \[in .*mine.yaml, "
-                                          r"a whole config \(complete: true\)"):
+                                          r"checked as a whole config: nothing is filled in from other files\]$"):
         config.layered([copy_])
     # the same file as an overlay (without the line that makes it whole) takes K_py from config/config.yaml
     overlay = tmp_path / "overlay.yaml"

@@ -144,3 +144,35 @@ def test_newton_converges_through_flange_contact_onset(vsys, hopf):
     for q in br.points:
         assert q.cycle.residual <= 1e-9 and q.cycle.iterations <= 12
         assert abs(q.floquet.trivial - 1.0) < 1e-6
+
+
+def test_a_stalled_corrector_stops():
+    """Newton at grazing contact sits at ~2e-6 (histories measured on config/soft.yaml): with stall_iter = 4 it
+    stops after 4 iterations without halving the best residual, not after 3 x max_iter."""
+    assert not shooting.stalled([1e-3, 1e-5, 1e-7], 4)
+    assert not shooting.stalled([2.5e-5, 1.2e-6, 2.0e-8, 6.0e-8, 1.7e-08, 3.8e-09, 2.1e-09], 4)  # slow, progressing
+    assert shooting.stalled([2.4e-5, 4.8e-6, 2.2e-6, 2.2e-6, 2.2e-6, 2.2e-6, 2.2e-6], 4)
+    assert shooting.stalled([2.2e-6, 1.3e-8, 9.9e-9, 9.6e-9, 2.2e-6, 2.2e-6, 1.3e-8, 9.9e-9], 4)  # a cycle
+    assert not shooting.stalled([2.2e-6] * 4, 4)
+    assert not shooting.stalled([2.4e-5, 4.8e-6] + [2.2e-6] * 30, 0)  # off
+
+
+def test_a_spent_budget_ends_the_branch_and_states_the_outcome(vsys, hopf, model_linear, p_I, cfg):
+    from railhunt.orbits.run import run_orbits
+    from railhunt.stagelog import Watch
+
+    pt = _amplitude_start(vsys, hopf, 9.34e-3)
+    st = branch.Settings(ds=0.05, ds_max=1.0, v_min_kmh=250.0, v_max_kmh=hopf.v_cr_kmh + 25.0, max_points=120)
+    with Watch(None, budget_s=1e-9, stage="orbits") as w:
+        br = branch.follow(vsys, pt, st, "test", watch=w)
+    assert br.end_reason == "budget" and len(br.points) == 1
+    modes = {"v_cr_kmh": hopf.v_cr_kmh, "lam": np.array([1j * hopf.omega]), "phi": hopf.phi, "x_eq": hopf.x_eq}
+    import logging
+
+    with Watch(None, budget_s=1e-9, stage="orbits") as w:
+        res = run_orbits(model_linear, p_I, modes, cfg["orbits"], logging.getLogger("test"), watch=w)
+    s = res["summary"]
+    assert s["status"] == "budget_exhausted" and s["v_nl_kmh"] is None
+    assert "(budget_s.orbits) reached" in s["reason"] and "branch hopf ended by budget" in s["reason"]
+    assert s["simulation_start"]["skipped"].startswith("wall-clock budget")
+    assert len(res["rows"]) == 2  # the Hopf point and the one cycle found

@@ -62,3 +62,29 @@ def test_result_files_are_ordinary_readable_files(tmp_path):
     mask = os.umask(0)
     os.umask(mask)
     assert mode == 0o666 & ~mask
+
+
+def test_stage_outcomes_explain_every_missing_number(tmp_path):
+    run = tmp_path / "soft"
+    for c in ("I", "II"):
+        _write(run, c, "linear", "linear", _lin(377.0 if c == "I" else 644.3, 1.0))
+        _write(run, c, "linear", "ramp", {"status": "found", "reason": "lowest speed ...", "v_nl_kmh": 300.0})
+    _write(run, "I", "linear", "orbits", {"status": "found", "v_nl_kmh": 312.2})
+    _write(run, "II", "linear", "orbits", {"status": "budget_exhausted", "v_nl_kmh": None,
+                                           "reason": "wall-clock budget of 600 s (budget_s.orbits) reached at: ..."})
+    _write(run, "II", "linear", "validation", {"stability": {"status": "no_points", "reason": "no branch point"}})
+    res = report.collect(run, cases=("I", "II"), creeps=("linear",))
+    L = report.render_outcomes(res)
+    assert L[0] == "## Stage outcomes"
+    assert "| case | creep | ramp | orbits | validation |" in L
+    assert "| I | linear | found | found | - |" in L and "| II | linear | found | budget_exhausted | no_points |" in L
+    assert ("- Case II, linear creep, orbits: **budget_exhausted**: wall-clock budget of 600 s (budget_s.orbits) "
+            "reached at: ...") in L
+    assert "- Case II, linear creep, validation: **no_points**: no branch point" in L
+    # the nonlinear table shows '-' for the null, the outcome section says why; with everything found, one line
+    nl = report.nonlinear_speeds(res)
+    assert any("| - |" in ln for ln in report.render_nonlinear(nl))
+    _write(run, "II", "linear", "orbits", {"status": "found", "v_nl_kmh": 644.3})
+    _write(run, "II", "linear", "validation", {"stability": {"status": "complete"}})
+    assert report.render_outcomes(report.collect(run, ("I", "II"), ("linear",)))[-1] == \
+        "Every stage found what it looked for."

@@ -74,3 +74,14 @@ def test_run_ramp_output(model_linear, p_I, tmp_path):
     tr = back["trace"]
     assert len(tr["v_kmh"]) == len(tr["y_w11_amp_m"]) == len(tr["period_s"]) > 10
     assert back["start_cycle"]["status"] == "cycle"
+    assert back["status"] == "found" and back["reason"].startswith("lowest speed where the held cycle survives")
+
+
+def test_a_spent_budget_gives_a_stated_outcome(model_linear, p_I):
+    from railhunt.stagelog import Watch
+
+    with Watch(None, budget_s=1e-9, stage="ramp") as w:
+        out = run_ramp(model_linear, p_I, 377.0, Settings(), RampSettings(), watch=w)
+    assert out["status"] == "budget_exhausted" and out["v_nl_kmh"] is None and out["v_nl_bisect_kmh"] is None
+    assert out["reason"].startswith("wall-clock budget of 1e-09 s (budget_s.ramp) reached at: converging the large "
+                                    "cycle at the ramp start 427.00 km/h; found so far: nothing, 0 bisection holds")

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import json
+import re
 
 import pytest
 import yaml
 
+from railhunt import config as rh_config
 from railhunt import paths
+from railhunt.params import ConfigError
 
 from .workflow_utils import LINEAR_TARGETS, scheduled_jobs, snakemake
 
@@ -69,3 +72,60 @@ def test_editing_a_shared_parameter_never_regenerates_the_model(smoke_dir, tmp_p
     rules = [rule for rule, _ in scheduled_jobs(r.output)]
     assert "model" not in rules
     assert sorted(rules) == ["linear"] * 4
+
+
+def _bad_overlays(d):
+    """A sample of bad config files (the kinds a new user writes), each as it would be passed to snakemake."""
+    import numpy as np
+
+    text = paths.DEFAULT_CONFIG.read_text()
+    files = {
+        "copy_without_K_py.yaml": "\n".join(ln for ln in text.splitlines() if not ln.startswith("  K_py:")),
+        "reversed_modes.yaml": "expansion:\n  modes_kmh: {start: 470.0, stop: 290.0, step: 5.0}\n",
+        "reversed_window.yaml": "orbits:\n  speed_window_kmh: [25.0, -120.0]\n",
+        "hopf_offset.yaml": "simulate:\n  runs:\n    below20_small: {offset_kmh: -900.0}\n",
+        "file_without_path.yaml": "simulate:\n  runs:\n    mine: {speed_kmh: 400.0, initial: {kind: file}}\n",
+        "short_state.yaml": "simulate:\n  runs:\n    mine: {speed_kmh: 400.0, initial: {kind: file, path: short.npz}}\n",
+        "unknown_state.yaml": "simulate:\n  runs:\n    mine: {speed_kmh: 400.0, initial: {kind: perturb, y_w13: 1.0e-3}}\n",
+        "duplicate_key.yaml": "ramp:\n  hold_s: 30.0\n  hold_s: 60.0\n",
+    }
+    np.savez(d / "short.npz", x0=np.zeros(61))
+    for name, t in files.items():
+        (d / name).write_text(t)
+    return list(files)
+
+
+def test_bad_files_stop_snakemake_with_the_config_line(tmp_path, monkeypatch):
+    """snakemake -n itself: non-zero exit, the one line the config module gives for the same file, no traceback."""
+    monkeypatch.chdir(tmp_path)  # relative paths resolve as in the workflow's working directory
+    for name in _bad_overlays(tmp_path):
+        with pytest.raises(ConfigError) as err:
+            rh_config.layered([paths.CONFIG_DIR / "smoke.yaml", tmp_path / name])
+        line = str(err.value)
+        assert line.startswith("config error: ") and "\n" not in line
+        r = snakemake(tmp_path, "-n", configfiles=(paths.CONFIG_DIR / "smoke.yaml", tmp_path / name), check=False)
+        assert r.returncode != 0, name
+        assert line in r.output.splitlines(), f"{name}: {line}\n{r.output[-2000:]}"
+        assert "Traceback" not in r.output and "Error in" not in r.output, name
+    assert not (tmp_path / "results").exists()
+
+
+def test_broken_yaml_stops_snakemake_and_railhunt_config_names_the_line(tmp_path):
+    from railhunt.cli import main
+
+    bad = tmp_path / "broken.yaml"
+    bad.write_text("ramp:\n  hold_s: 30.0\n   rate_kmh_per_s: 1.0\n")
+    r = snakemake(tmp_path, "-n", configfiles=(bad,), check=False)
+    # Snakemake parses --configfile itself, before the workflow: its message names neither file nor line ...
+    assert r.returncode != 0 and "Traceback" not in r.output and "not valid JSON or YAML" in r.output
+    # ... the command line does
+    with pytest.raises(ConfigError, match=rf"^config error: {re.escape(str(bad))}:3:"):
+        rh_config.read_yaml(bad)
+    assert main(["config", str(bad)]) == 2
+
+
+def test_a_run_writes_the_effective_config_with_sources(smoke_dir):
+    log = (smoke_dir / "logs/smoke/config.log").read_text().splitlines()
+    assert log[0] == "effective config: config/config.yaml (base), then config/smoke.yaml (overlay)"
+    assert any(re.match(r'run = "smoke" +# config/smoke.yaml$', ln) for ln in log)
+    assert any(re.match(r"parameters.m_c.value = 34000.0 +# config/config.yaml$", ln) for ln in log)

@@ -136,7 +136,7 @@ def _joins(sp_) -> bool:
             and isinstance(sp_.info.get("branch"), (int, np.integer)))
 
 
-def trace(problems: dict, seeds, lam_range, settings: Settings, log=None) -> Traced:
+def trace(problems: dict, seeds, lam_range, settings: Settings, log=None, watch=None) -> Traced:
     """Follow the branches through the seeds, in the charts ``problems[pivot]`` (SteadyProblem).
 
     Each seed ``(pivot, u_guess, lam, label)`` is corrected by Newton at its lam; a
@@ -144,14 +144,16 @@ def trace(problems: dict, seeds, lam_range, settings: Settings, log=None) -> Tra
     otherwise the branch is followed both ways (``follow_both``), ending where it
     runs onto a known branch. An end on the chart boundary a_pivot = a_min with the
     other amplitude above ``switch_ratio * a_min`` continues in the other chart.
-    Every seed's fate is logged; nothing is skipped silently.
+    Every seed's fate is logged; nothing is skipped silently. ``watch``
+    (:class:`railhunt.stagelog.Watch`): once its budget is spent, the branch under way ends and the
+    remaining seeds are recorded as ``budget``.
     """
     out = Traced()
     seeds = list(seeds)
     n_u = len(seeds[0][1]) if seeds else 3
     cproblems = {k: sp.problem(n_u) for k, sp in problems.items()}
     lo, hi = sorted(float(x) for x in lam_range)
-    fkw = settings.follow_kw()
+    fkw = dict(settings.follow_kw(), watch=watch)
     next_id = 0
 
     def known(pivot):
@@ -211,6 +213,11 @@ def trace(problems: dict, seeds, lam_range, settings: Settings, log=None) -> Tra
         entry = dict(seed=k, label=label, chart=pivot, lam=float(lam), u_guess=np.asarray(u_guess).tolist(),
                      status=None, branch=None, message="")
         out.seed_log.append(entry)
+        if watch is not None:
+            watch.note(f"seed {k + 1} of {len(seeds)} ({label}) at {lam:.2f} km/h")
+            if watch.over():
+                entry.update(status="budget", message=watch.reason())
+                continue
         if not lo <= lam <= hi:
             entry.update(status="outside_lam_range")
             continue
@@ -598,16 +605,32 @@ def steady_problems(systems, order: int, settings: Settings, monitor_index: int 
     return {0: mk(0), 1: mk(1)} if P > 1 else {0: mk(0)}
 
 
+def outcome(an: dict, traced: Traced, v_range, flange: float, watch=None) -> tuple[str, str]:
+    """``status`` and ``reason`` of v_nl: ``found``, ``not_found`` or ``budget_exhausted``."""
+    if watch is not None and watch.exhausted_at is not None:
+        got = f"the lowest such fold so far is {an['v_nl_kmh']:.2f} km/h" if an["v_nl_kmh"] is not None else \
+            "no such fold so far"
+        return "budget_exhausted", f"{watch.reason()}; {traced.n_branches} branches traced, {got}"
+    if an["v_nl_kmh"] is None:
+        folds = sum(1 for d in an["special_points"] if d["kind"] == "fold")
+        return "not_found", (f"no fold with a stable side on a branch with stable cycles in flange contact "
+                             f"(y_max > {1e3 * flange:.1f} mm) in {v_range[0]:g}-{v_range[1]:g} km/h: "
+                             f"{traced.n_branches} branches, {folds} folds in all")
+    return "found", f"lowest fold with a stable side of a branch with stable flange-contact cycles (branch " \
+                    f"{an['v_nl_branch']})"
+
+
 def run(systems, modes, order: int, settings: Settings, flange: float, v_cr: float, log=None,
-        monitor_index: int = dofs.Y_W11) -> tuple[list, dict]:
+        monitor_index: int = dofs.Y_W11, watch=None) -> tuple[list, dict]:
     """All branches of the k-th approximation for one case and creep law.
 
     ``systems``: callable v_kmh -> ModalSystem (``multiscale.vehicle.VehicleSystems``);
     ``modes``: callable v_kmh -> object with ``lam`` (the principal eigenvalues, for the
     Hopf speeds of the pairs); ``flange``: the amplitude above which a cycle counts as
     large hunting (the flange clearance); ``monitor_index``: the state whose max |x| is
-    y_max. Works for one principal pair as well (u = (a1,)).
-    Returns the table rows and the JSON summary.
+    y_max. Works for one principal pair as well (u = (a1,)). ``watch``: progress and budget
+    (:class:`railhunt.stagelog.Watch`).
+    Returns the table rows and the JSON summary (with ``status`` and ``reason`` of v_nl).
     """
     t0 = time.perf_counter()
     if order >= 3:
@@ -633,7 +656,7 @@ def run(systems, modes, order: int, settings: Settings, flange: float, v_cr: flo
     else:
         seeds += [(0, np.array([a]), float(v), f"grid v={v:g} a1={a:g}")
                   for v in settings.seed_speeds_kmh for a in settings.seed_a1_m]
-    traced = trace(problems, seeds, v_range, settings, log)
+    traced = trace(problems, seeds, v_range, settings, log, watch)
     t_trace = time.perf_counter() - t0
     rows = _rows_of(traced, problems, settings, flange)
     an = analyse(traced, rows, v_cr, v_shadow, flange, settings.a_min_m, settings.fold_tol_kmh)
@@ -660,10 +683,11 @@ def run(systems, modes, order: int, settings: Settings, flange: float, v_cr: flo
             unexplained_stability_changes=[x for p in ps for x in p.branch.info.get("unexplained_stability_changes", [])],
             unlocated_events=[x for p in ps for x in p.branch.info.get("unlocated_events", [])],
         ))
+    status, reason = outcome(an, traced, v_range, flange, watch)
     summary = dict(
         order=order, v_cr_kmh=float(v_cr), v_hopf_tracked_kmh=v_hopf, v_hopf_shadow_kmh=v_shadow,
         flange_clearance_m=float(flange),
-        v_nl_kmh=an["v_nl_kmh"],
+        v_nl_kmh=an["v_nl_kmh"], status=status, reason=reason,
         v_nl_definition=("lowest speed of a fold (saddle-node) with a stable side on a branch that has stable "
                          "cycles in flange contact (y_max > flange clearance)"),
         v_nl_branch=an["v_nl_branch"], branch_I=an["labels"].get("A", {}).get("branch"),

@@ -194,30 +194,24 @@ def _stack(entries, overrides: Mapping | None = None) -> Layered:
             try:
                 validate(data, check_files=False)
             except ConfigError as e:
-                raise ConfigError(f"{e} [in {lab}, a whole config ({COMPLETE_KEY}: true): nothing is filled in "
-                                  "from other files]") from None
+                raise ConfigError(f"{e} [in {lab}, checked as a whole config: nothing is filled in from other "
+                                  "files]") from None
             for r in roles:
                 if not r[1].startswith("replaced"):
                     r[1] = f"replaced by {lab}"
             raw, sources = {}, {}
         roles.append([lab, "base" if is_base else "complete" if complete else "overlay"])
         raw = deep_merge(raw, data)
-        _record(sources, data, lab)
+        sources.update((path, lab) for path, _ in _leaves(data))
     if overrides:
         roles.append(["--config", "overlay"])
         raw = deep_merge(raw, overrides)
-        _record(sources, overrides, "--config")
+        sources.update((path, "--config") for path, _ in _leaves(overrides))
     if not roles:
         raise ConfigError("config error: no config file given")
+    # a leaf of the merged config comes from the last layer that has it as a leaf
+    sources = {path: sources[path] for path, _ in _leaves(raw) if path in sources}
     return Layered(config=validate(raw), sources=sources, layers=[tuple(r) for r in roles])
-
-
-def _record(sources: dict, data: Mapping, lab: str) -> None:
-    """Mark every leaf of ``data`` as coming from ``lab`` (dropping what it replaces below it)."""
-    for path, _ in _leaves(data):
-        for p in [p for p in sources if p[: len(path)] == path or path[: len(p)] == p]:
-            del sources[p]
-        sources[path] = lab
 
 
 # --------------------------------------------------------------------------- schema
@@ -232,7 +226,10 @@ def _schema_cached(path: str, mtime: float) -> tuple[dict, dict]:
         if isinstance(n, dict):
             n = {k: inline(v) for k, v in n.items() if k != "$defs"}
             if "$ref" in n:
-                n.setdefault("allOf", []).append(inline(defs[n.pop("$ref").rsplit("/", 1)[-1]]))
+                ref = inline(defs[n.pop("$ref").rsplit("/", 1)[-1]])
+                n.setdefault("allOf", []).append(ref)
+                if "default" in ref:  # a default is filled from the property's own node
+                    n.setdefault("default", ref["default"])
             return n
         return [inline(x) for x in n] if isinstance(n, list) else n
 
@@ -356,16 +353,16 @@ def _defaults(validator_cls):
 _VALIDATOR = _defaults(jsonschema.Draft202012Validator)
 
 
-def _reject_nan(node, where: str) -> None:
-    """NaN passes every JSON-schema range check (all comparisons are false): refuse it first."""
-    if isinstance(node, float) and math.isnan(node):
-        raise ConfigError(f"config error: {where or '(top level)'} = nan: must be a number")
+def _copy_refusing_nan(node, path=()):
+    """A copy of the tree's mappings and lists (leaves are immutable scalars), refusing NaN on the way: NaN
+    passes every JSON-schema range check (all comparisons are false)."""
     if isinstance(node, dict):
-        for k, v in node.items():
-            _reject_nan(v, f"{where}.{k}" if where else str(k))
-    elif isinstance(node, list):
-        for i, v in enumerate(node):
-            _reject_nan(v, f"{where}[{i}]")
+        return {k: _copy_refusing_nan(v, path + (k,)) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_copy_refusing_nan(v, path + (i,)) for i, v in enumerate(node)]
+    if isinstance(node, float) and node != node:
+        raise ConfigError(f"config error: {fmt_path(path)} = nan: must be a number")
+    return copy.copy(node)
 
 
 def _errors(instance, sub: dict, at: tuple) -> list[tuple]:
@@ -422,7 +419,9 @@ def _schema_error(cfg, at: tuple = ()) -> str | None:
         shape["properties"] = {k: {} for k in root["properties"]}
         errs = _errors(cfg, shape, ())
         mtime = paths.SCHEMA.stat().st_mtime
-        for name in root["properties"]:
+        for name, sub in root["properties"].items():
+            if name not in cfg and "default" in sub:
+                cfg[name] = copy.deepcopy(sub["default"])
             if name not in cfg:
                 continue
             try:
@@ -445,8 +444,7 @@ def validate(cfg: Mapping, check_files: bool = True) -> dict:
     """
     if not isinstance(cfg, Mapping):
         raise ConfigError(f"config error: top level must be a mapping, got {type(cfg).__name__}")
-    cfg = copy.deepcopy(dict(cfg))
-    _reject_nan(cfg, "")
+    cfg = _copy_refusing_nan(dict(cfg))
     msg = _schema_error(cfg)
     if msg:
         raise ConfigError(msg)

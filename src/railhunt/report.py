@@ -381,12 +381,45 @@ def render_sensitivity(sens: dict | None) -> list[str]:
     return L
 
 
+#: (result name, JSON keys of its status, the status that means "found what it looked for")
+STAGE_OUTCOMES = (("expansion", ("status",), "complete"), ("bifurcation_order1", ("status",), "found"),
+                  ("bifurcation_order2", ("status",), "found"), ("bifurcation_order3", ("status",), "found"),
+                  ("ramp", ("status",), "found"), ("orbits", ("status",), "found"),
+                  ("validation", ("stability", "status"), "complete"))
+
+
+def render_outcomes(results: dict) -> list[str]:
+    """Every stage's ``status`` per case and creep law, and the ``reason`` of each that did not find its result
+    (a number missing from a table above is explained here, never a silent gap)."""
+    cols = [(name, keys, ok) for name, keys, ok in STAGE_OUTCOMES
+            if any(name in e for e in results["per_case"].values())]
+    L = ["## Stage outcomes", "",
+         "`status` of each stage's result file (" + ", ".join(f"{n}: {ok}" for n, _, ok in cols) + " when it found "
+         "what it looked for).", "",
+         "| case | creep | " + " | ".join(n.replace("bifurcation_", "branches ") for n, _, _ in cols) + " |",
+         "|---|---|" + "---|" * len(cols)]
+    notes = []
+    for (case, creep), e in sorted(results["per_case"].items()):
+        cells = []
+        for name, keys, ok in cols:
+            st = _g(e, name, *keys)
+            cells.append("-" if name not in e else st or "(no status)")
+            if name in e and st != ok:
+                reason = _g(e, name, *keys[:-1], "reason") if len(keys) > 1 else _g(e, name, "reason")
+                notes.append(f"- Case {case}, {creep} creep, {name}: **{st or 'no status'}**: "
+                             f"{reason or 'written before stages stated their outcome'}")
+        L.append(f"| {case} | {creep} | " + " | ".join(cells) + " |")
+    L += [""] + (notes or ["Every stage found what it looked for."])
+    return L
+
+
 def detail_sections(results: dict, nl: list[dict], table1_rows: list[dict] | None, sens: dict | None) -> list[str]:
     """The report's tables after the findings: critical speeds by method, errors, branches, series, validation,
-    Table 1, sensitivity (each followed by a blank line)."""
+    Table 1, sensitivity, stage outcomes (each followed by a blank line)."""
     L = []
     for part in (render_nonlinear(nl), render_errors(results), render_branches(results), render_series(results),
-                 render_validation(results), render_table1(table1_rows), render_sensitivity(sens)):
+                 render_validation(results), render_table1(table1_rows), render_sensitivity(sens),
+                 render_outcomes(results)):
         L += part + [""]
     return L
 

@@ -7,6 +7,7 @@ import json
 import logging
 import platform
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -53,3 +54,96 @@ def progress(iterable, desc: str, total: int | None = None):
 
     return tqdm(iterable, desc=desc, total=total, file=sys.stderr, mininterval=2.0, leave=False,
                 disable=None if sys.stderr.isatty() else False)
+
+
+#: a long stage logs where it is at least this often (s)
+PROGRESS_EVERY_S = 30.0
+
+
+class BudgetExhausted(Exception):
+    """A stage reached its wall-clock budget; the message says where it was."""
+
+
+class _Clock(logging.Handler):
+    """Notes the time of every line a stage logs (whoever writes it)."""
+
+    def __init__(self, watch):
+        super().__init__()
+        self.watch = watch
+
+    def emit(self, record):
+        self.watch._last = time.perf_counter()
+
+
+class Watch:
+    """Progress and budget of a long stage: it never goes silent, and it stops where its budget ends.
+
+    ``note(...)`` records where the stage is and what it tries (cheap; call it in every loop). A background
+    thread logs the latest note whenever nothing has been logged for ``every_s`` seconds, so a stage that
+    is busy in one long computation still reports every ``every_s`` (``still at ...``). ``over()`` says
+    whether ``budget_s`` (wall clock since the watch started; None: no budget) is spent; the stage then
+    stops at its next check and states the outcome; ``check()`` raises :class:`BudgetExhausted`.
+
+    Use as a context manager (the thread runs inside the ``with``).
+    """
+
+    def __init__(self, log: logging.Logger | None, budget_s: float | None = None, every_s: float = PROGRESS_EVERY_S,
+                 stage: str = ""):
+        self.log, self.budget_s, self.every_s, self.stage = log, budget_s, every_s, stage
+        self.t0 = time.perf_counter()
+        self.where = "starting"
+        self.exhausted_at: str | None = None
+        self._last = time.perf_counter()
+        self._stop = threading.Event()
+        self._thread = None
+        self._handler = None
+
+    def __enter__(self):
+        self.t0 = self._last = time.perf_counter()
+        if self.log is not None:
+            self._handler = _Clock(self)
+            self.log.addHandler(self._handler)
+            self._thread = threading.Thread(target=self._beat, name=f"watch-{self.stage}", daemon=True)
+            self._thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout=5.0)
+        if self._handler is not None:
+            self.log.removeHandler(self._handler)
+        return False
+
+    def _beat(self):
+        while not self._stop.wait(min(1.0, self.every_s / 4)):
+            if time.perf_counter() - self._last >= self.every_s:
+                budget = f" of {self.budget_s:g} s" if self.budget_s else ""
+                self.log.info("still working (%.0f s%s): %s", self.elapsed, budget, self.where)
+
+    @property
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.t0
+
+    def note(self, where: str) -> None:
+        """Where the stage is and what it tries now (logged by the heartbeat if the stage stays quiet)."""
+        self.where = where
+
+    def over(self) -> bool:
+        """True once the budget is spent (and from then on); the first time, the place is kept and logged."""
+        if self.budget_s is None or self.elapsed < self.budget_s:
+            return False
+        if self.exhausted_at is None:
+            self.exhausted_at = self.where
+            if self.log is not None:
+                self.log.warning("budget of %g s reached after %.1f s at: %s; stopping with what was found",
+                                 self.budget_s, self.elapsed, self.where)
+        return True
+
+    def check(self) -> None:
+        if self.over():
+            raise BudgetExhausted(self.reason())
+
+    def reason(self) -> str:
+        return (f"wall-clock budget of {self.budget_s:g} s (budget_s.{self.stage}) reached at: "
+                f"{self.exhausted_at or self.where}")

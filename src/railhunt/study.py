@@ -65,6 +65,9 @@ def run_point(model, p, grid_kmh, linear_settings: dict, sim_settings=None, ramp
         except (CycleLost, SimulationError) as e:
             out.update(status="failed", stage="ramp", reason=str(e))
             return out
+        if r["status"] != "found":
+            out.update(status="failed", stage="ramp", reason=f"{r['status']}: {r['reason']}")
+            return out
         out["v_nl_kmh"] = r["v_nl_bisect_kmh"]
         out["v_nl_ramp_kmh"] = r["v_nl_kmh"]
     return out

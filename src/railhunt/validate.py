@@ -204,15 +204,29 @@ def check(model, p, pt: dict, x0: np.ndarray, amps0: dict, sim: Settings, vs: Va
     return out
 
 
-def stability_check(model, p, rows, problems, sim: Settings, vs: ValidateSettings, v_range, log=None) -> dict:
-    """Every branch crossing of the sample speeds, integrated from its reconstruction; the fraction that held."""
+def stability_check(model, p, rows, problems, sim: Settings, vs: ValidateSettings, v_range, log=None,
+                    watch=None) -> dict:
+    """Every branch crossing of the sample speeds, integrated from its reconstruction; the fraction that held.
+
+    ``status``: ``complete``, ``no_points`` (no branch crosses a sampled speed) or ``budget_exhausted``
+    (``watch``, :class:`railhunt.stagelog.Watch`: the points checked before the budget was spent), with
+    ``reason``.
+    """
     from .stagelog import progress
 
     c = model.coefficients(p)
     points, traj = [], []
-    for v in progress(sample_speeds(v_range, vs.sample_step_kmh), "validate: sampled speeds"):
+    speeds = sample_speeds(v_range, vs.sample_step_kmh)
+    for v in progress(speeds, "validate: sampled speeds"):
+        if watch is not None and watch.over():
+            break
         here = [refine(problems, pt, vs.newton_tol) for pt in crossings(rows, float(v))]
         for pt in here:
+            if watch is not None:
+                watch.note(f"{v:.1f} km/h, branch {pt['branch']}: integrating the full model for {vs.check_s:g} s "
+                           f"from the reconstructed steady state ({len(points)} points checked)")
+                if watch.over():
+                    break
             x0, amps0 = initial_state(problems, pt, vs.order)
             sysm = problems[pt["chart"]].expansion(pt["v_kmh"], vs.order).sys  # cached: built by initial_state
             res = check(model, p, pt, x0, amps0, sim, vs, c=c, neighbours=here, sysm=sysm)
@@ -227,7 +241,15 @@ def stability_check(model, p, rows, problems, sim: Settings, vs: ValidateSetting
     st = [pt for pt in judged if pt["stable"]]
     un = [pt for pt in judged if not pt["stable"]]
     frac = lambda xs: sum(q["held"] for q in xs) / len(xs) if xs else None  # noqa: E731
+    if watch is not None and watch.exhausted_at is not None:
+        status, reason = "budget_exhausted", f"{watch.reason()}; {len(points)} points checked"
+    elif not points:
+        status, reason = "no_points", (f"no branch point at the sampled speeds {speeds.tolist()} km/h (every "
+                                       f"{vs.sample_step_kmh:g} km/h in {v_range[0]:g}-{v_range[1]:g})")
+    else:
+        status, reason = "complete", f"every branch point at the {speeds.size} sampled speeds checked"
     return {
+        "status": status, "reason": reason,
         "_trajectories": traj,
         "points": points, "n_points": len(points), "n_judged": len(judged),
         "n_indistinguishable": len(points) - len(judged), "n_held": sum(q["held"] for q in judged),

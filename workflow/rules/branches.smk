@@ -34,6 +34,7 @@ rule branches:
         settings=branch_settings,
         expansion=lambda wc: {k: config["expansion"][k] for k in ("fd_step", "jvp_step", "flange_width_m",
                                                                    "fine_grid")},
+        budget_s=config["budget_s"]["branches"],
     log:
         "logs/{run}/branches_{case}_{creep}_order{order}.log",
     script:

@@ -20,6 +20,7 @@ rule expansion:
         parameters=case_parameters,
         settings=lambda wc: config["expansion"],
         v_range_kmh=lambda wc: config["branches"]["v_range_kmh"],
+        budget_s=config["budget_s"]["expansion"],
     log:
         "logs/{run}/expansion_{case}_{creep}.log",
     script:

@@ -18,6 +18,7 @@ rule orbits:
     params:
         parameters=case_parameters,
         settings=lambda wc: config["orbits"],
+        budget_s=config["budget_s"]["orbits"],
     log:
         "logs/{run}/orbits_{case}_{creep}.log",
     script:

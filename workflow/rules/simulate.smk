@@ -5,7 +5,7 @@ SIM_RUNS = list(config["simulate"]["runs"])
 SIM_LIB = lib(
     "simulate/__init__.py", "simulate/integrate.py", "simulate/cycles.py", "simulate/spectrum.py",
     "simulate/limitcycle.py", "simulate/runs.py", "simulate/ramp.py", "initial_state.py", "rrlog.py", "linear.py",
-    "io.py",
+    "io.py", "stagelog.py",
 ) + MODEL_LIB
 FIG04 = config["simulate"].get("figure04", {"run": SIM_RUNS[0], "case": CASES[0]})  # names checked in railhunt.config
 
@@ -61,6 +61,7 @@ rule ramp:
         parameters=case_parameters,
         settings=sim_settings,
         ramp=lambda wc: config["ramp"],
+        budget_s=config["budget_s"]["ramp"],
     log:
         "logs/{run}/ramp_{case}_{creep}.log",
     script:

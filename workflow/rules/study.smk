@@ -17,7 +17,8 @@ rule study:
 rule study_point:
     input:
         manifest=f"results/{{run}}/model/{STUDY['creep']}/manifest.json",
-        lib=lib("study.py", "linear.py", "simulate/ramp.py", "simulate/limitcycle.py", "simulate/integrate.py")
+        lib=lib("study.py", "linear.py", "simulate/ramp.py", "simulate/limitcycle.py", "simulate/integrate.py",
+                "stagelog.py")
         + MODEL_LIB,
     output:
         "results/{run}/study/" + STUDY_TAG + "/point_{i}_{j}.json",

@@ -36,6 +36,7 @@ rule validate:
         simulate=lambda wc: sim_settings(),
         branches=lambda wc: config["branches"],
         expansion=lambda wc: config["expansion"],
+        budget_s=config["budget_s"]["validate"],
     log:
         "logs/{run}/validate_{case}_{creep}.log",
     script:

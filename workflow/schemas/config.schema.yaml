@@ -20,6 +20,13 @@ required:
 - branches
 - validate
 $defs:
+  budget:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 86400
+    default: 3600
+    description: 'wall-clock budget of one job of the stage (s): on reaching it the stage stops and writes
+      status budget_exhausted with what it found so far'
   study_axis:
     type: object
     additionalProperties: false
@@ -149,6 +156,18 @@ properties:
     type: boolean
     description: 'true: this file is a whole config (config/config.yaml and its copies), checked on its own
       and replacing the files before it; absent or false: an overlay merged over them (README, Configuration)'
+  budget_s:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: 'wall-clock budgets of the long stages (s), one job each; the defaults (1 h) are ten times the
+      longest job of a default run, so only a run that would go on for much longer stops (with its outcome stated)'
+    properties:
+      expansion: {$ref: '#/$defs/budget'}
+      branches: {$ref: '#/$defs/budget'}
+      ramp: {$ref: '#/$defs/budget'}
+      orbits: {$ref: '#/$defs/budget'}
+      validate: {$ref: '#/$defs/budget'}
   run:
     type: string
     pattern: ^[A-Za-z0-9_-]+$
@@ -1031,6 +1050,12 @@ properties:
             minimum: 1
             maximum: 200
             description: Newton iterations per corrector (1)
+          stall_iter:
+            type: integer
+            minimum: 0
+            maximum: 200
+            description: 'a corrector stops after this many iterations without halving its residual (stalled, e.g.
+              at grazing contact); absent or 0: it iterates to max_iter (docs/orbits.md, "Cost at grazing contact")'
       simulation:
         type: object
         additionalProperties: false

@@ -8,7 +8,7 @@ from railhunt.io import read_json, write_json
 from railhunt.model import compiled
 from railhunt.multiscale import stage
 from railhunt.params import P_INDEX
-from railhunt.stagelog import stage_log
+from railhunt.stagelog import Watch, stage_log
 
 sm = snakemake  # noqa: F821
 case, creep, order = sm.wildcards.case, sm.wildcards.creep, int(sm.wildcards.order)
@@ -22,7 +22,10 @@ with stage_log(sm.log[0], "branches", case=case, creep=creep, order=order, param
     table = dict(np.load(sm.input.modes))
     systems, modes = stage.systems_from_table(model, p, table, ex)
     v_cr = float(read_json(sm.input.linear)["v_cr_kmh"])
-    rows, summary = branches.run(systems, modes, order, st, float(p[P_INDEX["delta"]]), v_cr, log)
+    with Watch(log, sm.params.budget_s, stage="branches") as watch:
+        rows, summary = branches.run(systems, modes, order, st, float(p[P_INDEX["delta"]]), v_cr, log, watch=watch)
+    if summary["status"] != "found":
+        log.warning("v_nl %s: %s", summary["status"], summary["reason"])
     log.info("%d branches, %d rows, v_nl = %s km/h, coexisting below v_cr: %s", summary["n_branches"], len(rows),
              summary["v_nl_kmh"], summary["coexisting_below_v_cr"])
     branches.write_csv(sm.output.csv, rows)

@@ -7,23 +7,23 @@ from railhunt import params
 from railhunt.io import read_json, write_json, write_npz
 from railhunt.model import compiled
 from railhunt.multiscale import stage
-from railhunt.stagelog import stage_log
+from railhunt.stagelog import Watch, stage_log
 
 sm = snakemake  # noqa: F821
 case, creep = sm.wildcards.case, sm.wildcards.creep
 p = params.vector(sm.params.parameters)
 ph = params.param_hash(p, creep)
 st = dict(sm.params.settings)
-grid = params.speed_grid(st["modes_kmh"])
+grid = params.speed_grid(st["modes_kmh"])  # covers branches.v_range_kmh (railhunt.config checks it)
 lo, hi = sm.params.v_range_kmh
-with stage_log(sm.log[0], "expansion", case=case, creep=creep, param_hash=ph, settings=st) as log:
-    if not (grid[0] < lo and grid[-1] > hi):
-        raise ValueError(f"expansion.modes_kmh [{grid[0]}, {grid[-1]}] km/h must extend beyond "
-                         f"branches.v_range_kmh [{lo}, {hi}] km/h (finite differences in speed)")
+with stage_log(sm.log[0], "expansion", case=case, creep=creep, param_hash=ph, settings=st) as log, \
+        Watch(log, sm.params.budget_s, stage="expansion") as watch:
     model = compiled.load(creep, Path(sm.input.manifest).parent)
     lin = np.load(sm.input.linear_modes)
     v_cr = float(lin["v_cr_kmh"])
+    watch.note("deriving the equations of the expansion (sympy)")
     log.info("derived equations:\n%s", stage.symbolic_report(3))
+    watch.note(f"tracking the principal pairs from {v_cr:.2f} km/h over {grid.size} speeds ({grid[0]:g}-{grid[-1]:g} km/h)")
     table = stage.modes_table(model, p, v_cr, lin["phi"], grid, st["track_step_kmh"])
     log.info("tracked principal pairs on %d speeds, smallest MAC between steps %.4f", grid.size, table["mac"].min())
     write_npz(sm.output.modes, **table, param_hash=ph)
@@ -31,14 +31,24 @@ with stage_log(sm.log[0], "expansion", case=case, creep=creep, param_hash=ph, se
     mid = 0.5 * (grid[1:] + grid[:-1])
     interp = modes.check(mid[:: max(1, mid.size // 12)])
     log.info("mode interpolation check: %s", interp)
-    conv = stage.convergence_study(model, p, modes, v_cr, st.get("convergence", {}), st)
-    log.info("convergence study done (%d states)", len(conv["states"]))
-    growth = [stage.growth_rate_check(systems, v) for v in (v_cr, min(v_cr + 20.0, hi), max(v_cr - 20.0, lo))]
+    skipped = []
+    if watch.over():  # the checks are diagnostics: skipped (and said so) once the budget is spent
+        conv = growth = None
+        skipped += ["convergence", "growth_rate_check"]
+    else:
+        watch.note(f"convergence study of the expansion at {v_cr:.2f} km/h (phase grids, flange widths, steps)")
+        conv = stage.convergence_study(model, p, modes, v_cr, st.get("convergence", {}), st)
+        log.info("convergence study done (%d states)", len(conv["states"]))
+        growth = [stage.growth_rate_check(systems, v) for v in (v_cr, min(v_cr + 20.0, hi), max(v_cr - 20.0, lo))]
     f3 = st["fig3"]
+    watch.note(f"Fig. 3 series: modulation equations of orders 1-3 over {f3['t_end_s']:g} s at {v_cr:.2f} km/h")
+    watch.check()  # Fig. 3 needs the series: beyond the budget the stage stops here, naming it
     ser = stage.approximation_series(systems, v_cr, f3["a1_m"], f3["t_end_s"], f3["dt_s"], f3["n_phase"],
                                      dt_slow=f3["dt_slow_s"])
     write_npz(sm.output.approx, **{k: np.asarray(v) for k, v in ser.items()}, param_hash=ph)
     summary = {"case": case, "creep": creep, "v_cr_kmh": v_cr, "n_speeds": int(grid.size),
+               "status": "budget_exhausted" if skipped else "complete",
+               "reason": f"{watch.reason()}: skipped {', '.join(skipped)}" if skipped else "every check done",
                "v_range_kmh": [float(grid[0]), float(grid[-1])], "mac_min": float(table["mac"].min()),
                "interpolation_check": interp, "growth_rate_check": growth, "convergence": conv,
                "fig3": {"v_kmh": v_cr, "a1_m": f3["a1_m"], "max_abs_y_m": {

@@ -8,7 +8,7 @@ from railhunt.io import write_json, write_npz
 from railhunt.model import compiled
 from railhunt.orbits.run import COLUMNS, run_orbits
 from railhunt.orbits.table import write_csv
-from railhunt.stagelog import stage_log
+from railhunt.stagelog import Watch, stage_log
 
 sm = snakemake  # noqa: F821
 case, creep = sm.wildcards.case, sm.wildcards.creep
@@ -18,7 +18,10 @@ ph = params.param_hash(p, creep, settings)
 with stage_log(sm.log[0], "orbits", case=case, creep=creep, param_hash=ph, settings=settings) as log:
     model = compiled.load(creep, Path(sm.input.manifest).parent)
     modes = dict(np.load(sm.input.modes))
-    res = run_orbits(model, p, modes, settings, log, label=f"Case {case}/{creep}")
+    with Watch(log, sm.params.budget_s, stage="orbits") as watch:
+        res = run_orbits(model, p, modes, settings, log, label=f"Case {case}/{creep}", watch=watch)
+    if res["summary"]["status"] != "found":
+        log.warning("v_nl %s: %s", res["summary"]["status"], res["summary"]["reason"])
     write_csv(sm.output.csv, res["rows"], COLUMNS, param_hash=ph)
     write_npz(sm.output.npz, **res["arrays"], param_hash=ph)
     write_json(sm.output.json, {"case": case, "creep": creep, **res["summary"]}, param_hash=ph)

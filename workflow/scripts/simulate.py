@@ -5,7 +5,7 @@ from railhunt import params
 from railhunt.io import read_json
 from railhunt.model import compiled
 from railhunt.simulate import Settings
-from railhunt.simulate.runs import simulate_run, write_outputs
+from railhunt.simulate.runs import outcome_reason, simulate_run, write_outputs
 from railhunt.stagelog import stage_log
 
 sm = snakemake  # noqa: F821
@@ -32,4 +32,4 @@ with stage_log(sm.log[0], "simulate", case=case, creep=creep, run=name, param_ha
              res.period_change_rel or float("nan"))
     write_outputs(res, info, npz=sm.output.npz, rrd=sm.output.rrd, summary=sm.output.summary,
                   meta={"case": case, "creep": creep, "name": name, "spec": spec, "settings": settings_cfg},
-                  param_hash=ph, rrd_every=settings_cfg["rrd_every"])
+                  param_hash=ph, rrd_every=settings_cfg["rrd_every"], reason=outcome_reason(res, info, settings))

@@ -24,17 +24,21 @@ with stage_log(sm.log[0], "table1", case=case, creep=creep, param_hash=ph, table
     problems = validate.problems_by_order(model, p, sm.input.modes, ex, bst, (1, 2))
     rows = {1: branches.read_csv(sm.input.csv1), 2: branches.read_csv(sm.input.csv2)}
     v_cr = read_json(sm.input.linear)["v_cr_kmh"]
-    v_nl = read_json(sm.input.bif2)["v_nl_kmh"]
+    bif2 = read_json(sm.input.bif2)
+    v_nl = bif2["v_nl_kmh"]
     speeds = [(f"paper {v:g}", float(v)) for v in t1["speeds_kmh"]]
+    omitted = ""
     if v_nl is not None:
         lo, hi = t1["paper_range_kmh"]
         rel = validate.relative_speeds(t1["speeds_kmh"], lo, hi, v_nl, v_cr)
         speeds += [(f"relative to {v:g}", float(r)) for v, r in zip(t1["speeds_kmh"], rel)]
     else:
-        log.warning("no nonlinear critical speed of the second approximation: the relative speeds are omitted")
+        omitted = (f"; relative speeds omitted: no nonlinear critical speed of the second approximation "
+                   f"({bif2.get('status')}: {bif2.get('reason')})")
+        log.warning(omitted[2:])
     table = validate.table1(model, p, rows, problems, speeds, sim, vs, log=log.info)
     buf = io.StringIO()
-    buf.write(f"# param_hash {ph}; case {case}, {creep} creep; v_cr {v_cr:.3f} km/h, v_nl (order 2) {v_nl}\n")
+    buf.write(f"# param_hash {ph}; case {case}, {creep} creep; v_cr {v_cr:.3f} km/h, v_nl (order 2) {v_nl}{omitted}\n")
     w = csv.DictWriter(buf, fieldnames=list(validate.TABLE1_COLUMNS), lineterminator="\n", extrasaction="ignore")
     w.writeheader()
     w.writerows(table)

@@ -7,7 +7,7 @@ from railhunt import branches, params, validate
 from railhunt.io import read_json, write_json, write_npz
 from railhunt.model import compiled
 from railhunt.simulate import Settings
-from railhunt.stagelog import stage_log
+from railhunt.stagelog import Watch, stage_log
 
 sm = snakemake  # noqa: F821
 case, creep = sm.wildcards.case, sm.wildcards.creep
@@ -23,7 +23,10 @@ with stage_log(sm.log[0], "validate", case=case, creep=creep, param_hash=ph, set
     problems_k = validate.problems_by_order(model, p, sm.input.modes, ex, bst, orders)
     rows_k = {k: branches.read_csv(sm.input[f"csv{k}"]) for k in orders}
     problems, rows = problems_k[vs.order], rows_k[vs.order]
-    chk = validate.stability_check(model, p, rows, problems, sim, vs, bst.v_range_kmh, log=log.info)
+    with Watch(log, sm.params.budget_s, stage="validate") as watch:
+        chk = validate.stability_check(model, p, rows, problems, sim, vs, bst.v_range_kmh, log=log.info, watch=watch)
+    if chk["status"] != "complete":
+        log.warning("stability check %s: %s", chk["status"], chk["reason"])
     traj = chk.pop("_trajectories")
     ex_idx = validate.pick_examples(chk["points"], int(sm.params.settings.get("examples", 3)))
     arrays = {}

@@ -84,7 +84,7 @@ def follow(problem: Problem, u0, lam0: float, lam_range, ds: float = 0.01, ds_mi
            ds_max: float = 0.1, max_steps: int = 2000, direction: int = +1, tol: float = 1e-10, *,
            xtol: float = 1e-9, max_corr_iter: int = 8, growth: float = 1.5, max_turn: float = 0.5,
            tangent0=None, known=(), join_tol: float = 1e-5, stab_tol: float = 1e-9,
-           detect=DETECT_ALL) -> Branch:
+           detect=DETECT_ALL, watch=None) -> Branch:
     """Follow the branch of G(u, lam) = 0 through (u0, lam0) by pseudo-arclength continuation.
 
     Parameters
@@ -128,6 +128,9 @@ def follow(problem: Problem, u0, lam0: float, lam_range, ds: float = 0.01, ds_mi
         Stable iff every eigenvalue has Re < -stab_tol max(1, max|eig|).
     detect : iterable of str
         Which special points to detect and locate.
+    watch : object with ``note(str)`` and ``over() -> bool``, optional
+        Told where the branch is at every step (:class:`railhunt.stagelog.Watch`); once ``over()``, the
+        branch ends there (reason "budget").
 
     Returns
     -------
@@ -184,6 +187,12 @@ def follow(problem: Problem, u0, lam0: float, lam_range, ds: float = 0.01, ds_mi
             rec.mark_end("max_steps")
             stop = "max_steps"
             break
+        if watch is not None:
+            watch.note(f"continuation step {steps + 1} from lam = {sc.unscale(cur.X)[1]:.4f}, trying ds = {ds:.3g}")
+            if watch.over():
+                rec.mark_end("budget")
+                stop = "budget"
+                break
         X_pred = cur.X + ds * cur.tau
         Xn, cinfo = correct(sc, X_pred, cur.tau, cur.X, ds, tol, xtol, max_corr_iter)
         new = None

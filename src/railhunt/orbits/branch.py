@@ -96,7 +96,8 @@ class Settings:
 
     Arclengths ``ds*`` are in scaled units; ``tol`` is the Newton tolerance on the scaled
     residual; a step grows 1.5x after at most ``fast_iter`` Newton iterations and shrinks
-    after ``slow_iter`` or more.
+    after ``slow_iter`` or more; ``stall_iter > 0`` stops a corrector that has not halved its
+    residual in that many iterations (:func:`.shooting.stalled`; 0: off).
     """
 
     ds: float = 0.05
@@ -115,6 +116,7 @@ class Settings:
     fast_iter: int = 5
     grazing_accept_tol: float = 1e-5
     slow_iter: int = 9
+    stall_iter: int = 0
 
 
 # --------------------------------------------------------------------------- points
@@ -131,7 +133,7 @@ def chart_point(sys, a: OrbitPoint, b: OrbitPoint, r: np.ndarray, sigma: float, 
     sa, sb = float(r @ a.u), float(r @ b.u)
     w = (sigma - sa) / (sb - sa) if sb != sa else 0.0
     cyc = sh.correct(sys, a.u + w * (b.u - a.u), r, sigma, N=a.cycle.N, Ju0=a.cycle.Ju, tol=st.tol,
-                     max_iter=3 * st.max_iter, accept_tol=accept_tol)
+                     max_iter=3 * st.max_iter, accept_tol=accept_tol, stall_iter=st.stall_iter)
     return make_point(sys, cyc, r * (1.0 if sb >= sa else -1.0))
 
 
@@ -167,12 +169,13 @@ def _tracked_modulus(mu_ref: complex):
 
 
 def detect(sys: OrbitSystem, a: OrbitPoint, b: OrbitPoint, st: Settings, r: np.ndarray | None = None,
-           log=None) -> list[OrbitPoint]:
+           log=None, watch=None) -> list[OrbitPoint]:
     """Special points between consecutive points a and b, located and in arclength order.
 
     ``r`` is the chart row the step from a to b was taken on (default ``a.tau``, the
     pseudo-arclength chart); each test function is located by Brent's method on
-    ``sigma = r . u`` between a and b, every evaluation a corrector solve.
+    ``sigma = r . u`` between a and b, every evaluation a corrector solve. ``watch``
+    (:class:`railhunt.stagelog.Watch`) is told which location is under way.
     """
     r = a.tau if r is None else r
     tests = []  # (kind, g(point) -> float, info)
@@ -202,8 +205,11 @@ def detect(sys: OrbitSystem, a: OrbitPoint, b: OrbitPoint, st: Settings, r: np.n
         # exactly at grazing the discrete map is not smooth and Newton may stall near 1e-6 (1 nm)
         acc = st.grazing_accept_tol if kind == "grazing" else None
 
-        def gs(sig, acc=acc, cache=cache):
+        def gs(sig, acc=acc, cache=cache, kind=kind):
             if sig not in cache:
+                if watch is not None:
+                    watch.note(f"locating a {kind} between V = {a.v_kmh:.4f} and {b.v_kmh:.4f} km/h "
+                               f"(corrector {len(cache) + 1} of Brent's method)")
                 cache[sig] = chart_point(sys, a, b, r, sig, st, accept_tol=acc)
             return g(cache[sig])
 
@@ -259,7 +265,7 @@ def _amplitude_step(sys: OrbitSystem, a: OrbitPoint, st: Settings, log=None):
         for dA in (4 * st.ds_min, 16 * st.ds_min, 64 * st.ds_min):
             try:
                 cyc = sh.correct(sys, a.u, r, float(r @ a.u) + sgn * dA, N=a.cycle.N, Ju0=a.cycle.Ju, tol=st.tol,
-                                 max_iter=3 * st.max_iter)
+                                 max_iter=3 * st.max_iter, stall_iter=st.stall_iter)
             except (sh.ShootingError, np.linalg.LinAlgError):
                 continue
             b = make_point(sys, cyc, sgn * r)
@@ -271,10 +277,13 @@ def _amplitude_step(sys: OrbitSystem, a: OrbitPoint, st: Settings, log=None):
     return None
 
 
-def follow(sys: OrbitSystem, start: OrbitPoint, st: Settings, name: str, log=None, stop=None) -> OrbitBranch:
+def follow(sys: OrbitSystem, start: OrbitPoint, st: Settings, name: str, log=None, stop=None,
+           watch=None) -> OrbitBranch:
     """Continue from ``start`` along ``start.tau`` until a speed/amplitude bound, a failure or ``max_points``.
 
-    ``stop(point) -> str | None`` may end the branch (e.g. on joining another branch).
+    ``stop(point) -> str | None`` may end the branch (e.g. on joining another branch). ``watch``
+    (:class:`railhunt.stagelog.Watch`) hears every step; once its budget is spent the branch ends
+    (``end_reason = "budget"``) with the points found so far.
     """
     br = OrbitBranch(name=name, points=[start])
     ds = st.ds
@@ -284,12 +293,18 @@ def follow(sys: OrbitSystem, start: OrbitPoint, st: Settings, name: str, log=Non
         if n_regular >= st.max_points:
             br.end_reason = "max_points"
             break
+        if watch is not None:
+            watch.note(f"branch {name}, point {len(br.points)}: from V = {a.v_kmh:.4f} km/h, y_max = "
+                       f"{1e3 * a.y_max:.4f} mm, trying the step ds = {ds:.3g}")
+            if watch.over():
+                br.end_reason = "budget"
+                break
         u_pred = a.u + ds * a.tau
         x0p, Tp, Vp = sys.unpack(u_pred)
         b = None
         try:
             cyc = sh.correct(sys, u_pred, a.tau, float(a.tau @ a.u) + ds, N=sys.steps(Tp), Ju0=a.cycle.Ju,
-                             tol=st.tol, max_iter=st.max_iter, max_step=2.0 * ds + 0.01)
+                             tol=st.tol, max_iter=st.max_iter, max_step=2.0 * ds + 0.01, stall_iter=st.stall_iter)
             b = make_point(sys, cyc, a.tau)
             turn = float(np.arccos(np.clip(b.tau @ a.tau, -1.0, 1.0)))
             moved = float(np.linalg.norm(cyc.u - u_pred))
@@ -333,7 +348,7 @@ def follow(sys: OrbitSystem, start: OrbitPoint, st: Settings, name: str, log=Non
                 log.info("  branch %s returned to the equilibrium near V = %.3f km/h (a Hopf point)", name,
                          br.info["hopf_estimate"]["v_kmh"])
             break
-        for sp in detect(sys, a, b, st, r, log):
+        for sp in detect(sys, a, b, st, r, log, watch):
             br.points.append(sp)
         br.points.append(b)
         if log:

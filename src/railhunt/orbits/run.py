@@ -14,6 +14,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..stagelog import Watch
 from . import shooting as sh
 from . import start as st_
 from .branch import OrbitBranch, OrbitPoint, Settings, detect, follow, make_point
@@ -34,6 +35,7 @@ def continuation_settings(settings: dict, v_cr_kmh: float) -> Settings:
         tol=c["tol"], max_iter=c["max_iter"], neutral_tol=settings["neutral_tol"],
         v_min_kmh=v_cr_kmh + lo, v_max_kmh=v_cr_kmh + hi,
         amp_min_m=settings["amplitude_min_m"], amp_max_m=settings["amplitude_max_m"],
+        stall_iter=int(c.get("stall_iter", 0)),
     )
 
 
@@ -70,7 +72,8 @@ def _on_branch(sys: OrbitSystem, pt: OrbitPoint, br: OrbitBranch, st: Settings, 
         if np.max(np.abs(guess - pt.u)) > 50 * st.ds_max:
             continue
         try:
-            cyc = sh.correct(sys, guess, r, float(pt.u[-1]), N=pt.cycle.N, tol=st.tol, max_iter=3 * st.max_iter)
+            cyc = sh.correct(sys, guess, r, float(pt.u[-1]), N=pt.cycle.N, tol=st.tol, max_iter=3 * st.max_iter,
+                             stall_iter=st.stall_iter)
         except sh.ShootingError:
             continue
         best = min(best, float(np.max(np.abs(cyc.u - pt.u))))
@@ -142,7 +145,8 @@ def relocate_fold(sys: OrbitSystem, br: OrbitBranch, fold: OrbitPoint, st: Setti
     r = sh.unit_row(sys, sys.amp_index)  # the amplitude is monotone through a fold of the hunting branch
     pts = []
     for q in (a, b):
-        cyc = sh.correct(fine, q.u, r, float(r @ q.u), N=fine.steps(q.cycle.T), tol=st.tol, max_iter=3 * st.max_iter)
+        cyc = sh.correct(fine, q.u, r, float(r @ q.u), N=fine.steps(q.cycle.T), tol=st.tol, max_iter=3 * st.max_iter,
+                         stall_iter=st.stall_iter)
         pts.append(make_point(fine, cyc, r * np.sign(b.u[sys.amp_index] - a.u[sys.amp_index])))
     for sp in detect(fine, pts[0], pts[1], st, r):
         if sp.kind == "fold":
@@ -188,7 +192,23 @@ def multiplier_check(sys: OrbitSystem, pt: OrbitPoint, periods: int, eps: float)
             "eps_scaled": eps, "distance_scaled": dist, "measured_rate": rate}
 
 
-def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "") -> dict:
+class _Skipped(Exception):
+    """A part of the stage not run because the budget is spent."""
+
+
+def outcome(v_nl, branches: dict, st: Settings, watch: Watch, n_points: int) -> tuple[str, str]:
+    """``status`` and ``reason`` of the stage's v_nl: ``found``, ``not_found`` or ``budget_exhausted``."""
+    ends = "; ".join(f"branch {name} ended by {br.end_reason}" for name, br in branches.items())
+    if watch.exhausted_at is not None:
+        got = f"the lowest fold found so far is {v_nl:.3f} km/h" if v_nl is not None else "no fold found so far"
+        return "budget_exhausted", f"{watch.reason()}; {n_points} cycles computed, {got} ({ends})"
+    if v_nl is None:
+        return "not_found", (f"no fold of cycles (a minimum of the speed) in the speed window "
+                             f"{st.v_min_kmh:.1f}-{st.v_max_kmh:.1f} km/h ({ends})")
+    return "found", f"lowest fold of the cycle branches at {v_nl:.3f} km/h"
+
+
+def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "", watch: Watch | None = None) -> dict:
     """Branches of periodic orbits of the full model for one parameter vector.
 
     Parameters
@@ -202,11 +222,16 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "") -> d
     settings : dict
         The config's ``orbits`` section.
     log : logging.Logger
+    watch : Watch, optional
+        Progress and budget (``budget_s.orbits``): once the budget is spent, the branch under way ends, the
+        later parts are skipped and the summary says so (``status = "budget_exhausted"``).
 
     Returns
     -------
-    dict with ``rows`` (orbits.csv), ``summary`` (orbits.json) and ``arrays`` (orbits.npz).
+    dict with ``rows`` (orbits.csv), ``summary`` (orbits.json, with ``status`` and ``reason`` of v_nl) and
+    ``arrays`` (orbits.npz).
     """
+    watch = watch or Watch(None)
     t0 = time.perf_counter()
     v_cr = float(modes["v_cr_kmh"])
     omega = float(np.asarray(modes["lam"])[0].imag)
@@ -217,21 +242,26 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "") -> d
     log.info("v_cr = %.4f km/h, omega = %.4f rad/s; dt_max = %.2e s, contact sub-steps %d; window %.1f-%.1f km/h",
              v_cr, omega, sys.dt_max, sys.contact_substeps, st.v_min_kmh, st.v_max_kmh)
     t_compile = time.perf_counter()
+    watch.note("compiling (first use of this model) or loading the shooting kernels")
     sh.residual(sys, sys.pack(x_eq, 2 * np.pi / omega, v_cr / 3.6), 4)  # compile or load the kernels
     t_compile = time.perf_counter() - t_compile
 
     # ---- (a) from the Hopf point
     A0 = float(settings["hopf_amplitude_m"])
+    watch.note(f"correcting the first cycle at the Hopf point ({v_cr:.3f} km/h, amplitude {A0:g} m)")
     start = st_.hopf_start(sys, v_cr / 3.6, omega, phi1, x_eq, A0, tol=st.tol)
     log.info("hopf start: A = %.2e m at V = %.4f km/h, T = %.5f s, residual history %s", A0, start.v_kmh,
              start.cycle.T, start.cycle.history)
-    branches = {"hopf": follow(sys, start, st, "hopf", log)}
+    branches = {"hopf": follow(sys, start, st, "hopf", log, watch=watch)}
 
     # ---- (b) from the cycle the simulation settles to
     sim_cfg = settings["simulation"]
     v_sim = v_cr + float(sim_cfg["offset_kmh"])
     sim_info: dict = {"v_kmh": v_sim}
+    watch.note(f"simulating at {v_sim:.2f} km/h until the cycle settles (at most {sim_cfg['t_max_s']:g} s)")
     try:
+        if watch.over():
+            raise _Skipped(watch.reason())
         ts = time.perf_counter()
         x_start = sys.reference(v_sim / 3.6) + float(sim_cfg["start_amplitude_m"]) * np.real(phi1)
         sc = st_.simulate_cycle(sys, x_start, v_sim / 3.6, t_max=float(sim_cfg["t_max_s"]),
@@ -261,9 +291,9 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "") -> d
                     return None
                 return "joined_hopf_branch" if _on_branch(sys, b, branches["hopf"], st)[0] else None
 
-            fwd = follow(sys, sim_pt, st, "simulation", log, stop=joins_hopf)
+            fwd = follow(sys, sim_pt, st, "simulation", log, stop=joins_hopf, watch=watch)
             back_start = replace(sim_pt, tau=-sim_pt.tau, info=dict(sim_pt.info))
-            bwd = follow(sys, back_start, st, "simulation", log, stop=joins_hopf)
+            bwd = follow(sys, back_start, st, "simulation", log, stop=joins_hopf, watch=watch)
             pts = list(reversed(bwd.points[1:])) + fwd.points
             branches["simulation"] = OrbitBranch(name="simulation", points=pts,
                                                  end_reason=f"{bwd.end_reason}/{fwd.end_reason}",
@@ -271,6 +301,9 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "") -> d
                                                  failures=fwd.failures + bwd.failures, info={**bwd.info, **fwd.info})
             if "hopf_estimate" in bwd.info:  # reached backwards: the Hopf row goes first
                 branches["simulation"].info["hopf_at_start"] = True
+    except _Skipped as e:
+        sim_info["skipped"] = str(e)
+        log.warning("no simulation start: %s", e)
     except (st_.NoCycle, sh.ShootingError) as e:
         sim_info["error"] = str(e)
         log.warning("no cycle from simulation at %.2f km/h: %s", v_sim, e)
@@ -300,7 +333,10 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "") -> d
     low = [f for f in folds if f[0].info.get("turn") == "min"]
     v_nl = min((q.v_kmh for q, _ in low), default=None)
     dt_check = None
-    if low and settings.get("dt_check", True):
+    if low and settings.get("dt_check", True) and watch.over():
+        dt_check = {"skipped": watch.reason()}
+    elif low and settings.get("dt_check", True):
+        watch.note("relocating the lowest fold with half the RK4 step (dt check)")
         q, name = min(low, key=lambda f: f[0].v_kmh)
         try:
             fine = relocate_fold(sys, branches[name], q, st)
@@ -316,7 +352,10 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "") -> d
     for want in ("stable", "unstable"):
         cand = [q for q in hb.points if q.kind == "regular" and q.stability(st.neutral_tol) == want
                 and abs(q.floquet.max_abs - 1.0) > 0.05]
-        if cand:
+        if cand and watch.over():
+            checks.append({"skipped": watch.reason(), "stable": want == "stable"})
+        elif cand:
+            watch.note(f"checking the leading multiplier of a {want} cycle by direct simulation")
             q = cand[len(cand) // 2]
             checks.append(multiplier_check(sys, q, int(settings["multiplier_check_periods"]), 1e-4))
             log.info("multiplier check (%s cycle at %.2f km/h): |mu|max = %.5f, measured %.5f per period", want,
@@ -352,8 +391,9 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "") -> d
     }
     total = time.perf_counter() - t0
     n_pts = len(all_pts)
+    status, reason = outcome(v_nl, branches, st, watch, n_pts)
     summary = {
-        "v_cr_kmh": v_cr, "v_nl_kmh": v_nl,
+        "v_cr_kmh": v_cr, "v_nl_kmh": v_nl, "status": status, "reason": reason,
         "v_nl_source": "lowest fold (turn = min) of the cycle branches" if v_nl is not None else
                        "no fold of cycles found in the speed window",
         "special_points": specials,

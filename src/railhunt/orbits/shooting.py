@@ -16,7 +16,11 @@ bordered matrix stays regular through folds of cycles.
 
 The corrector is Newton's method with the chord variant: the bordered Jacobian is
 reused (one monodromy costs ~25 plain periods) while the residual contracts by at least
-``contraction`` per iteration, and refreshed at the current iterate otherwise.
+``contraction`` per iteration, and refreshed at the current iterate otherwise. With
+``stall_iter`` it also stops when the residual makes no progress (:func:`stalled`): at
+grazing contact the discrete map is not smooth and Newton sits near 1e-6, refreshing the
+monodromy at every iteration to no effect until ``max_iter`` (docs/orbits.md, "Cost at
+grazing contact").
 """
 
 from __future__ import annotations
@@ -27,6 +31,11 @@ import numpy as np
 import scipy.linalg
 
 from .system import OrbitSystem
+
+
+def stalled(hist: list, n: int) -> bool:
+    """No progress: the best of the last ``n`` residuals is not half the best before them (``n = 0``: never)."""
+    return n > 0 and len(hist) > n + 1 and min(hist[-n:]) > 0.5 * min(hist[:-n])
 
 
 def unit_row(sys: OrbitSystem, index: int) -> np.ndarray:
@@ -132,7 +141,8 @@ def evaluate(sys: OrbitSystem, u: np.ndarray, N: int):
 # --------------------------------------------------------------------------- Newton
 def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N: int | None = None,
             Ju0: np.ndarray | None = None, tol: float = 1e-9, max_iter: int = 12,
-            contraction: float = 0.25, max_step: float | None = None, accept_tol: float | None = None) -> Cycle:
+            contraction: float = 0.25, max_step: float | None = None, accept_tol: float | None = None,
+            stall_iter: int = 0) -> Cycle:
     """Newton (chord) solution of periodicity + phase + ``r . u = sigma`` from ``u0``.
 
     Parameters
@@ -156,15 +166,19 @@ def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N:
     max_step : float, optional
         Largest accepted scaled Newton step (guards against a jump to another branch).
     accept_tol : float, optional
-        After ``max_iter`` iterations, accept an iterate with residual below this
-        (``Cycle.converged`` False) instead of raising: for cycles exactly at grazing
-        contact, where the discrete map is not smooth and Newton stalls near 1e-6.
+        After ``max_iter`` iterations (or once stalled), accept an iterate with residual
+        below this (``Cycle.converged`` False) instead of raising: for cycles exactly at
+        grazing contact, where the discrete map is not smooth and Newton stalls near 1e-6.
+    stall_iter : int
+        Stop after this many iterations without halving the best residual (:func:`stalled`);
+        0: iterate to ``max_iter``.
 
     Raises
     ------
     ShootingError
-        No convergence in ``max_iter`` iterations, a non-finite residual, or a step
-        larger than ``max_step``; the message gives V (km/h), T and the residual history.
+        No convergence in ``max_iter`` iterations, a stalled iteration, a non-finite
+        residual, or a step larger than ``max_step``; the message gives V (km/h), T and
+        the residual history.
     """
     n = sys.n
     u = np.array(u0, dtype=float)
@@ -206,10 +220,11 @@ def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N:
             raise fail("non-finite residual (the integration blew up)")
         if res <= tol:
             break
-        if it == max_iter:
+        if it == max_iter or stalled(hist, stall_iter):
             if accept_tol is not None and res <= accept_tol:
                 break
-            raise fail(f"no convergence in {max_iter} iterations")
+            raise fail(f"no convergence in {max_iter} iterations" if it == max_iter else
+                       f"no progress in the last {stall_iter} iterations")
         if len(hist) >= 2 and res > contraction * hist[-2] and not fresh:
             # the chord Jacobian is too old for this iterate: refresh it here
             G, Ju, Z, rec = full(u)

@@ -32,6 +32,7 @@ from .. import dofs, linear
 from ..params import kmh_to_ms
 from . import cycles as cy
 from .integrate import Trajectory, rk4, y_limit_m
+from ..stagelog import BudgetExhausted
 from .limitcycle import CycleLost, Settings, _concat, perturbed_state, run_to_cycle
 
 
@@ -114,7 +115,8 @@ class _CycleTracker:
 
 
 def speed_ramp(model, p, x_start, v_start_kmh: float, rate_kmh_per_s: float, settings: Settings,
-               collapse_amp_m: float = 1e-3, v_floor_kmh: float = 100.0, *, c=None, label: str = "") -> RampResult:
+               collapse_amp_m: float = 1e-3, v_floor_kmh: float = 100.0, *, c=None, label: str = "",
+               watch=None) -> RampResult:
     """Lower the speed from ``v_start_kmh`` at ``rate_kmh_per_s`` until the cycle collapses.
 
     ``x_start`` should lie on the converged cycle at ``v_start_kmh``. The equilibrium
@@ -127,6 +129,8 @@ def speed_ramp(model, p, x_start, v_start_kmh: float, rate_kmh_per_s: float, set
         No collapse before the speed reaches ``v_floor_kmh``.
     SimulationError
         The run diverged.
+    BudgetExhausted
+        ``watch`` (:class:`railhunt.stagelog.Watch`) says the stage's budget is spent.
     """
     if rate_kmh_per_s <= 0:
         raise ValueError(f"speed_ramp: rate must be > 0 km/h/s, got {rate_kmh_per_s}")
@@ -146,6 +150,11 @@ def speed_ramp(model, p, x_start, v_start_kmh: float, rate_kmh_per_s: float, set
     tracker = _CycleTracker(y_ref, s.hyst_frac, win, cols)
     prev = None
     while True:
+        if watch is not None:
+            watch.note(f"speed ramp at {rate_kmh_per_s:g} km/h/s from {v_start_kmh:.2f} km/h: now at "
+                       f"{v_start_kmh - rate_kmh_per_s * t:.2f} km/h, {len(tracker.amp)} cycles, waiting for the "
+                       f"amplitude to fall below {collapse_amp_m:g} m")
+            watch.check()
         tr = rk4(model, c, x, V0 + a * t, s.dt, n_chunk, save_every=s.save_every, dVdt=a, t0=t, y_limit=ylim,
                  label=label)
         x, t = tr.x_final, tr.t[-1]
@@ -204,7 +213,8 @@ class BisectResult:
 
 def bisect_nl(model, p, v_lo_kmh: float, v_hi_kmh: float, x_hi, settings: Settings, collapse_amp_m: float,
               hold_s: float, tol_kmh: float, *, margin_kmh: float = 10.0, v_floor_kmh: float = 100.0, c=None,
-              label: str = "", log=None, max_jump_kmh: float = 10.0) -> BisectResult:
+              label: str = "", log=None, max_jump_kmh: float = 10.0, watch=None, tests: list | None = None
+              ) -> BisectResult:
     """Bisect for the lowest speed at which the held cycle survives.
 
     ``x_hi`` is a state on the cycle at ``v_hi_kmh`` (verified here: it must survive);
@@ -218,11 +228,17 @@ def bisect_nl(model, p, v_lo_kmh: float, v_hi_kmh: float, x_hi, settings: Settin
     jump of tens of km/h onto a speed where the cycle exists can still lose it,
     which would bias the bisection upward. If an intermediate speed collapses, so
     does the test speed (it lies below).
+
+    ``tests`` (a list) receives every hold as it is done, so a caller sees them even when the bisection
+    stops early (``watch``: :class:`railhunt.stagelog.Watch`, checked before every hold).
     """
     c = model.coefficients(p) if c is None else c
-    tests = []
+    tests = [] if tests is None else tests
 
     def hold_logged(v, x):
+        if watch is not None:
+            watch.note(f"bisection: holding {v:.3f} km/h for at most {hold_s:g} s (bracket {lo:.3f}-{hi:.3f} km/h)")
+            watch.check()
         r = hold(model, p, v, x, settings, collapse_amp_m, hold_s, c=c, label=label)
         if log:
             log(f"hold {v:.3f} km/h: {r.status} (y_w11 amplitude {r.amp_m['w11']:.4g} m, t = {r.t_end:.1f} s)")
@@ -245,6 +261,7 @@ def bisect_nl(model, p, v_lo_kmh: float, v_hi_kmh: float, x_hi, settings: Settin
                       "y_w11_amp_m": r.amp_m["w11"], "unresolved": r.status == "not_converged"})
         return ok, r
 
+    lo, hi = v_lo_kmh, v_hi_kmh
     ok, r_hi = classify(v_hi_kmh, x_hi)
     if not ok:
         raise CycleLost(f"{label + ': ' if label else ''}bisection: the cycle does not survive at the upper "
@@ -270,7 +287,8 @@ def bisect_nl(model, p, v_lo_kmh: float, v_hi_kmh: float, x_hi, settings: Settin
     return BisectResult(v_lo_kmh=lo, v_hi_kmh=hi, y_w11_amp_hi_m=amp_hi, tests=tests)
 
 
-def run_ramp(model, p, v_cr_kmh: float, settings: Settings, rs: RampSettings, *, label: str = "", log=None) -> dict:
+def run_ramp(model, p, v_cr_kmh: float, settings: Settings, rs: RampSettings, *, label: str = "", log=None,
+             watch=None) -> dict:
     """The whole ramp stage for one case and creep law (the content of ``ramp.json``).
 
     1. Converge the large cycle at ``v_cr + start_above_kmh`` from the equilibrium
@@ -280,53 +298,76 @@ def run_ramp(model, p, v_cr_kmh: float, settings: Settings, rs: RampSettings, *,
        ``rate``, ``rate_halving_diff_kmh`` the change at ``rate / 2``.
     3. Bisect between the slower ramp's collapse speed (collapses at constant speed:
        the ramp lags the fold) and ``bisect_margin_kmh`` above it.
+
+    ``status`` says how it ended, ``reason`` why: ``found``; ``no_large_cycle`` (no cycle at the start),
+    ``no_collapse`` (the cycle survives down to ``v_floor_kmh``) or ``budget_exhausted`` (``watch``,
+    :class:`railhunt.stagelog.Watch`), each with every number found up to there and None for the rest.
     """
     log = log or (lambda *_: None)
     c = model.coefficients(p)
     v0 = v_cr_kmh + rs.start_above_kmh
-    x0 = perturbed_state(model, p, v0, {"y_w11": rs.perturb_m}, c)
-    start = run_to_cycle(model, p, v0, x0, settings, c=c, label=label)
-    if start.lost(rs.collapse_amp_m):
-        raise CycleLost(f"{label + ': ' if label else ''}no large cycle at the ramp start {v0:.2f} km/h "
-                        f"(status {start.status}, amplitude {start.amp_m['w11']:.3g} m)")
-    log(f"start cycle at {v0:.2f} km/h: amplitude {start.amp_m['w11']:.4g} m, period {start.period_s:.4f} s")
-    ramps = []
-    for rate in (rs.rate_kmh_per_s, rs.rate_kmh_per_s / 2):
-        r = speed_ramp(model, p, start.x_final, v0, rate, settings, rs.collapse_amp_m, rs.v_floor_kmh, c=c,
-                       label=label)
-        log(f"ramp at {rate:g} km/h/s: collapse at {r.v_nl_kmh:.3f} km/h")
-        ramps.append(r)
-    r1, r2 = ramps
-    # bisection bracket: the slow ramp's collapse speed (below the fold) and a speed above it, on the cycle
-    v_lo = r2.v_nl_kmh
-    v_hi, x_hi = r2.state_above(min(v0, v_lo + rs.bisect_margin_kmh))
+    out = {"v_cr_kmh": v_cr_kmh, "v_start_kmh": v0, "status": "found", "reason": "",
+           "rate_kmh_per_s": rs.rate_kmh_per_s, "v_nl_kmh": None, "v_nl_half_rate_kmh": None,
+           "rate_halving_diff_kmh": None, "v_nl_bisect_kmh": None, "bisect_bracket_kmh": None,
+           "bisect_tol_kmh": rs.bisect_tol_kmh, "bisect_unresolved": [], "bisect_tests": [],
+           "y_w11_amp_at_v_nl_bisect_m": None, "collapse_amp_m": rs.collapse_amp_m, "start_cycle": None,
+           "trace": None, "trace_half_rate": None, "_ramps": [], "_start": None}
+    tests: list = []
     try:
-        bis = bisect_nl(model, p, v_lo, v_hi, x_hi, settings, rs.collapse_amp_m, rs.hold_s, rs.bisect_tol_kmh,
-                        margin_kmh=rs.bisect_margin_kmh, v_floor_kmh=rs.v_floor_kmh, c=c, label=label, log=log,
-                        max_jump_kmh=rs.bisect_max_jump_kmh)
-    except CycleLost:
-        # the margin was not enough above the fold: restart the bracket from the start cycle
-        bis = bisect_nl(model, p, v_lo, v0, start.x_final, settings, rs.collapse_amp_m, rs.hold_s,
-                        rs.bisect_tol_kmh, margin_kmh=rs.bisect_margin_kmh, v_floor_kmh=rs.v_floor_kmh, c=c,
-                        label=label, log=log, max_jump_kmh=rs.bisect_max_jump_kmh)
-    return {
-        "v_cr_kmh": v_cr_kmh,
-        "v_start_kmh": v0,
-        "rate_kmh_per_s": r1.rate_kmh_per_s,
-        "v_nl_kmh": r1.v_nl_kmh,
-        "v_nl_half_rate_kmh": r2.v_nl_kmh,
-        "rate_halving_diff_kmh": r1.v_nl_kmh - r2.v_nl_kmh,
-        "v_nl_bisect_kmh": bis.v_nl_kmh,
-        "bisect_bracket_kmh": [bis.v_lo_kmh, bis.v_hi_kmh],
-        "bisect_tol_kmh": rs.bisect_tol_kmh,
-        "bisect_unresolved": [tt["v_kmh"] for tt in bis.tests if tt["unresolved"]],
-        "bisect_tests": bis.tests,
-        "y_w11_amp_at_v_nl_bisect_m": bis.y_w11_amp_hi_m,
-        "collapse_amp_m": rs.collapse_amp_m,
-        "start_cycle": start.summary(),
-        "trace": r1.trace(),
-        "trace_half_rate": r2.trace(),
-        "_ramps": ramps,
-        "_start": start,
-    }
+        if watch is not None:
+            watch.note(f"converging the large cycle at the ramp start {v0:.2f} km/h")
+            watch.check()
+        x0 = perturbed_state(model, p, v0, {"y_w11": rs.perturb_m}, c)
+        start = run_to_cycle(model, p, v0, x0, settings, c=c, label=label)
+        out["start_cycle"], out["_start"] = start.summary(), start
+        if start.lost(rs.collapse_amp_m):
+            raise _Outcome("no_large_cycle", f"no large cycle at the ramp start {v0:.2f} km/h (status {start.status}, "
+                                             f"amplitude {start.amp_m['w11']:.3g} m, threshold {rs.collapse_amp_m:g} m)")
+        log(f"start cycle at {v0:.2f} km/h: amplitude {start.amp_m['w11']:.4g} m, period {start.period_s:.4f} s")
+        for rate, key in ((rs.rate_kmh_per_s, "v_nl_kmh"), (rs.rate_kmh_per_s / 2, "v_nl_half_rate_kmh")):
+            r = speed_ramp(model, p, start.x_final, v0, rate, settings, rs.collapse_amp_m, rs.v_floor_kmh, c=c,
+                           label=label, watch=watch)
+            log(f"ramp at {rate:g} km/h/s: collapse at {r.v_nl_kmh:.3f} km/h")
+            out[key] = r.v_nl_kmh
+            out["trace" if key == "v_nl_kmh" else "trace_half_rate"] = r.trace()
+            out["_ramps"].append(r)
+        r1, r2 = out["_ramps"]
+        out["rate_halving_diff_kmh"] = r1.v_nl_kmh - r2.v_nl_kmh
+        # bisection bracket: the slow ramp's collapse speed (below the fold) and a speed above it, on the cycle
+        v_lo = r2.v_nl_kmh
+        v_hi, x_hi = r2.state_above(min(v0, v_lo + rs.bisect_margin_kmh))
+        kw = dict(margin_kmh=rs.bisect_margin_kmh, v_floor_kmh=rs.v_floor_kmh, c=c, label=label, log=log,
+                  max_jump_kmh=rs.bisect_max_jump_kmh, watch=watch, tests=tests)
+        try:
+            bis = bisect_nl(model, p, v_lo, v_hi, x_hi, settings, rs.collapse_amp_m, rs.hold_s, rs.bisect_tol_kmh,
+                            **kw)
+        except CycleLost:
+            # the margin was not enough above the fold: restart the bracket from the start cycle
+            bis = bisect_nl(model, p, v_lo, v0, start.x_final, settings, rs.collapse_amp_m, rs.hold_s,
+                            rs.bisect_tol_kmh, **kw)
+        out.update(v_nl_bisect_kmh=bis.v_nl_kmh, bisect_bracket_kmh=[bis.v_lo_kmh, bis.v_hi_kmh],
+                   y_w11_amp_at_v_nl_bisect_m=bis.y_w11_amp_hi_m,
+                   reason=f"lowest speed where the held cycle survives, to {rs.bisect_tol_kmh:g} km/h")
+    except _Outcome as e:
+        out.update(status=e.status, reason=str(e))
+    except CycleLost as e:
+        out.update(status="no_collapse", reason=str(e))
+    except BudgetExhausted:
+        done = [k for k in ("v_nl_kmh", "v_nl_half_rate_kmh") if out[k] is not None]
+        out.update(status="budget_exhausted", reason=f"{watch.reason()}; found so far: "
+                   + (", ".join(f"{k} = {out[k]:.3f} km/h" for k in done) or "nothing")
+                   + f", {len(tests)} bisection holds")
+    surv = [tt["v_kmh"] for tt in tests if tt["survives"]]
+    if out["status"] != "found" and surv:  # the lowest speed seen to survive: an upper bound of v_nl
+        out["v_survives_down_to_kmh"] = min(surv)
+    out["bisect_tests"] = tests
+    out["bisect_unresolved"] = [tt["v_kmh"] for tt in tests if tt["unresolved"]]
+    return out
 
+
+class _Outcome(Exception):
+    """The stage ends here with this status (what it looked for is not there)."""
+
+    def __init__(self, status: str, reason: str):
+        super().__init__(reason)
+        self.status = status

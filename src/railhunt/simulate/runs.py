@@ -67,6 +67,20 @@ def simulate_run(model, p, spec: dict, settings: Settings, *, v_cr_kmh: float | 
     return res, info
 
 
+def outcome_reason(res: CycleResult, info: dict, settings: Settings) -> str:
+    """What a run's ``status`` means for this run, in words (the run's JSON carries it as ``reason``)."""
+    lost = info.get("cycle_lost_at_kmh")
+    how = f"; the large cycle was lost at {lost:.2f} km/h on the way down" if lost is not None else ""
+    if res.status == "cycle":
+        return (f"converged to a limit cycle after {res.t_end:.1f} s (amplitude and period changed by less than "
+                f"{settings.tol_amp_rel:g} and {settings.tol_period_rel:g} over {settings.n_confirm} cycles){how}")
+    if res.status == "equilibrium":
+        return (f"settled to the equilibrium after {res.t_end:.1f} s: no cycle at this speed, so period and "
+                f"frequency are undefined{how}")
+    return (f"neither converged nor settled within simulate.cycle.t_max_s = {settings.t_max_s:g} s (last relative "
+            f"changes: amplitude {res.amp_change_rel:.2g}, period {res.period_change_rel:.2g}){how}")
+
+
 def last_cycle(res: CycleResult) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(t, y_w11, dy_w11) over the last complete cycle of the tail (the whole tail if none)."""
     from .cycles import upward_crossings
@@ -80,7 +94,7 @@ def last_cycle(res: CycleResult) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def write_outputs(res: CycleResult, info: dict, *, npz, rrd, summary, meta: dict, param_hash: str,
-                  rrd_every: int = 1) -> None:
+                  rrd_every: int = 1, reason: str = "") -> None:
     """Write the .npz (arrays), the .rrd (rerun recording) and the .json summary of one run."""
     from .. import rrlog
 
@@ -102,4 +116,4 @@ def write_outputs(res: CycleResult, info: dict, *, npz, rrd, summary, meta: dict
         recording_name=f"{meta.get('case', '')}/{meta.get('creep', '')}/{meta.get('name', '')}",
         properties={**meta, "v_kmh": res.v_kmh, "status": res.status},
     )
-    write_json(summary, {**meta, **res.summary(), "start": info}, param_hash=param_hash)
+    write_json(summary, {**meta, **res.summary(), "reason": reason, "start": info}, param_hash=param_hash)
