@@ -75,19 +75,18 @@ def test_editing_a_shared_parameter_never_regenerates_the_model(smoke_dir, tmp_p
 
 
 def _bad_overlays(d):
-    """A sample of bad config files (the kinds a new user writes), each as it would be passed to snakemake."""
+    """A sample of bad config files (the kinds a new user writes), each as it would be passed to snakemake (the
+    other kinds are refused by the same code: tests/test_config.py)."""
     import numpy as np
 
     text = paths.DEFAULT_CONFIG.read_text()
     files = {
         "copy_without_K_py.yaml": "\n".join(ln for ln in text.splitlines() if not ln.startswith("  K_py:")),
         "reversed_modes.yaml": "expansion:\n  modes_kmh: {start: 470.0, stop: 290.0, step: 5.0}\n",
-        "reversed_window.yaml": "orbits:\n  speed_window_kmh: [25.0, -120.0]\n",
         "hopf_offset.yaml": "simulate:\n  runs:\n    below20_small: {offset_kmh: -900.0}\n",
         "file_without_path.yaml": "simulate:\n  runs:\n    mine: {speed_kmh: 400.0, initial: {kind: file}}\n",
         "short_state.yaml": "simulate:\n  runs:\n    mine: {speed_kmh: 400.0, initial: {kind: file, path: short.npz}}\n",
         "unknown_state.yaml": "simulate:\n  runs:\n    mine: {speed_kmh: 400.0, initial: {kind: perturb, y_w13: 1.0e-3}}\n",
-        "duplicate_key.yaml": "ramp:\n  hold_s: 30.0\n  hold_s: 60.0\n",
     }
     np.savez(d / "short.npz", x0=np.zeros(61))
     for name, t in files.items():
