@@ -62,3 +62,39 @@ def test_console_script_entry_point():
     assert exe.exists(), "the railhunt console script is installed beside the interpreter"
     r = subprocess.run([str(exe), "--version"], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.startswith("railhunt ")
+
+
+@pytest.mark.workflow
+def test_linear_reuses_the_pipelines_model_and_says_so(smoke_linear_dir, monkeypatch, capsys):
+    """After a pipeline run the command line loads that run's generated, compiled model (same model hash)."""
+    from railhunt import paths
+
+    monkeypatch.setattr(paths, "RESULTS", smoke_linear_dir / "results")
+    assert main(["linear", "--case", "I", "--creep", "linear"]) == 0
+    err = capsys.readouterr().err
+    assert f"using the pipeline's generated linear-creep model in {smoke_linear_dir / 'results/smoke/model/linear'}" in err
+    assert "generating" not in err and "compiling" not in err  # the pipeline's numba cache is warm
+
+
+def test_first_use_says_what_it_does(model_linear, tmp_path, monkeypatch):
+    """No pipeline run and an empty cache: the loader says that it generates and then compiles the model."""
+    import shutil
+
+    from railhunt.model import compiled
+
+    monkeypatch.setenv("RAILHUNT_CACHE", str(tmp_path))
+    calls = []
+
+    def fake_generate(creep, directory):  # the real one takes 20-35 s; the control flow is what is tested
+        calls.append(directory)
+        shutil.copytree(model_linear.path, directory, ignore=shutil.ignore_patterns("__pycache__"))
+
+    monkeypatch.setattr(compiled, "generate", fake_generate)
+    said = []
+    m = compiled.load("linear", results=tmp_path / "no-results", say=said.append)
+    assert calls and m.path == calls[0]
+    assert said[0].startswith("generating the linear-creep model from its symbolic derivation")
+    assert said[1].startswith("compiling the linear-creep model with numba (first use only")
+    said.clear()
+    compiled.load("linear", results=tmp_path / "no-results", say=said.append)
+    assert said == [] or not said[0].startswith("generating")  # the second call finds the generated code

@@ -15,6 +15,19 @@ import warnings
 from . import __version__
 
 
+def _say(message: str) -> None:
+    """Progress of slow first-use steps (model generation, compilation), on stderr."""
+    print(f"railhunt: {message}", file=sys.stderr, flush=True)
+
+
+def _load_model(creep: str):
+    """The compiled model: the pipeline's (results/<run>/model/) if one has the current hash, else the cache."""
+    from . import paths
+    from .model import load
+
+    return load(creep, results=paths.RESULTS, say=_say)
+
+
 def _config(args):
     from . import config
 
@@ -27,10 +40,7 @@ def _add_config_args(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_linear(args) -> int:
-    from . import linear, params
-    from .model import load
-
-    from . import config
+    from . import config, linear, params
 
     cfg = _config(args)
     if args.case not in cfg["cases"]:
@@ -49,7 +59,7 @@ def cmd_linear(args) -> int:
     cfg = config.validate(cfg)
     p = params.case_vector(cfg, args.case)
     grid = params.speed_grid(cfg["linear"]["rootlocus_kmh"])
-    model = load(args.creep)
+    model = _load_model(args.creep)
     res = linear.run_linear(model, p, grid, cfg["linear"])
     s = res["summary"]
     if args.json:
@@ -64,10 +74,9 @@ def cmd_linear(args) -> int:
 
 def cmd_calibrate(args) -> int:
     from . import calibrate
-    from .model import load
 
     cfg = _config(args)
-    model = load(cfg["calibration"]["creep"])
+    model = _load_model(cfg["calibration"]["creep"])
     cal = calibrate.calibrate(model, cfg)
     print(f"k_creep = {cal.k_creep:.6f}: Case {cfg['calibration']['case']}, {cfg['calibration']['creep']} creep, "
           f"v_cr = {cal.v_cr_kmh:.3f} km/h (target {cal.target_kmh:.2f}), f_hopf = {cal.f_hopf_hz:.4f} Hz")
@@ -82,7 +91,9 @@ def cmd_info(args) -> int:
     cfg = _config(args)
     print(f"railhunt {__version__}")
     for creep in ("linear", "heuristic"):
-        print(f"model hash ({creep} creep): {model_hash(creep)}")
+        found = compiled.pipeline_model_dir(creep, paths.RESULTS)
+        print(f"model hash ({creep} creep): {model_hash(creep)}; "
+              + (f"pipeline's generated model: {found}" if found else "no pipeline run has it (the cache is used)"))
     print(f"generated-code cache: {compiled.default_cache_dir()}")
     print(f"config: {args.config or paths.DEFAULT_CONFIG}" + (f" + {', '.join(args.overlay)}" if args.overlay else ""))
     print(f"run: {cfg['run']}, cases: {', '.join(cfg['analysis']['cases'])}, creep laws: {', '.join(cfg['analysis']['creep_laws'])}")

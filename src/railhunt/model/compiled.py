@@ -116,16 +116,46 @@ def _import(path: Path, name: str) -> ModuleType:
     return mod
 
 
-def load(creep: str, directory: Path | str | None = None) -> CompiledModel:
+def pipeline_model_dir(creep: str, results: Path | str) -> Path | None:
+    """The model stage's output of any run under ``results`` (``<run>/model/<creep>/``) with the current model
+    hash, or None. Its numba cache is warm, so loading from there skips generation and compilation."""
+    mh = codegen.model_hash(creep)
+    for m in sorted(Path(results).glob(f"*/model/{creep}/{MANIFEST_FILE}")):
+        try:
+            manifest = json.loads(m.read_text())
+        except (OSError, ValueError):
+            continue
+        if manifest.get("model_hash") == mh and manifest.get("creep") == creep and (m.parent / manifest["module"]).exists():
+            return m.parent
+    return None
+
+
+def _numba_cache_warm(directory: Path, module: str) -> bool:
+    """Whether numba has cache index files for ``module`` beside it (the default cache location)."""
+    return any((directory / "__pycache__").glob(f"{Path(module).stem}.*.nbi"))
+
+
+def load(creep: str, directory: Path | str | None = None, *, results: Path | str | None = None,
+         say=None) -> CompiledModel:
     """The compiled model for ``creep`` ("linear" or "heuristic").
 
     With ``directory`` (the pipeline's model stage output), load from there and
-    refuse a stale module; without, use the cache and generate on a miss.
+    refuse a stale module; without, use the cache and generate on a miss. With
+    ``results`` (a results root, e.g. :data:`railhunt.paths.RESULTS`) and no ``directory``,
+    a pipeline run's generated model with the current hash is reused before the cache.
+    ``say(message)`` is told what takes time (generation, compilation), e.g. to print it.
     """
     mh = codegen.model_hash(creep)
+    say = say or (lambda _msg: None)
+    if directory is None and results is not None:
+        directory = pipeline_model_dir(creep, results)
+        if directory is not None:
+            say(f"using the pipeline's generated {creep}-creep model in {directory} (model hash {mh})")
     if directory is None:
         directory = default_cache_dir() / f"model-{mh}" / creep
         if not (directory / MANIFEST_FILE).exists():
+            say(f"generating the {creep}-creep model from its symbolic derivation (first use of model hash {mh}; "
+                f"about 20 s) into {directory} ...")
             generate(creep, directory)
     directory = Path(directory)
     try:
@@ -138,4 +168,8 @@ def load(creep: str, directory: Path | str | None = None) -> CompiledModel:
             f"creep {manifest.get('creep')}; the source gives {mh}, {creep}): rerun the 'model' stage"
         )
     mod = _import(directory / manifest["module"], f"railhunt_generated_{creep}_{mh}")
-    return CompiledModel(creep=creep, model_hash=mh, module=mod, path=directory)
+    model = CompiledModel(creep=creep, model_hash=mh, module=mod, path=directory)
+    if not _numba_cache_warm(directory, manifest["module"]):
+        say(f"compiling the {creep}-creep model with numba (first use only; cached in {directory / '__pycache__'}) ...")
+        model.warm_up()
+    return model
