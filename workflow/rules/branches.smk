@@ -29,6 +29,7 @@ rule branches:
     output:
         csv="results/{run}/{case}/{creep}/branches_order{order}.csv",
         json="results/{run}/{case}/{creep}/bifurcation_order{order}.json",
+        cpu="results/{run}/{case}/{creep}/cpu/branches_order{order}.tsv",
     params:
         parameters=case_parameters,
         settings=branch_settings,

@@ -3,7 +3,7 @@
 MULTISCALE_LIB = lib("multiscale/__init__.py", "multiscale/symbolic.py", "multiscale/fourier.py",
                      "multiscale/system.py", "multiscale/expansion.py", "multiscale/steady.py",
                      "multiscale/integrate.py", "multiscale/vehicle.py", "multiscale/stage.py",
-                     "linear.py", "io.py", "stagelog.py")
+                     "linear.py", "io.py", "stagelog.py", "cost.py")
 
 
 rule expansion:
@@ -16,6 +16,7 @@ rule expansion:
         modes="results/{run}/{case}/{creep}/modes.npz",
         summary="results/{run}/{case}/{creep}/expansion.json",
         approx="results/{run}/{case}/{creep}/approx_vcr.npz",
+        cpu="results/{run}/{case}/{creep}/cpu/expansion.tsv",
     params:
         parameters=case_parameters,
         settings=lambda wc: config["expansion"],

@@ -4,11 +4,12 @@
 rule linear:
     input:
         manifest="results/{run}/model/{creep}/manifest.json",
-        lib=lib("linear.py", "io.py") + MODEL_LIB,
+        lib=lib("linear.py", "io.py", "cost.py") + MODEL_LIB,
     output:
         summary="results/{run}/{case}/{creep}/linear.json",
         rootlocus="results/{run}/{case}/{creep}/rootlocus.npz",
         modes="results/{run}/{case}/{creep}/linear_modes.npz",
+        cpu="results/{run}/{case}/{creep}/cpu/linear.tsv",
     params:
         parameters=case_parameters,
         settings=lambda wc: config["linear"],

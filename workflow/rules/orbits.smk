@@ -3,6 +3,7 @@
 ORBITS_LIB = lib(
     "orbits/__init__.py", "orbits/_kernels.py", "orbits/integrator.py", "orbits/system.py", "orbits/shooting.py",
     "orbits/branch.py", "orbits/start.py", "orbits/run.py", "orbits/table.py", "linear.py", "io.py", "stagelog.py",
+    "cost.py",
 )
 
 
@@ -15,6 +16,7 @@ rule orbits:
         csv="results/{run}/{case}/{creep}/orbits.csv",
         json="results/{run}/{case}/{creep}/orbits.json",
         npz="results/{run}/{case}/{creep}/orbits.npz",
+        cpu="results/{run}/{case}/{creep}/cpu/orbits.tsv",
     params:
         parameters=case_parameters,
         settings=lambda wc: config["orbits"],

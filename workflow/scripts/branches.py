@@ -4,6 +4,7 @@ from pathlib import Path
 import numpy as np
 
 from railhunt import branches, params
+from railhunt.cost import StageClock
 from railhunt.io import read_json, write_json
 from railhunt.model import compiled
 from railhunt.multiscale import stage
@@ -11,6 +12,7 @@ from railhunt.params import P_INDEX
 from railhunt.stagelog import stage_log
 
 sm = snakemake  # noqa: F821
+clock = StageClock()
 case, creep, order = sm.wildcards.case, sm.wildcards.creep, int(sm.wildcards.order)
 p = params.vector(sm.params.parameters)
 ex = dict(sm.params.expansion)
@@ -28,3 +30,4 @@ with stage_log(sm.log[0], "branches", case=case, creep=creep, order=order, param
     branches.write_csv(sm.output.csv, rows)
     write_json(sm.output.json, {"case": case, "creep": creep, **summary,
                                 "settings": st.__dict__, "expansion_settings": ex}, param_hash=ph)
+    clock.write(sm.output.cpu)

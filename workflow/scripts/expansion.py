@@ -4,12 +4,14 @@ from pathlib import Path
 import numpy as np
 
 from railhunt import params
+from railhunt.cost import StageClock
 from railhunt.io import read_json, write_json, write_npz
 from railhunt.model import compiled
 from railhunt.multiscale import stage
 from railhunt.stagelog import stage_log
 
 sm = snakemake  # noqa: F821
+clock = StageClock()
 case, creep = sm.wildcards.case, sm.wildcards.creep
 p = params.vector(sm.params.parameters)
 ph = params.param_hash(p, creep)
@@ -24,7 +26,8 @@ with stage_log(sm.log[0], "expansion", case=case, creep=creep, param_hash=ph, se
     lin = np.load(sm.input.linear_modes)
     v_cr = float(lin["v_cr_kmh"])
     log.info("derived equations:\n%s", stage.symbolic_report(3))
-    table = stage.modes_table(model, p, v_cr, lin["phi"], grid, st["track_step_kmh"])
+    with clock.phase("modes"):  # what the branches need; the checks below are not (cost module)
+        table = stage.modes_table(model, p, v_cr, lin["phi"], grid, st["track_step_kmh"])
     log.info("tracked principal pairs on %d speeds, smallest MAC between steps %.4f", grid.size, table["mac"].min())
     write_npz(sm.output.modes, **table, param_hash=ph)
     systems, modes = stage.systems_from_table(model, p, table, st)
@@ -45,3 +48,4 @@ with stage_log(sm.log[0], "expansion", case=case, creep=creep, param_hash=ph, se
                    f"order{k}": float(np.abs(ser[f"y_order{k}"]).max()) for k in (1, 2, 3)}},
                "linear_v_cr_kmh": read_json(sm.input.linear)["v_cr_kmh"]}
     write_json(sm.output.summary, summary, param_hash=ph)
+    clock.write(sm.output.cpu)

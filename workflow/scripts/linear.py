@@ -4,11 +4,13 @@ from pathlib import Path
 import numpy as np
 
 from railhunt import linear, params
+from railhunt.cost import StageClock
 from railhunt.io import write_json, write_npz
 from railhunt.model import compiled
 from railhunt.stagelog import stage_log
 
 sm = snakemake  # noqa: F821
+clock = StageClock()
 case, creep = sm.wildcards.case, sm.wildcards.creep
 p = params.vector(sm.params.parameters)
 ph = params.param_hash(p, creep)
@@ -23,3 +25,4 @@ with stage_log(sm.log[0], "linear", case=case, creep=creep, param_hash=ph, setti
     write_npz(sm.output.rootlocus, **result["rootlocus"], param_hash=ph)
     write_npz(sm.output.modes, **result["modes"], param_hash=ph)
     write_json(sm.output.summary, {"case": case, "creep": creep, **result["summary"]}, param_hash=ph)
+    clock.write(sm.output.cpu)

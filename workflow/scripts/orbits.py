@@ -4,6 +4,7 @@ from pathlib import Path
 import numpy as np
 
 from railhunt import params
+from railhunt.cost import StageClock
 from railhunt.io import write_json, write_npz
 from railhunt.model import compiled
 from railhunt.orbits.run import COLUMNS, run_orbits
@@ -11,6 +12,7 @@ from railhunt.orbits.table import write_csv
 from railhunt.stagelog import stage_log
 
 sm = snakemake  # noqa: F821
+clock = StageClock()
 case, creep = sm.wildcards.case, sm.wildcards.creep
 p = params.vector(sm.params.parameters)
 settings = dict(sm.params.settings)
@@ -22,3 +24,4 @@ with stage_log(sm.log[0], "orbits", case=case, creep=creep, param_hash=ph, setti
     write_csv(sm.output.csv, res["rows"], COLUMNS, param_hash=ph)
     write_npz(sm.output.npz, **res["arrays"], param_hash=ph)
     write_json(sm.output.json, {"case": case, "creep": creep, **res["summary"]}, param_hash=ph)
+    clock.write(sm.output.cpu)

@@ -2,6 +2,7 @@
 from pathlib import Path
 
 from railhunt import params
+from railhunt.cost import StageClock
 from railhunt.io import read_json, write_json
 from railhunt.model import compiled
 from railhunt.simulate import Settings
@@ -9,6 +10,7 @@ from railhunt.simulate.ramp import RampSettings, run_ramp
 from railhunt.stagelog import stage_log
 
 sm = snakemake  # noqa: F821
+clock = StageClock()
 case, creep = sm.wildcards.case, sm.wildcards.creep
 p = params.vector(sm.params.parameters)
 settings_cfg, ramp_cfg = dict(sm.params.settings), dict(sm.params.ramp)
@@ -17,10 +19,11 @@ with stage_log(sm.log[0], "ramp", case=case, creep=creep, param_hash=ph, setting
     model = compiled.load(creep, Path(sm.input.manifest).parent)
     v_cr = read_json(sm.input.linear)["v_cr_kmh"]
     out = run_ramp(model, p, v_cr, Settings.from_config(settings_cfg), RampSettings.from_config(ramp_cfg),
-                   label=f"case {case}, {creep} creep", log=log.info)
+                   label=f"case {case}, {creep} creep", log=log.info, clock=clock)
     log.info("v_nl = %.3f km/h at %g km/h/s (%.3f at half rate, difference %.3f); bisection %.3f km/h",
              out["v_nl_kmh"], out["rate_kmh_per_s"], out["v_nl_half_rate_kmh"], out["rate_halving_diff_kmh"],
              out["v_nl_bisect_kmh"])
     data = {k: v for k, v in out.items() if not k.startswith("_")}
     write_json(sm.output[0], {"case": case, "creep": creep, **data, "settings": settings_cfg, "ramp": ramp_cfg},
                param_hash=ph)
+    clock.write(sm.output.cpu)

@@ -24,6 +24,7 @@ so the motion starts on the large cycle.
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -270,7 +271,8 @@ def bisect_nl(model, p, v_lo_kmh: float, v_hi_kmh: float, x_hi, settings: Settin
     return BisectResult(v_lo_kmh=lo, v_hi_kmh=hi, y_w11_amp_hi_m=amp_hi, tests=tests)
 
 
-def run_ramp(model, p, v_cr_kmh: float, settings: Settings, rs: RampSettings, *, label: str = "", log=None) -> dict:
+def run_ramp(model, p, v_cr_kmh: float, settings: Settings, rs: RampSettings, *, label: str = "", log=None,
+             clock=None) -> dict:
     """The whole ramp stage for one case and creep law (the content of ``ramp.json``).
 
     1. Converge the large cycle at ``v_cr + start_above_kmh`` from the equilibrium
@@ -280,8 +282,11 @@ def run_ramp(model, p, v_cr_kmh: float, settings: Settings, rs: RampSettings, *,
        ``rate``, ``rate_halving_diff_kmh`` the change at ``rate / 2``.
     3. Bisect between the slower ramp's collapse speed (collapses at constant speed:
        the ramp lags the fold) and ``bisect_margin_kmh`` above it.
+
+    ``clock`` (a :class:`railhunt.cost.StageClock`) times the bisection as its phase ``"bisection"``.
     """
     log = log or (lambda *_: None)
+    bisection = clock.phase("bisection") if clock is not None else contextlib.nullcontext()
     c = model.coefficients(p)
     v0 = v_cr_kmh + rs.start_above_kmh
     x0 = perturbed_state(model, p, v0, {"y_w11": rs.perturb_m}, c)
@@ -300,15 +305,16 @@ def run_ramp(model, p, v_cr_kmh: float, settings: Settings, rs: RampSettings, *,
     # bisection bracket: the slow ramp's collapse speed (below the fold) and a speed above it, on the cycle
     v_lo = r2.v_nl_kmh
     v_hi, x_hi = r2.state_above(min(v0, v_lo + rs.bisect_margin_kmh))
-    try:
-        bis = bisect_nl(model, p, v_lo, v_hi, x_hi, settings, rs.collapse_amp_m, rs.hold_s, rs.bisect_tol_kmh,
-                        margin_kmh=rs.bisect_margin_kmh, v_floor_kmh=rs.v_floor_kmh, c=c, label=label, log=log,
-                        max_jump_kmh=rs.bisect_max_jump_kmh)
-    except CycleLost:
-        # the margin was not enough above the fold: restart the bracket from the start cycle
-        bis = bisect_nl(model, p, v_lo, v0, start.x_final, settings, rs.collapse_amp_m, rs.hold_s,
-                        rs.bisect_tol_kmh, margin_kmh=rs.bisect_margin_kmh, v_floor_kmh=rs.v_floor_kmh, c=c,
-                        label=label, log=log, max_jump_kmh=rs.bisect_max_jump_kmh)
+    with bisection:
+        try:
+            bis = bisect_nl(model, p, v_lo, v_hi, x_hi, settings, rs.collapse_amp_m, rs.hold_s, rs.bisect_tol_kmh,
+                            margin_kmh=rs.bisect_margin_kmh, v_floor_kmh=rs.v_floor_kmh, c=c, label=label, log=log,
+                            max_jump_kmh=rs.bisect_max_jump_kmh)
+        except CycleLost:
+            # the margin was not enough above the fold: restart the bracket from the start cycle
+            bis = bisect_nl(model, p, v_lo, v0, start.x_final, settings, rs.collapse_amp_m, rs.hold_s,
+                            rs.bisect_tol_kmh, margin_kmh=rs.bisect_margin_kmh, v_floor_kmh=rs.v_floor_kmh, c=c,
+                            label=label, log=log, max_jump_kmh=rs.bisect_max_jump_kmh)
     return {
         "v_cr_kmh": v_cr_kmh,
         "v_start_kmh": v0,
