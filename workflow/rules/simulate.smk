@@ -4,8 +4,9 @@ from railhunt.simulate import runs as rh_runs
 SIM_RUNS = list(config["simulate"]["runs"])
 SIM_LIB = lib(
     "simulate/__init__.py", "simulate/integrate.py", "simulate/cycles.py", "simulate/spectrum.py",
-    "simulate/limitcycle.py", "simulate/runs.py", "simulate/ramp.py", "rrlog.py", "linear.py", "io.py",
+    "simulate/limitcycle.py", "simulate/ramp.py", "linear.py", "io.py",
 ) + MODEL_LIB
+RUNS_LIB = lib("simulate/runs.py", "rrlog.py")  # the named runs and their recordings (simulate stage only)
 FIG04 = config["simulate"].get("figure04", {"run": SIM_RUNS[0], "case": CASES[0]})
 if FIG04["run"] not in SIM_RUNS or FIG04["case"] not in CASES:
     sys.stderr.write(f"config error: simulate.figure04 = {FIG04!r}: run must be one of {SIM_RUNS}, case one of {CASES}\n")
@@ -37,7 +38,7 @@ rule simulate:
         manifest="results/{run}/model/{creep}/manifest.json",
         linear=sim_linear_input,
         initial=sim_file_input,
-        lib=SIM_LIB,
+        lib=SIM_LIB + RUNS_LIB,
     output:
         npz="results/{run}/{case}/{creep}/sim/{name}.npz",
         rrd="results/{run}/{case}/{creep}/sim/{name}.rrd",
@@ -56,9 +57,10 @@ rule ramp:
     input:
         manifest="results/{run}/model/{creep}/manifest.json",
         linear="results/{run}/{case}/{creep}/linear.json",
-        lib=SIM_LIB,
+        lib=SIM_LIB + lib("cost.py"),
     output:
         "results/{run}/{case}/{creep}/ramp.json",
+        cpu="results/{run}/{case}/{creep}/cpu/ramp.tsv",
     params:
         parameters=case_parameters,
         settings=sim_settings,

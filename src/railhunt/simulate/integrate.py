@@ -40,6 +40,7 @@ WHEELSET_Y = np.array([dofs.q_index(f"y_{w}") for w in dofs.WHEELSETS], dtype=np
 #: displacements of the other wheelsets, the bogies and the carbody
 RECORD_NAMES: tuple[str, ...] = (
     "y_w11", "d_y_w11", "y_w12", "y_w21", "y_w22", "y_t1", "y_t2", "y_c",
+    "d_y_w12", "d_y_w21", "d_y_w22", "d_y_t1", "d_y_t2",  # the other phase planes of a recording
 )
 RECORD_INDEX = np.array([dofs.STATE_NAMES.index(n) for n in RECORD_NAMES], dtype=np.int64)
 

@@ -77,16 +77,26 @@ def simulate_run(model, p, spec: dict, settings: Settings, *, v_cr_kmh: float | 
     return res, info
 
 
-def last_cycle(res: CycleResult) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(t, y_w11, dy_w11) over the last complete cycle of the tail (the whole tail if none)."""
+def last_cycle(res: CycleResult) -> tuple[np.ndarray, np.ndarray]:
+    """(t, index mask) of the last complete cycle of y_w11 in the tail (the whole tail if none)."""
     from .cycles import upward_crossings
 
     t, y, dy = res.tail_t, res.tail_x[:, dofs.Y_W11], res.tail_x[:, dofs.DY_W11]
     tc = upward_crossings(t, y, dy, res.y_ref)
     if tc.size >= 2:
-        sel = (t >= tc[-2]) & (t <= tc[-1])
-        return t[sel], y[sel], dy[sel]
-    return t, y, dy
+        return t, (t >= tc[-2]) & (t <= tc[-1])
+    return t, np.ones(t.shape, dtype=bool)
+
+
+def outcome(res: CycleResult) -> str:
+    """One line on what a run ended in, for its recording."""
+    if res.status == "cycle":
+        return (f"limit cycle found at {res.v_kmh:.2f} km/h: period {res.period_s:.4f} s, y_w11 amplitude "
+                f"{res.y_w11_max_m * 1e3:.3f} mm")
+    if res.status in ("equilibrium", "collapsed"):
+        return f"no limit cycle: the motion decays to rest at {res.v_kmh:.2f} km/h (status {res.status})"
+    return (f"no limit cycle confirmed: the motion had not converged after {res.t_end:.1f} s at {res.v_kmh:.2f} km/h "
+            f"(y_w11 amplitude {res.y_w11_max_m * 1e3:.3f} mm)")
 
 
 def write_outputs(res: CycleResult, info: dict, *, npz, rrd, summary, meta: dict, param_hash: str,
@@ -105,11 +115,19 @@ def write_outputs(res: CycleResult, info: dict, *, npz, rrd, summary, meta: dict
     if res.spectrum is not None:
         arrays.update(spec_f_hz=res.spectrum.f_hz, spec_db=res.spectrum.db)
     write_npz(npz, compressed=True, **arrays)
-    _, yc, dyc = last_cycle(res)
+    bodies = [b for b in rrlog.PHASE_BODIES if f"y_{b}" in tr.names and f"d_y_{b}" in tr.names]
+    phase = {b: (tr[f"y_{b}"], tr[f"d_y_{b}"]) for b in bodies}
+    cycle = None
+    if res.status == "cycle":
+        _, sel = last_cycle(res)
+        cycle = {b: (res.tail_x[sel, dofs.STATE_NAMES.index(f"y_{b}")],
+                     res.tail_x[sel, dofs.STATE_NAMES.index(f"d_y_{b}")]) for b in bodies}
     series = {b: tr[f"y_{b}"] for b in ("w11", "w12", "w21", "w22", "t1", "t2", "c") if f"y_{b}" in tr.names}
     rrlog.write_simulation_rrd(
-        rrd, tr.t, tr["y_w11"], tr["d_y_w11"], series, cycle=(yc, dyc), every=rrd_every,
+        rrd, tr.t, phase, series, cycle=cycle, every=rrd_every,
         recording_name=f"{meta.get('case', '')}/{meta.get('creep', '')}/{meta.get('name', '')}",
-        properties={**meta, "v_kmh": res.v_kmh, "status": res.status},
+        properties={k: meta[k] for k in ("case", "creep", "name") if k in meta} | {"v_kmh": res.v_kmh,
+                                                                                    "status": res.status},
+        outcome=outcome(res),
     )
     write_json(summary, {**meta, **res.summary(), "start": info}, param_hash=param_hash)
