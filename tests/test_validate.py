@@ -115,3 +115,5 @@ def test_approximation_errors_pair_each_exact_cycle_with_the_nearest_stable_stat
     s = compare.summary(errs)
     assert s["order1"]["n"] == 2 and s["order1"]["not_found"] == 1
     assert s["order2"]["median_abs_rel_error"] == pytest.approx(0.011 / 0.0052 - 1)
+    # the two compared exact cycles are not consecutive rows (an unstable one lies between): two segments
+    assert [e["segment"] for e in e1] == [1, 2]

@@ -11,29 +11,37 @@ import math
 
 from .validate import crossings
 
-COLUMNS = ("v_kmh", "order", "y_max_exact_m", "y_max_approx_m", "rel_error", "note")
+COLUMNS = ("v_kmh", "order", "branch", "segment", "y_max_exact_m", "y_max_approx_m", "rel_error", "note")
 
 
 def approximation_errors(orbit_rows: list[dict], branch_rows: dict, min_y_m: float = 0.0) -> list[dict]:
-    """Rows (v_kmh, order, y_max exact and approximate, relative error, note) over the stable exact cycles.
+    """Rows (v_kmh, order, exact branch and segment, y_max exact and approximate, relative error, note) over
+    the stable exact cycles.
 
-    ``orbit_rows``: orbits.csv rows (``v_kmh``, ``y_max_m``, ``stable``); ``branch_rows``: {order: rows of
-    branches_order<k>.csv}; exact cycles with ``y_max_m <= min_y_m`` (e.g. the Hopf start) are skipped.
+    ``orbit_rows``: orbits.csv rows (``v_kmh``, ``y_max_m``, ``stable``, optional ``branch``), in continuation
+    order; ``branch_rows``: {order: rows of branches_order<k>.csv}; exact cycles with ``y_max_m <= min_y_m``
+    (e.g. the Hopf start) are skipped. ``segment`` numbers the runs of consecutive compared cycles of one
+    exact branch (from 1): the points of a segment follow the branch in speed, so a curve of the errors
+    joins consecutive points of one segment only.
     """
-    out = []
-    for r in orbit_rows:
+    out, seg, prev = [], 0, None
+    for i, r in enumerate(orbit_rows):
         if not r["stable"] or not r["y_max_m"] > min_y_m:
             continue
+        branch = str(r.get("branch", ""))
+        if prev is None or prev != (i - 1, branch):
+            seg += 1
+        prev = (i, branch)
         v, y = float(r["v_kmh"]), float(r["y_max_m"])
         for k, rows in sorted(branch_rows.items()):
+            base = {"v_kmh": v, "order": k, "branch": branch, "segment": seg, "y_max_exact_m": y}
             cands = crossings(rows, v, stable=True)
             if not cands:
-                out.append({"v_kmh": v, "order": k, "y_max_exact_m": y, "y_max_approx_m": math.nan,
-                            "rel_error": math.nan, "note": "no stable cycle of this approximation"})
+                out.append({**base, "y_max_approx_m": math.nan, "rel_error": math.nan,
+                            "note": "no stable cycle of this approximation"})
                 continue
             q = min(cands, key=lambda c: abs(c["y_max_m"] - y))
-            out.append({"v_kmh": v, "order": k, "y_max_exact_m": y, "y_max_approx_m": q["y_max_m"],
-                        "rel_error": (q["y_max_m"] - y) / y, "note": ""})
+            out.append({**base, "y_max_approx_m": q["y_max_m"], "rel_error": (q["y_max_m"] - y) / y, "note": ""})
     return out
 
 

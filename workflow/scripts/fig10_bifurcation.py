@@ -9,4 +9,4 @@ panels = []
 for c in ("linear", "heuristic"):
     s = read_json(sm.input[f"{c}_json"])
     panels.append((read_csv(sm.input[f"{c}_csv"]), s, f"Case II, {c} creep, order {s['order']}"))
-save(bifurcation_figure(panels), sm.output.pdf)
+save(bifurcation_figure(panels, zoom=True), sm.output.pdf)

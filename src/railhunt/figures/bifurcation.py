@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import new_figure
+from .orbits import stability_legend
 
 LABEL_STYLE = dict(marker="o", ms=4, mfc="w", mec="k", ls="none", zorder=5)
 
@@ -55,24 +56,65 @@ def branch_lines(ax, rows: list[dict], key: str, scale: float = 1.0, colors=True
         ax.plot([], [], color=c, label=f"branch {b}")
 
 
-def bifurcation_axes(ax, rows: list[dict], summary: dict, title: str = "", flange_m: float | None = None):
-    """y_max (mm) against speed with the equilibrium, the labelled points and v_cr, v_nl."""
+def _label_points(summary: dict) -> list[tuple[str, float, float]]:
+    """(name, v_kmh, y_max_mm) of the labelled points A-D (A on the equilibrium)."""
+    return [(name, d["v_kmh"], 0.0 if name == "A" else d.get("y_max_m", 0.0) * 1e3)
+            for name, d in sorted(summary.get("labels", {}).items())]
+
+
+def place_labels(ax, points: list[tuple[str, float, float]], size_pt: float = 9.0) -> list:
+    """Annotate ``(text, x, y)`` points so that no two texts overlap: each takes the first offset of a short
+    list (right above, right below, further above, left, ...) whose box is clear of the texts placed before
+    (boxes estimated from the font size in display units). Returns the annotations."""
+    fig = ax.figure
+    px = size_pt * fig.dpi / 72.0  # font size in pixels
+    offsets = [(4, 4), (4, -1.6 * size_pt), (4, 2.2 * size_pt), (-1.6 * size_pt, 4), (4, -3.0 * size_pt),
+               (4, 3.6 * size_pt), (-1.6 * size_pt, -1.6 * size_pt)]
+    placed, out = [], []
+    for text, x, y in sorted(points, key=lambda p: (p[1], p[2])):
+        X, Y = ax.transData.transform((x, y))
+        w, h = 0.7 * px * len(text) + 2, px + 2
+        for dx, dy in offsets:
+            x0, y0 = X + dx * fig.dpi / 72.0, Y + dy * fig.dpi / 72.0
+            box = (x0, y0, x0 + w, y0 + h)
+            if not any(box[0] < b[2] and b[0] < box[2] and box[1] < b[3] and b[1] < box[3] for b in placed):
+                break
+        placed.append(box)
+        out.append(ax.annotate(text, (x, y), textcoords="offset points", xytext=(dx, dy), fontsize=size_pt,
+                               weight="bold"))
+    return out
+
+
+def structure_range(summary: dict, pad_kmh: float = 4.0) -> tuple[float, float]:
+    """Speed range around the labelled points, v_nl and v_cr: where a zoomed panel should look."""
+    vs = [summary["v_cr_kmh"]] + [p[1] for p in _label_points(summary)]
+    vs += [c["v_kmh"] for c in summary.get("v_nl_candidates") or []][:1]
+    lo, hi = min(vs), max(vs)
+    pad = max(pad_kmh, 0.15 * (hi - lo))
+    return lo - pad, hi + pad
+
+
+def bifurcation_axes(ax, rows: list[dict], summary: dict, title: str = "", flange_m: float | None = None,
+                     v_range: tuple[float, float] | None = None, legend: bool = True):
+    """y_max (mm) against speed with the equilibrium, the labelled points and v_cr, v_nl.
+
+    ``v_range``: the speed axis (default: the continuation range); the amplitude axis follows what is
+    drawn inside it.
+    """
     v_cr = summary["v_cr_kmh"]
     lo, hi = summary.get("settings", {}).get("v_range_kmh", [min(r["v_kmh"] for r in rows), max(r["v_kmh"] for r in rows)])
     ax.plot([lo, v_cr], [0, 0], "k-", lw=1.4)
     ax.plot([v_cr, hi], [0, 0], "k--", lw=1.0)
     branch_lines(ax, rows, "y_max_m", 1e3)
-    for name, d in summary.get("labels", {}).items():
-        y = 0.0 if name == "A" else d.get("y_max_m", 0.0) * 1e3
-        ax.plot([d["v_kmh"]], [y], **LABEL_STYLE)
-        ax.annotate(name, (d["v_kmh"], y), textcoords="offset points", xytext=(4, 4), fontsize=9, weight="bold")
+    for _, v, y in _label_points(summary):
+        ax.plot([v], [y], **LABEL_STYLE)
     b = summary.get("labels", {}).get("B")
     nl = (summary.get("v_nl_candidates") or [None])[0]
+    pts = _label_points(summary)
     if nl is not None and (b is None or abs(b["v_kmh"] - nl["v_kmh"]) > 1e-9):
         # the nonlinear critical speed lies on a fold of another branch than the one from A
         ax.plot([nl["v_kmh"]], [nl["y_max_m"] * 1e3], marker="s", ms=4, mfc="w", mec="k", ls="none", zorder=5)
-        ax.annotate("$v_{nl}$", (nl["v_kmh"], nl["y_max_m"] * 1e3), textcoords="offset points", xytext=(4, -11),
-                    fontsize=8)
+        pts.append(("$v_{nl}$", nl["v_kmh"], nl["y_max_m"] * 1e3))
     flange_m = flange_m if flange_m is not None else summary.get("flange_clearance_m")
     if flange_m:
         ax.axhline(flange_m * 1e3, color="0.6", lw=0.6, ls=":")
@@ -81,17 +123,32 @@ def bifurcation_axes(ax, rows: list[dict], summary: dict, title: str = "", flang
     if summary.get("v_nl_kmh") is not None:
         txt += f", $v_{{nl}}$ = {summary['v_nl_kmh']:.1f} km/h"
     ax.set_title((title + "\n" if title else "") + txt, fontsize=9)
-    ax.set_xlim(lo, hi)
+    ax.set_xlim(*(v_range or (lo, hi)))
+    if v_range is not None:
+        inside = [r["y_max_m"] * 1e3 for r in rows
+                  if v_range[0] <= r["v_kmh"] <= v_range[1] and np.isfinite(r["y_max_m"])]
+        ax.set_ylim(-0.5, 1.08 * max(inside + [flange_m * 1e3 if flange_m else 1.0]))
     ax.set_xlabel("speed (km/h)")
     ax.set_ylabel("max lateral displacement $y_{w11}$ (mm)")
-    ax.legend(loc="center left", fontsize=7)
+    place_labels(ax, [p for p in pts if ax.get_xlim()[0] <= p[1] <= ax.get_xlim()[1]])
+    if legend:
+        stability_legend(ax, color="k")
+        ax.legend(loc="center left", fontsize=7)
 
 
-def bifurcation_figure(panels: list[tuple[list, dict, str]], flange_m: float | None = None):
-    """One bifurcation diagram per panel: (rows, summary, title)."""
-    fig, axs = new_figure(1, len(panels), figsize=(5.2 * len(panels), 4.2), squeeze=False, layout="constrained")
-    for ax, (rows, summ, title) in zip(axs[0], panels):
-        bifurcation_axes(ax, rows, summ, title, flange_m)
+def bifurcation_figure(panels: list[tuple[list, dict, str]], flange_m: float | None = None, zoom: bool = False):
+    """One bifurcation diagram per panel: (rows, summary, title). With ``zoom``, a second row shows each
+    panel again over :func:`structure_range` (where the labelled points, v_nl and v_cr lie)."""
+    nrow = 2 if zoom else 1
+    fig, axs = new_figure(nrow, len(panels), figsize=(5.2 * len(panels), 4.2 * nrow), squeeze=False,
+                          layout="constrained")
+    for j, (rows, summ, title) in enumerate(panels):
+        bifurcation_axes(axs[0, j], rows, summ, title, flange_m)
+        if zoom:
+            rng = structure_range(summ)
+            bifurcation_axes(axs[1, j], rows, summ, f"zoom: {rng[0]:.0f}-{rng[1]:.0f} km/h", flange_m,
+                             v_range=rng, legend=False)
+            axs[0, j].axvspan(*rng, color="0.85", zorder=0, lw=0)
     return fig
 
 
@@ -116,5 +173,6 @@ def steady_figure(panels: list[tuple[list, dict, str]]):
         for z in (ax, bx):
             z.set_xlabel("speed (km/h)")
             z.set_title(title, fontsize=9)
+        stability_legend(ax, color="k")
         ax.legend(fontsize=7)
     return fig

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import new_figure
-from .orbits import draw_branches
+from .orbits import draw_branches, stability_legend
 
 
 def exact_vs_approximations(orbits, branches: dict, ramp_trace: dict | None, errors: list[dict], title: str = "",
@@ -21,6 +21,7 @@ def exact_vs_approximations(orbits, branches: dict, ramp_trace: dict | None, err
         draw_branches(ax, rows, color=f"C{k - 1}", label=f"approximation {k}", markers=False, lw=1.0)
     draw_branches(ax, orbits, color="k", label="exact (periodic orbits)", lw=1.6)
     ax.set_ylabel("max $y_{w11}$ (mm)")
+    stability_legend(ax)
     h, lab = ax.get_legend_handles_labels()
     keep = {}
     for hh, ll in zip(h, lab):
@@ -30,16 +31,20 @@ def exact_vs_approximations(orbits, branches: dict, ramp_trace: dict | None, err
         ax.set_title(title)
     for k in sorted({e["order"] for e in errors}):
         es = [e for e in errors if e["order"] == k]
-        v = np.array([e["v_kmh"] for e in es])
-        r = np.array([e["rel_error"] for e in es]) * 100
-        bx.plot(v, r, ".-", color=f"C{k - 1}", ms=3, lw=0.8, label=f"approximation {k}")
-        miss = ~np.isfinite(r)
-        if miss.any():
-            bx.plot(v[miss], np.zeros(miss.sum()), "x", color=f"C{k - 1}", ms=5)
+        # one curve per segment: consecutive compared cycles of one exact branch, in continuation order
+        for n, seg in enumerate(dict.fromkeys(e.get("segment", 0) for e in es)):
+            ss = [e for e in es if e.get("segment", 0) == seg]
+            v = np.array([e["v_kmh"] for e in ss])
+            r = np.array([e["rel_error"] for e in ss]) * 100
+            bx.plot(v, r, ".-", color=f"C{k - 1}", ms=3, lw=0.8, label=f"approximation {k}" if n == 0 else None)
+            miss = ~np.isfinite(r)
+            if miss.any():
+                bx.plot(v[miss], np.zeros(miss.sum()), "x", color=f"C{k - 1}", ms=5)
     bx.axhline(0, color="k", lw=0.6)
     bx.set_xlabel("speed (km/h)")
-    bx.set_ylabel("error of y_max (%)\n(x: no stable cycle)")
-    bx.legend(fontsize=7)
+    bx.set_ylabel("error of $y_{\\max}$ (%)\n(x: no stable cycle)")
+    if errors:
+        bx.legend(fontsize=7)
     if v_range:
         bx.set_xlim(*v_range)
     return fig

@@ -20,6 +20,12 @@ MARKERS = {"hopf": ("o", "Hopf"), "fold": ("v", "fold of cycles"), "grazing": ("
 QUANTITY = {"y_max_m": (1e3, "max $y_{w11}$ (mm)"), "period_s": (1.0, "period (s)")}
 
 
+def stability_legend(ax, color="0.3") -> None:
+    """Legend entries for the line styles: stable solid, unstable dashed."""
+    ax.plot([], [], color=color, ls="-", label="stable")
+    ax.plot([], [], color=color, ls="--", label="unstable")
+
+
 def _segments(v, y, stable):
     """Runs of equal stability: (v, y, stable) pieces, consecutive runs sharing their end point."""
     out = []
@@ -54,11 +60,11 @@ def draw_branches(ax, table, quantity: str = "y_max_m", color="k", label: str | 
         stable = np.asarray(t["stable"])[sel].astype(bool)
         # further branches of the same table: the same colour, lighter
         alpha = 1.0 if ib == 0 else 0.55
-        first = True
         for vs, ys, s in _segments(v, y, stable):
-            lab = (f"{label}: {name}" if label else name) if first else None
-            ax.plot(vs, ys, color=color, alpha=alpha, ls="-" if s else "--", lw=lw, label=lab)
-            first = False
+            ax.plot(vs, ys, color=color, alpha=alpha, ls="-" if s else "--", lw=lw)
+        # the legend names the branch with a solid line of its colour: the line style is stability
+        # (the "stable"/"unstable" entries), never a branch
+        ax.plot([], [], color=color, alpha=alpha, ls="-", lw=lw, label=f"{label}: {name}" if label else name)
         if markers:
             pt = point_type[sel]
             for kind, (m, _) in MARKERS.items():
@@ -100,8 +106,7 @@ def orbit_branches(table, overlays=(), quantity: str = "y_max_m", title: str = "
     for kind, (m, name) in MARKERS.items():
         if kind in present:
             ax.plot([], [], m, color="k", mfc="none" if kind != "fold" else "k", ls="none", label=name)
-    ax.plot([], [], "k-", label="stable")
-    ax.plot([], [], "k--", label="unstable")
+    stability_legend(ax)
     ax.set_xlabel("speed (km/h)")
     ax.set_ylabel(QUANTITY[quantity][1])
     parts = [title] if title else []

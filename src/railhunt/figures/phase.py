@@ -15,7 +15,7 @@ def phase_portraits(panels: Sequence[dict], extra: dict | None = None, ncols: in
     Parameters
     ----------
     panels : sequence of dict
-        Each with ``y`` and ``dy`` (the converged cycle: m, m/s), ``title``, and
+        Each with ``y`` and ``dy`` (the converged cycle: m, m/s; drawn in mm and m/s), ``title``, and
         optionally ``label`` (legend of the cycle), ``approach`` (``(y, dy)`` of the
         transient, drawn faintly) and ``key`` (identifies the panel for ``extra``).
     extra : dict, optional
@@ -35,16 +35,16 @@ def phase_portraits(panels: Sequence[dict], extra: dict | None = None, ncols: in
     for ax, pan in zip(axes.flat, panels):
         if pan.get("approach") is not None:
             ya, dya = pan["approach"]
-            ax.plot(ya, dya, color="0.8", lw=0.5, label="transient", zorder=1)
-        ax.plot(pan["y"], pan["dy"], color="k", lw=1.3, label=pan.get("label", "direct integration (RK4)"), zorder=3)
+            ax.plot(np.asarray(ya) * 1e3, dya, color="0.8", lw=0.5, label="transient", zorder=1)
+        ax.plot(np.asarray(pan["y"]) * 1e3, pan["dy"], color="k", lw=1.3,
+                label=pan.get("label", "direct integration (RK4)"), zorder=3)
         for cur in extra.get(pan.get("key"), []):
             style = {k: v for k, v in cur.items() if k not in ("y", "dy", "label")}
             style.setdefault("ls", "--")
-            ax.plot(cur["y"], cur["dy"], label=cur.get("label"), zorder=4, **style)
-        ax.set_xlabel("lateral displacement $y_{w11}$ (m)")
+            ax.plot(np.asarray(cur["y"]) * 1e3, cur["dy"], label=cur.get("label"), zorder=4, **style)
+        ax.set_xlabel("lateral displacement $y_{w11}$ (mm)")
         ax.set_ylabel("lateral velocity $\\dot y_{w11}$ (m/s)")
         ax.set_title(pan.get("title", ""), fontsize=8)
-        ax.ticklabel_format(axis="both", style="sci", scilimits=(-2, 2))
         ax.legend(loc="center", fontsize=7)  # the inside of a cycle is empty
     for ax in list(axes.flat)[n:]:
         ax.set_visible(False)
