@@ -24,6 +24,20 @@ def root_locus_figure(v_kmh, lam, critical: int, shadow: int, v_cr_kmh: float, t
     ax.set_ylim(0, min(25.0, np.nanmax(lam.imag) / (2 * np.pi)))
     fig.colorbar(sc, ax=ax, label="speed (km/h)")
     ax.legend(loc="upper left")
+    # the two principal pairs are close to each other and to the axis: enlarged in an inset
+    pr = lam[:, [critical, shadow]]
+    ins = ax.inset_axes([0.52, 0.42, 0.45, 0.5])
+    ins.scatter(lam.real[ok], lam.imag[ok] / (2 * np.pi), c=V[ok], s=3, cmap="viridis")
+    for j, style in ((critical, "-"), (shadow, "--")):
+        ins.plot(lam.real[:, j], lam.imag[:, j] / (2 * np.pi), "k" + style, lw=1)
+    ins.axvline(0, color="r", lw=0.8)
+    re_lo, re_hi = np.nanmin(pr.real), np.nanmax(pr.real)
+    f_lo, f_hi = np.nanmin(pr.imag) / (2 * np.pi), np.nanmax(pr.imag) / (2 * np.pi)
+    ins.set_xlim(re_lo - 0.1 * (re_hi - re_lo), re_hi + 0.1 * (re_hi - re_lo))
+    ins.set_ylim(f_lo - 0.1 * (f_hi - f_lo), f_hi + 0.1 * (f_hi - f_lo))
+    ins.tick_params(labelsize=7)
+    ins.set_title("principal pairs (same units)", fontsize=7)
+    ax.indicate_inset_zoom(ins, edgecolor="0.4")
     bx.axhline(0, color="r", lw=0.8)
     bx.axvline(v_cr_kmh, color="0.5", lw=0.8, ls=":")
     bx.set_xlabel("speed (km/h)")
