@@ -7,6 +7,7 @@ import time
 import pytest
 
 from railhunt import cost
+from railhunt.stagelog import StageClock
 
 
 def _orbit_rows():
@@ -19,7 +20,7 @@ def _orbit_rows():
 
 
 def test_stage_clock_measures_process_cpu_and_phases(tmp_path):
-    clock = cost.StageClock()
+    clock = StageClock()
     with clock.phase("busy"):
         t0 = time.process_time()
         while time.process_time() - t0 < 0.05:
@@ -90,4 +91,5 @@ def test_table_and_finding_state_the_numbers():
     assert "\\label{tab:cost}" in tex and "\\multicolumn{3}{c}{reference}" in tex and tex.count("\\addlinespace") == 1
     f = cost.finding(rows)
     assert "12-30 s" in f and "54-80 s" in f and "up to 10.0 km/h" in f and "20 %" in f
+    assert "the exact answer is also the cheaper one" in f
     assert cost.finding(rows[:1]) is None  # no exact orbits: nothing to say

@@ -1,6 +1,7 @@
 """What each method costs beside how accurate it is: CPU time against the error in v_nl and y_max.
 
-Every stage that computes a nonlinear critical speed measures its own CPU time with a :class:`StageClock`
+Every stage that computes a nonlinear critical speed measures its own CPU time with a
+:class:`railhunt.stagelog.StageClock`
 (``time.process_time``: user + system time of the stage process from interpreter start, all threads) and
 writes it to ``<case>/<creep>/cpu/<stage>.tsv``. Timings are never written into result JSON or CSV files:
 those are compared byte for byte between runs, timings differ from run to run. (Snakemake's ``benchmark:``
@@ -26,17 +27,14 @@ its collapse and over the bisection's surviving holds for the direct integration
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import io
 import math
-import time
 from pathlib import Path
 
-from .io import atomic_write_text
+from .stagelog import PROCESS
 
 CPU_DIR = "cpu"
-PROCESS = "process"  # the row of a CPU file with the whole stage process
 #: the cross-check stage's CPU file (cpu/<AUTO_STAGE>.tsv), read when it exists
 AUTO_STAGE = "crosscheck_auto"
 
@@ -44,36 +42,6 @@ AUTO_STAGE = "crosscheck_auto"
 def cpu_file(case_dir: Path | str, stage: str) -> Path:
     """``<case_dir>/cpu/<stage>.tsv``: where a stage writes its CPU time (stage e.g. ``branches_order2``)."""
     return Path(case_dir) / CPU_DIR / f"{stage}.tsv"
-
-
-class StageClock:
-    """CPU time (s) of a stage process and of named phases of it, written as a two-column TSV.
-
-    >>> clock = StageClock()
-    >>> with clock.phase("bisection"):
-    ...     pass
-    >>> sorted(clock.phases)
-    ['bisection']
-    """
-
-    def __init__(self):
-        self.phases: dict[str, float] = {}
-
-    @contextlib.contextmanager
-    def phase(self, name: str):
-        t0 = time.process_time()
-        try:
-            yield
-        finally:
-            self.phases[name] = self.phases.get(name, 0.0) + time.process_time() - t0
-
-    def text(self) -> str:
-        rows = [(PROCESS, time.process_time())] + sorted(self.phases.items())
-        return "phase\tcpu_s\n" + "".join(f"{k}\t{v:.3f}\n" for k, v in rows)
-
-    def write(self, path) -> None:
-        """Write ``process`` (the whole process so far) and every phase, atomically."""
-        atomic_write_text(path, self.text())
 
 
 def read_cpu(path) -> dict[str, float] | None:
@@ -302,20 +270,31 @@ def summary(rows: list[dict]) -> dict:
 
 def finding(rows: list[dict]) -> str | None:
     """What the table says, in one sentence with its numbers (None when the exact orbits or order 2 are
-    missing)."""
+    missing): what each costs, how far order 2 is off, and which is the cheaper route to v_nl."""
     s = summary(rows)
     ex, o2 = s.get("exact orbits", {}), s.get("order 2", {})
     if not ex.get("cpu_s") or not o2.get("cpu_s"):
         return None
-    txt = (f"The exact periodic orbits of the full model cost {ex['cpu_s'][0]:.0f}-{ex['cpu_s'][1]:.0f} s of CPU "
-           f"per case and creep law, the second-order branches {o2['cpu_s'][0]:.0f}-{o2['cpu_s'][1]:.0f} s "
-           "(with the mode tracking)")
+    (e_lo, e_hi), (o_lo, o_hi) = ex["cpu_s"], o2["cpu_s"]
+    txt = (f"The exact periodic orbits of the full model cost {e_lo:.0f}-{e_hi:.0f} s of CPU per case and creep "
+           f"law, the second-order branches {o_lo:.0f}-{o_hi:.0f} s (with the mode tracking)")
+    miss = []
     if o2.get("abs_dv_nl_kmh"):
-        txt += f", and the latter miss v_nl by up to {o2['abs_dv_nl_kmh'][1]:.1f} km/h"
+        miss.append(f"v_nl by up to {o2['abs_dv_nl_kmh'][1]:.1f} km/h")
     if o2.get("y_err_max"):
-        txt += f" and y_max by up to {100 * o2['y_err_max'][1]:.0f} %"
+        miss.append(f"y_max by up to {100 * o2['y_err_max'][1]:.0f} %")
+    if miss:
+        txt += ", and the latter miss " + " and ".join(miss)
     bis = s.get("bisection", {})
     if bis.get("cpu_s") and bis.get("abs_dv_nl_kmh"):
         txt += (f"; the bisection of direct integration costs {bis['cpu_s'][0]:.0f}-{bis['cpu_s'][1]:.0f} s "
                 f"and lands within {bis['abs_dv_nl_kmh'][1]:.2f} km/h of the exact fold")
+    if e_hi <= o_lo:
+        txt += (": for this model the exact answer is also the cheaper one, so the multiple-scales analysis is "
+                "not a saving over orbit continuation")
+    elif o_hi <= e_lo:
+        txt += (f": the multiple-scales analysis is cheaper by a factor of {e_lo / o_hi:.1f}-{e_hi / o_lo:.1f}, "
+                "at the price of its error")
+    else:
+        txt += ": the two cost about the same, and only the orbits are exact"
     return txt + "."

@@ -1,4 +1,5 @@
-"""Per-rule log files: inputs, parameter hash, settings, timings (one file per rule under logs/)."""
+"""Per-rule log files: inputs, parameter hash, settings, timings (one file per rule under logs/); the CPU time
+of a stage process (:class:`StageClock`, read by :mod:`railhunt.cost`)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,9 @@ import time
 from pathlib import Path
 
 from . import __version__
+from .io import atomic_write_text
+
+PROCESS = "process"  # the row of a CPU file with the whole stage process
 
 
 @contextlib.contextmanager
@@ -53,3 +57,35 @@ def progress(iterable, desc: str, total: int | None = None):
 
     return tqdm(iterable, desc=desc, total=total, file=sys.stderr, mininterval=2.0, leave=False,
                 disable=None if sys.stderr.isatty() else False)
+
+
+class StageClock:
+    """CPU time (s) of a stage process and of named phases of it, written as a two-column TSV.
+
+    Kept out of the result JSON/CSV files, which are compared byte for byte between runs.
+
+    >>> clock = StageClock()
+    >>> with clock.phase("bisection"):
+    ...     pass
+    >>> sorted(clock.phases)
+    ['bisection']
+    """
+
+    def __init__(self):
+        self.phases: dict[str, float] = {}
+
+    @contextlib.contextmanager
+    def phase(self, name: str):
+        t0 = time.process_time()
+        try:
+            yield
+        finally:
+            self.phases[name] = self.phases.get(name, 0.0) + time.process_time() - t0
+
+    def text(self) -> str:
+        rows = [(PROCESS, time.process_time())] + sorted(self.phases.items())
+        return "phase\tcpu_s\n" + "".join(f"{k}\t{v:.3f}\n" for k, v in rows)
+
+    def write(self, path) -> None:
+        """Write ``process`` (the whole process so far) and every phase, atomically."""
+        atomic_write_text(path, self.text())

@@ -3,7 +3,7 @@
 MULTISCALE_LIB = lib("multiscale/__init__.py", "multiscale/symbolic.py", "multiscale/fourier.py",
                      "multiscale/system.py", "multiscale/expansion.py", "multiscale/steady.py",
                      "multiscale/integrate.py", "multiscale/vehicle.py", "multiscale/stage.py",
-                     "linear.py", "io.py", "stagelog.py", "cost.py")
+                     "linear.py", "io.py", "stagelog.py")
 
 
 rule expansion:

@@ -4,7 +4,7 @@
 rule linear:
     input:
         manifest="results/{run}/model/{creep}/manifest.json",
-        lib=lib("linear.py", "io.py", "cost.py") + MODEL_LIB,
+        lib=lib("linear.py", "io.py", "stagelog.py") + MODEL_LIB,
     output:
         summary="results/{run}/{case}/{creep}/linear.json",
         rootlocus="results/{run}/{case}/{creep}/rootlocus.npz",

@@ -3,7 +3,6 @@
 ORBITS_LIB = lib(
     "orbits/__init__.py", "orbits/_kernels.py", "orbits/integrator.py", "orbits/system.py", "orbits/shooting.py",
     "orbits/branch.py", "orbits/start.py", "orbits/run.py", "orbits/table.py", "linear.py", "io.py", "stagelog.py",
-    "cost.py",
 )
 
 

@@ -57,7 +57,7 @@ rule ramp:
     input:
         manifest="results/{run}/model/{creep}/manifest.json",
         linear="results/{run}/{case}/{creep}/linear.json",
-        lib=SIM_LIB + lib("cost.py"),
+        lib=SIM_LIB + lib("stagelog.py"),
     output:
         "results/{run}/{case}/{creep}/ramp.json",
         cpu="results/{run}/{case}/{creep}/cpu/ramp.tsv",

@@ -4,12 +4,11 @@ from pathlib import Path
 import numpy as np
 
 from railhunt import branches, params
-from railhunt.cost import StageClock
 from railhunt.io import read_json, write_json
 from railhunt.model import compiled
 from railhunt.multiscale import stage
 from railhunt.params import P_INDEX
-from railhunt.stagelog import stage_log
+from railhunt.stagelog import StageClock, stage_log
 
 sm = snakemake  # noqa: F821
 clock = StageClock()

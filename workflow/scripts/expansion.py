@@ -4,11 +4,10 @@ from pathlib import Path
 import numpy as np
 
 from railhunt import params
-from railhunt.cost import StageClock
 from railhunt.io import read_json, write_json, write_npz
 from railhunt.model import compiled
 from railhunt.multiscale import stage
-from railhunt.stagelog import stage_log
+from railhunt.stagelog import StageClock, stage_log
 
 sm = snakemake  # noqa: F821
 clock = StageClock()

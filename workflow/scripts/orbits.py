@@ -4,12 +4,11 @@ from pathlib import Path
 import numpy as np
 
 from railhunt import params
-from railhunt.cost import StageClock
 from railhunt.io import write_json, write_npz
 from railhunt.model import compiled
 from railhunt.orbits.run import COLUMNS, run_orbits
 from railhunt.orbits.table import write_csv
-from railhunt.stagelog import stage_log
+from railhunt.stagelog import StageClock, stage_log
 
 sm = snakemake  # noqa: F821
 clock = StageClock()

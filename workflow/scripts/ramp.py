@@ -2,12 +2,11 @@
 from pathlib import Path
 
 from railhunt import params
-from railhunt.cost import StageClock
 from railhunt.io import read_json, write_json
 from railhunt.model import compiled
 from railhunt.simulate import Settings
 from railhunt.simulate.ramp import RampSettings, run_ramp
-from railhunt.stagelog import stage_log
+from railhunt.stagelog import StageClock, stage_log
 
 sm = snakemake  # noqa: F821
 clock = StageClock()

@@ -283,7 +283,7 @@ def run_ramp(model, p, v_cr_kmh: float, settings: Settings, rs: RampSettings, *,
     3. Bisect between the slower ramp's collapse speed (collapses at constant speed:
        the ramp lags the fold) and ``bisect_margin_kmh`` above it.
 
-    ``clock`` (a :class:`railhunt.cost.StageClock`) times the bisection as its phase ``"bisection"``.
+    ``clock`` (a :class:`railhunt.stagelog.StageClock`) times the bisection as its phase ``"bisection"``.
     """
     log = log or (lambda *_: None)
     bisection = clock.phase("bisection") if clock is not None else contextlib.nullcontext()
