@@ -61,9 +61,9 @@ def test_table1_and_report(smoke_dir):
     assert "| linear critical (hunting) speed, Case I, linear creep (km/h) |" in md
     assert "withheld in the project's copy; checked independently" in md
     assert "## Nonlinear critical speed by every method" in md
-    tex = (smoke_dir / "paper/generated/numbers.tex").read_text()
+    tex = (smoke_dir / "paper/generated/smoke/numbers.tex").read_text()
     assert "\\newcommand{\\rhvcrIlinear}{37" in tex and "\\newcommand{\\rhRun}{smoke}" in tex
-    assert (smoke_dir / "paper/generated/figures/fig08.pdf").exists()
+    assert (smoke_dir / "paper/generated/smoke/figures/fig08.pdf").exists()
 
 
 def test_editing_one_case_II_damping_reschedules_only_case_II(smoke_dir, tmp_path):
@@ -92,6 +92,15 @@ def test_adding_an_approximation_order_reruns_no_other_order(smoke_dir, tmp_path
     assert branch_orders == ["3"]
     rules = {rule for rule, _ in jobs}
     assert not rules & {"model", "linear", "expansion", "simulate", "ramp", "orbits", "table1"}
+
+
+def test_table1_sees_only_its_settings(smoke_dir, tmp_path):
+    """validate.examples (which states Figs. 5 and 6 show) reruns the validation, never Table 1."""
+    edit = tmp_path / "examples.yaml"
+    edit.write_text("validate:\n  examples: 2\n")
+    r = snakemake(smoke_dir, "-n", configfiles=(paths.CONFIG_DIR / "smoke.yaml", edit))
+    rules = {rule for rule, _ in scheduled_jobs(r.output)}
+    assert "validate" in rules and "table1" not in rules
 
 
 def test_restyling_a_figure_reschedules_no_simulation(smoke_dir):

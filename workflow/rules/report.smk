@@ -1,4 +1,6 @@
 # Stages `report` (report.md beside the paper's numbers, the TeX sources of the paper) and `paper` (the PDF).
+from railhunt import article as rh_article
+from railhunt import cost as rh_cost
 from railhunt import report as rh_report
 
 FIGS = ["fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10"]
@@ -16,22 +18,36 @@ def _report_inputs(wc):
                 d[f"bif{o}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/bifurcation_order{o}.json"
     for f in FIGS + EXTRA_FIGS:
         d[f"png_{f}"] = f"results/{wc.run}/figures/{f}.png"
+    d.update(_cost_inputs(wc))
+    return d
+
+
+def _cost_inputs(wc):
+    """What the cost table reads: each method stage's CPU file, the exact orbits (railhunt.cost)."""
+    d = {}
+    for c in CASES:
+        for k in CREEPS:
+            d[f"orbits_csv_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/orbits.csv"
+            for st in rh_cost.stages(config["branches"]["orders"]):
+                d[f"cpu_{st}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/cpu/{st}.tsv"
+            # the AUTO-07p cross-check's CPU file and result go here when its stage writes them:
+            # cpu/{rh_cost.AUTO_STAGE}.tsv and {rh_cost.AUTO_STAGE}.json (read by railhunt.cost when present)
     return d
 
 
 rule report:
     input:
         unpack(_report_inputs),
-        lib=lib("report.py"),
+        lib=lib("report.py", "cost.py", "article.py", "article_comparison.py", "orbits/table.py", "stagelog.py"),
     output:
         md=report("results/{run}/report.md", category="Report"),
-        numbers="results/{run}/paper/numbers.tex",
-        results="results/{run}/paper/results.tex",
-        conclusions="results/{run}/paper/conclusions.tex",
+        tex=expand("results/{{run}}/paper/{name}.tex", name=rh_article.SOURCES),
     params:
         parameters=lambda wc: config["parameters"],
+        case_params=lambda wc: {c: config["cases"][c] for c in CASES},
         cases=CASES,
         creeps=CREEPS,
+        orders=config["branches"]["orders"],
         figures=FIGS + EXTRA_FIGS,
     log:
         "logs/{run}/report.log",
@@ -39,35 +55,47 @@ rule report:
         "../scripts/report.py"
 
 
+PAPER_FIGS = FIGS + ["rootlocus_I_linear"] + [f"compare_{c}_{k}" for c in CASES for k in CREEPS]
+
+
 rule paper_sources:
-    """paper/generated/: the numbers, generated sections and figures that paper/ms.tex includes."""
+    """paper/generated/<run>/: the numbers, tables and figures that paper/ms.tex includes, one folder per run
+    (a smoke run never touches the full run's sources)."""
     input:
-        numbers=f"results/{RUN}/paper/numbers.tex",
-        results=f"results/{RUN}/paper/results.tex",
-        conclusions=f"results/{RUN}/paper/conclusions.tex",
-        figures=[f"results/{RUN}/figures/{f}.pdf" for f in FIGS + ["rootlocus_I_linear"]],
+        tex=expand("results/{{run}}/paper/{name}.tex", name=rh_article.SOURCES),
+        figures=expand("results/{{run}}/figures/{f}.pdf", f=PAPER_FIGS),
     output:
-        numbers="paper/generated/numbers.tex",
-        results="paper/generated/results.tex",
-        conclusions="paper/generated/conclusions.tex",
-        figures=[f"paper/generated/figures/{f}.pdf" for f in FIGS + ["rootlocus_I_linear"]],
+        tex=expand("paper/generated/{{run}}/{name}.tex", name=rh_article.SOURCES),
+        figures=expand("paper/generated/{{run}}/figures/{f}.pdf", f=PAPER_FIGS),
     run:
         from railhunt.io import atomic_write_bytes
 
-        for src, dst in zip([input.numbers, input.results, input.conclusions] + list(input.figures),
-                            [output.numbers, output.results, output.conclusions] + list(output.figures)):
+        for src, dst in zip(list(input.tex) + list(input.figures), list(output.tex) + list(output.figures)):
             atomic_write_bytes(dst, Path(src).read_bytes())
 
 
 rule paper:
-    """paper/ms.pdf with latexmk (needs a TeX installation; see the README). Not part of `all`."""
+    """paper/build/<run>/ms.pdf with latexmk from the repository's paper/ms.tex and paper/generated/<run>/
+    (needs TeX; README). Not part of `all`. Fails on LaTeX errors, undefined references, citations or macros
+    and on floats or tables too large for the page (railhunt.texlog)."""
     input:
-        tex="paper/ms.tex",
-        generated=rules.paper_sources.output,
+        tex=str(REPO / "paper" / "ms.tex"),
+        bib=str(REPO / "paper" / "references.bib"),
+        generated=expand("paper/generated/{run}/{name}.tex", run=RUN, name=rh_article.SOURCES)
+                  + expand("paper/generated/{run}/figures/{f}.pdf", run=RUN, f=PAPER_FIGS),
+        lib=lib("texlog.py"),
     output:
-        "paper/ms.pdf",
+        pdf=f"paper/build/{RUN}/ms.pdf",
+    params:
+        generated=f"paper/generated/{RUN}",
+        outdir=f"paper/build/{RUN}",
+        bibdir=str(REPO / "paper"),
+        python=sys.executable,
     log:
-        "logs/paper_latexmk.log",
+        f"logs/{RUN}/paper_latexmk.log",
     shell:
         "command -v latexmk >/dev/null || {{ echo 'paper: latexmk not found; install TeX (README: TeX)' >&2; exit 1; }}; "
-        "latexmk -pdf -interaction=nonstopmode -halt-on-error -cd {input.tex} > {log} 2>&1"
+        "BIBINPUTS={params.bibdir}: latexmk -pdf -interaction=nonstopmode -halt-on-error -outdir={params.outdir} "
+        "-usepretex='\\def\\rhGenerated{{{params.generated}}}' {input.tex} > {log} 2>&1 "
+        "|| {{ tail -40 {log} >&2; exit 1; }}; "
+        "{params.python} -m railhunt.texlog {params.outdir}/ms.log >> {log} 2>&1 || {{ tail -20 {log} >&2; exit 1; }}"

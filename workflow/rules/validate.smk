@@ -56,7 +56,7 @@ rule table1:
         report(f"results/{{run}}/{T1['case']}/{T1['creep']}/table1.csv", category="Validation"),
     params:
         parameters=lambda wc: rh_params.resolve(config["parameters"], config["cases"][T1["case"]]),
-        settings=lambda wc: VAL,
+        settings=lambda wc: {k: VAL[k] for k in ("newton_tol", "table1")},  # what validate.table1 uses
         simulate=lambda wc: sim_settings(),
         branches=branch_settings,  # orders 1 and 2 only, whatever else is computed
         expansion=lambda wc: config["expansion"],

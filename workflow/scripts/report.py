@@ -1,12 +1,13 @@
 """Stage `report`: report.md with every published number beside ours, and the paper's generated TeX."""
 from pathlib import Path
 
-from railhunt import report
+from railhunt import article, article_comparison, cost, report
 from railhunt.io import atomic_write_text, read_json
 from railhunt.stagelog import stage_log
 
 sm = snakemake  # noqa: F821
 run_dir = Path(sm.output.md).parent
+tex = dict(zip(article.SOURCES, sm.output.tex))
 with stage_log(sm.log[0], "report", run=run_dir.name):
     res = report.collect(run_dir, sm.params.cases, sm.params.creeps)
     sens = read_json(sm.input.sensitivity)
@@ -14,10 +15,13 @@ with stage_log(sm.log[0], "report", run=run_dir.name):
     t1 = res["per_case"].get(report.PAPER_TABLE1, {}).get("table1")
     nl = report.nonlinear_speeds(res)
     found = report.findings(res, sens, sm.params.parameters, nl=nl)
+    cost_rows, cost_shared = cost.collect(run_dir, sm.params.cases, sm.params.creeps, sm.params.orders)
+    cost_found = cost.finding(cost_rows)
+    found += [cost_found] if cost_found else []
     prov = report.provenance_summary(sm.params.parameters)
     figs = [(f, f"figures/{f}.png") for f in sm.params.figures]
-    text = report.render_markdown(res, rows, figs, prov, findings=found,
-                                  sections=report.detail_sections(res, nl, t1, sens)[:-1])
+    sections = report.detail_sections(res, nl, t1, sens)[:-1] + [""] + cost.render_markdown(cost_rows, cost_shared)
+    text = report.render_markdown(res, rows, figs, prov, findings=found, sections=sections)
     atomic_write_text(sm.output.md, text)
     macros = {"k_creep": f"{sm.params.parameters['k_creep']['value']:g}"}
     for r in nl:
@@ -26,6 +30,13 @@ with stage_log(sm.log[0], "report", run=run_dir.name):
     for (c, k), e in res["per_case"].items():
         if e.get("linear"):
             macros[f"f_hopf/{c}/{k}"] = f"{e['linear']['f_hopf_hz']:.4f}"
-    atomic_write_text(sm.output.numbers, report.render_tex(res, rows, macros))
-    atomic_write_text(sm.output.results, report.render_results_tex(res, nl, t1, [f for f in sm.params.figures if f.startswith("fig")]))
-    atomic_write_text(sm.output.conclusions, report.render_conclusions_tex(found))
+    macros.update(article.text_numbers(res, nl, report.PUBLISHED, cost.summary(cost_rows), sm.params.parameters,
+                                       sens, t1, cost.verdict(cost_rows)))
+    atomic_write_text(tex["numbers"], report.render_tex(res, rows, macros))
+    atomic_write_text(tex["comparison"], article_comparison.comparison_tex(rows))
+    atomic_write_text(tex["identification"], article_comparison.identification_tex())
+    atomic_write_text(tex["parameters"], article.parameters_tex(sm.params.parameters, sm.params.case_params))
+    atomic_write_text(tex["nonlinear"], article.nonlinear_tex(nl))
+    atomic_write_text(tex["table1"], article.table1_tex(t1))
+    atomic_write_text(tex["cost"], cost.render_tex(cost_rows))
+    atomic_write_text(tex["conclusions"], article.conclusions_tex(found))

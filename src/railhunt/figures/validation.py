@@ -23,10 +23,13 @@ def started_on_steady_states(examples: list[dict], title: str = ""):
         ax.plot(y[-1], dy[-1], "^", color="C3", ms=6, label="final state")
         ax.set_xlabel("$y_{w11}$ (mm)")
         ax.set_title(e["title"], fontsize=8, color="k" if e.get("held", True) else "C3")
-    axes[0][0].set_ylabel("$\\dot y_{w11}$ (m/s)")
-    axes[0][0].legend(loc="best", fontsize=7)
-    if not examples:
-        axes[0][0].text(0.5, 0.5, "no steady state of this kind on the branches", ha="center", transform=axes[0][0].transAxes)
+    if examples:
+        axes[0][0].set_ylabel("$\\dot y_{w11}$ (m/s)")
+        axes[0][0].legend(loc="best", fontsize=7)
+    else:
+        axes[0][0].axis("off")
+        axes[0][0].text(0.5, 0.5, "no steady state of this kind on the branches", ha="center", va="center",
+                        transform=axes[0][0].transAxes)
     if title:
         fig.suptitle(title)
     return fig
