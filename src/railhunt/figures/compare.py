@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import new_figure
-from .orbits import draw_branches, stability_legend
+from .orbits import draw_branches, marker_legend, stability_legend
 
 
 def exact_vs_approximations(orbits, branches: dict, ramp_trace: dict | None, errors: list[dict], title: str = "",
@@ -21,6 +21,7 @@ def exact_vs_approximations(orbits, branches: dict, ramp_trace: dict | None, err
         draw_branches(ax, rows, color=f"C{k - 1}", label=f"approximation {k}", markers=False, lw=1.0)
     draw_branches(ax, orbits, color="k", label="exact (periodic orbits)", lw=1.6)
     ax.set_ylabel("max $y_{w11}$ (mm)")
+    marker_legend(ax, orbits)
     stability_legend(ax)
     h, lab = ax.get_legend_handles_labels()
     keep = {}

@@ -20,6 +20,14 @@ MARKERS = {"hopf": ("o", "Hopf"), "fold": ("v", "fold of cycles"), "grazing": ("
 QUANTITY = {"y_max_m": (1e3, "max $y_{w11}$ (mm)"), "period_s": (1.0, "period (s)")}
 
 
+def marker_legend(ax, table, color="k") -> None:
+    """Legend entries for the special-point markers that ``table`` has (fold, Hopf, grazing, ...)."""
+    present = set(np.asarray(_as_table(table).get("point_type", [])).tolist())
+    for kind, (m, name) in MARKERS.items():
+        if kind in present:
+            ax.plot([], [], m, color=color, mfc="none" if kind != "fold" else color, ls="none", label=name)
+
+
 def stability_legend(ax, color="0.3") -> None:
     """Legend entries for the line styles: stable solid, unstable dashed."""
     ax.plot([], [], color=color, ls="-", label="stable")
@@ -102,10 +110,7 @@ def orbit_branches(table, overlays=(), quantity: str = "y_max_m", title: str = "
         ax.axvline(v_cr_kmh, color="0.5", lw=0.8, ls=":")
     if v_nl_kmh is not None:
         ax.axvline(v_nl_kmh, color="tab:red", lw=0.8, ls=":")
-    present = set(np.asarray(_as_table(table).get("point_type", [])).tolist())
-    for kind, (m, name) in MARKERS.items():
-        if kind in present:
-            ax.plot([], [], m, color="k", mfc="none" if kind != "fold" else "k", ls="none", label=name)
+    marker_legend(ax, table)
     stability_legend(ax)
     ax.set_xlabel("speed (km/h)")
     ax.set_ylabel(QUANTITY[quantity][1])
