@@ -30,6 +30,13 @@ def tex_number(v: float) -> str:
     return f"${v / 10**e:g}\\times10^{{{e}}}$"
 
 
+def _power(v: float, unit: str = "") -> str:
+    """``v`` for the text: a power of ten as ``$10^{e}$``, else :func:`tex_number`; then the unit."""
+    e = math.log10(abs(v)) if v else 0.0
+    txt = f"$10^{{{round(e)}}}$" if v and abs(e - round(e)) < 1e-9 and not 1e-3 <= abs(v) < 1e5 else tex_number(v)
+    return txt + (f"\\,{unit}" if unit else "")
+
+
 def _num(v, fmt="{:.2f}", missing="--"):
     ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
     return fmt.format(v) if ok else missing
@@ -128,6 +135,32 @@ def parameters_tex(parameters: dict, cases: dict) -> str:
 _UNITS = {"km/h": "\\,km/h", "Hz": "\\,Hz", "%": "\\,\\%", "dB (at least)": "\\,dB"}
 
 
+def config_settings(config: dict) -> dict:
+    """The slice of a run's config that :func:`settings_numbers` quotes (the report rule's params)."""
+    sim, orb = config["simulate"], config["orbits"]
+    return {"dt_s": sim["dt_s"], "tol_amp_rel": sim["cycle"]["tol_amp_rel"], "n_confirm": sim["cycle"]["n_confirm"],
+            "n_phase": config["branches"]["n_phase"], "flange_width_m": config["expansion"]["flange_width_m"],
+            "collapse_amp_m": config["ramp"]["collapse_amp_m"], "tol_kmh": config["linear"]["tol_kmh"],
+            "orbit_tol_m": orb["continuation"]["tol"] * orb["scales"]["position_m"]}
+
+
+def settings_numbers(settings: dict, parameters: dict, results: dict) -> dict:
+    """The method settings and model constants the article's text quotes (``set/...``, ``par/...``), from the
+    run's config: ``settings`` holds ``dt_s``, ``tol_amp_rel``, ``n_confirm``, ``n_phase``, ``flange_width_m``,
+    ``collapse_amp_m``, ``tol_kmh``, ``orbit_tol_m``."""
+    val = lambda k: float(parameters[k]["value"])  # noqa: E731
+    out = {"set/dt": f"{settings['dt_s'] * 1e3:g}\\,ms", "set/tolamp": _power(settings["tol_amp_rel"]),
+           "set/nconfirm": f"{settings['n_confirm']:d}", "set/nphase": f"{settings['n_phase']:d}",
+           "set/flangewidth": f"{settings['flange_width_m'] * 1e3:g}\\,mm",
+           "set/collapse": f"{settings['collapse_amp_m'] * 1e3:g}\\,mm",
+           "set/tolkmh": f"{settings['tol_kmh']:g}\\,km/h",
+           "set/orbittol": _power(settings["orbit_tol_m"], "m"),
+           "par/delta": f"{val('delta') * 1e3:g}\\,mm", "par/Kry": f"{val('K_ry') / 1e6:g}\\,MN/m"}
+    f = ((results["per_case"].get(("I", "linear")) or {}).get("linear") or {}).get("f_hopf_hz")
+    out["par/mwomegasq"] = (f"{val('m_w') * (2 * math.pi * f) ** 2 / 1e6:.2f}\\,MN/m" if f else "--")
+    return out
+
+
 def text_numbers(results: dict, nl: list[dict], published, cost_summary: dict, parameters: dict,
                  sens: dict | None = None, table1_rows: list[dict] | None = None,
                  cost_verdict: str | None = None) -> dict:
@@ -138,9 +171,10 @@ def text_numbers(results: dict, nl: list[dict], published, cost_summary: dict, p
     "withheld" where the project's copy withholds it), ``vcr|fhopf|kappa|nbranches|ncoexist|ncoexiststable/<case>/
     <creep>``, ``vnl/<method>/<case>/<creep>``, ``dvnl/ordertwo/max`` and ``dvnl/bisect/max`` (largest
     |v_nl - v_nl(exact)|, km/h), ``kcreep``, ``cost/<method>/min|max`` (CPU s), ``costerr/<method>/vnlmax``
-    (km/h) and ``/ymax`` (%), ``costverdict`` (which route to v_nl is cheaper, a clause),
-    ``sens/<case>/<key>`` (v_cr with that damping of the other case, km/h), ``tableone/err/first|second``
-    (largest |error| of Table 1 with its unit) and ``tableone/speeds`` (at which speeds: the original's, or the
+    (km/h), ``/ymax`` and ``/ymed`` (largest y_max error and largest median over the cases, %),
+    ``costverdict`` (which route to v_nl is cheaper, a clause), ``sens/<case>/<key>`` (v_cr with that damping
+    of the other case, km/h), ``tableone/err/first|second`` (largest |error| of Table 1 with its unit) and
+    ``tableone/speeds`` (at which speeds: the original's, or the
     relative ones when our model has no cycle at the original's).
     """
     out = {"kcreep": f"{parameters['k_creep']['value']:g}"}
@@ -178,8 +212,9 @@ def text_numbers(results: dict, nl: list[dict], published, cost_summary: dict, p
         out[f"cost/{key}/max"] = _num(lo_hi[1] if lo_hi else None, "{:.0f}")
         dv = s.get("abs_dv_nl_kmh")
         out[f"costerr/{key}/vnlmax"] = _num(dv[1] if dv else None, "{:.1f}")
-        ye = s.get("y_err_max")
+        ye, ym = s.get("y_err_max"), s.get("y_err_median")
         out[f"costerr/{key}/ymax"] = _num(100 * ye[1] if ye else None, "{:.0f}")
+        out[f"costerr/{key}/ymed"] = _num(100 * ym[1] if ym else None, "{:.1f}")
     for sw in (sens or {}).get("swapped", []):
         out[f"sens/{sw['case']}/{sw['key']}"] = _num(sw.get("v_cr_kmh"))
     out["costverdict"] = tex_escape(cost_verdict) if cost_verdict else "--"
@@ -193,7 +228,7 @@ def text_numbers(results: dict, nl: list[dict], published, cost_summary: dict, p
     out["tableone/speeds"] = label if rows else "--"
     for k in ("first", "second"):
         out[f"tableone/err/{k}"] = (f"{max(errs[k]):.1f}\\,\\%" if rows and errs[k] else
-                                    "--" if not rows else f"(no {k}-order cycle)")
+                                    "--" if not rows else f"undefined (the {k} approximation has no such cycle)")
     return out
 
 

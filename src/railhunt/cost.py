@@ -204,8 +204,8 @@ def render_markdown(rows: list[dict], shared: dict) -> list[str]:
     """The report section: one table of CPU time and accuracy per case, creep law and method."""
     L = ["## Cost beside accuracy", "",
          "CPU time of the stage processes that give each method's number (s, from start of the interpreter to "
-         "the written result, imports and loading or compiling the numba code included; the model and linear stages, shared by every method, are listed below), and the "
-         "method's error against the exact periodic orbits: v_nl - v_nl(exact) in km/h, and the median and "
+         "the written result, imports and loading or compiling the numba code included; the model and linear "
+         "stages, shared by every method, are listed below), and the method's error against the exact periodic orbits: v_nl - v_nl(exact) in km/h, and the median and "
          "largest relative error of y_max (n compared cycles). Order k includes the tracking of the principal "
          "modes; bisection includes the ramp that brackets it.", "",
          "| case | creep | method | CPU (s) | v_nl (km/h) | v_nl error (km/h) | y_max error median | y_max error max | n |",
@@ -258,12 +258,13 @@ def render_tex(rows: list[dict]) -> str:
 
 
 def summary(rows: list[dict]) -> dict:
-    """Ranges over the cases and creep laws, per method: CPU time, |v_nl error|, largest y_max error."""
+    """Ranges over the cases and creep laws, per method: CPU time, |v_nl error|, largest and median y_max
+    error."""
     out = {}
     for r in rows:
-        m = out.setdefault(r["method"], {"cpu_s": [], "abs_dv_nl_kmh": [], "y_err_max": []})
+        m = out.setdefault(r["method"], {"cpu_s": [], "abs_dv_nl_kmh": [], "y_err_max": [], "y_err_median": []})
         for k, v in (("cpu_s", r["cpu_s"]), ("abs_dv_nl_kmh", None if r["dv_nl_kmh"] is None else abs(r["dv_nl_kmh"])),
-                     ("y_err_max", r["y_err_max"])):
+                     ("y_err_max", r["y_err_max"]), ("y_err_median", r["y_err_median"])):
             if v is not None:
                 m[k].append(v)
     return {meth: {k: (min(v), max(v)) if v else None for k, v in d.items()} for meth, d in out.items()}
@@ -280,7 +281,8 @@ def verdict(rows: list[dict]) -> str | None:
         return ("for this model the exact answer is also the cheaper one, so the multiple-scales analysis is not a "
                 "saving over orbit continuation")
     if o_hi <= e_lo:
-        return f"the multiple-scales analysis is cheaper by a factor of {e_lo / o_hi:.1f}-{e_hi / o_lo:.1f}, at the price of its error"
+        return (f"the multiple-scales analysis is cheaper by a factor of {e_lo / o_hi:.1f}-{e_hi / o_lo:.1f}, at "
+                "the price of its error")
     return "the two cost about the same, and only the orbits are exact"
 
 

@@ -45,6 +45,7 @@ rule report:
     params:
         parameters=lambda wc: config["parameters"],
         case_params=lambda wc: {c: config["cases"][c] for c in CASES},
+        settings=lambda wc: rh_article.config_settings(config),
         cases=CASES,
         creeps=CREEPS,
         orders=config["branches"]["orders"],

@@ -32,6 +32,7 @@ with stage_log(sm.log[0], "report", run=run_dir.name):
             macros[f"f_hopf/{c}/{k}"] = f"{e['linear']['f_hopf_hz']:.4f}"
     macros.update(article.text_numbers(res, nl, report.PUBLISHED, cost.summary(cost_rows), sm.params.parameters,
                                        sens, t1, cost.verdict(cost_rows)))
+    macros.update(article.settings_numbers(sm.params.settings, sm.params.parameters, res))
     atomic_write_text(tex["numbers"], report.render_tex(res, rows, macros))
     atomic_write_text(tex["comparison"], article_comparison.comparison_tex(rows))
     atomic_write_text(tex["identification"], article_comparison.identification_tex())

@@ -95,11 +95,11 @@ def structure_range(summary: dict, pad_kmh: float = 4.0) -> tuple[float, float]:
 
 
 def bifurcation_axes(ax, rows: list[dict], summary: dict, title: str = "", flange_m: float | None = None,
-                     v_range: tuple[float, float] | None = None, legend: bool = True):
+                     v_range: tuple[float, float] | None = None, legend: str | None = "center left"):
     """y_max (mm) against speed with the equilibrium, the labelled points and v_cr, v_nl.
 
     ``v_range``: the speed axis (default: the continuation range); the amplitude axis follows what is
-    drawn inside it.
+    drawn inside it. ``legend``: its location (None: no legend).
     """
     v_cr = summary["v_cr_kmh"]
     lo, hi = summary.get("settings", {}).get("v_range_kmh", [min(r["v_kmh"] for r in rows), max(r["v_kmh"] for r in rows)])
@@ -133,7 +133,7 @@ def bifurcation_axes(ax, rows: list[dict], summary: dict, title: str = "", flang
     place_labels(ax, [p for p in pts if ax.get_xlim()[0] <= p[1] <= ax.get_xlim()[1]])
     if legend:
         stability_legend(ax, color="k")
-        ax.legend(loc="center left", fontsize=7)
+        ax.legend(loc=legend, fontsize=7)
 
 
 def bifurcation_figure(panels: list[tuple[list, dict, str]], flange_m: float | None = None, zoom: bool = False):
@@ -143,11 +143,12 @@ def bifurcation_figure(panels: list[tuple[list, dict, str]], flange_m: float | N
     fig, axs = new_figure(nrow, len(panels), figsize=(5.2 * len(panels), 4.2 * nrow), squeeze=False,
                           layout="constrained")
     for j, (rows, summ, title) in enumerate(panels):
-        bifurcation_axes(axs[0, j], rows, summ, title, flange_m)
+        # with a zoomed row the structure is shown below: the legend goes where the top row is empty
+        bifurcation_axes(axs[0, j], rows, summ, title, flange_m, legend="upper left" if zoom else "center left")
         if zoom:
             rng = structure_range(summ)
             bifurcation_axes(axs[1, j], rows, summ, f"zoom: {rng[0]:.0f}-{rng[1]:.0f} km/h", flange_m,
-                             v_range=rng, legend=False)
+                             v_range=rng, legend=None)
             axs[0, j].axvspan(*rng, color="0.85", zorder=0, lw=0)
     return fig
 
