@@ -28,7 +28,8 @@ def fresh() -> dict:
     return json.loads(_BASE_JSON)
 
 #: a concrete name for the entries of maps (cases, runs, state offsets)
-INSTANCE = {("cases",): "II", ("simulate", "runs"): "v525", ("simulate", "runs", "v525", "initial"): "y_w11"}
+INSTANCE = {("cases",): "II", ("simulate", "runs"): "v525", ("simulate", "runs", "v525", "initial"): "y_w11",
+            ("variants", "runs"): "arms_printed_Lw", ("variants", "runs", "arms_printed_Lw", "parameters"): "L_w"}
 #: the bad values tried per leaf, and the outcomes (filled by the tests, printed by conftest's terminal summary)
 EXERCISED: dict = collections.defaultdict(collections.Counter)
 EXAMPLES_PER_LEAF = 3

@@ -18,6 +18,20 @@ import warnings
 from . import __version__
 
 
+def _say(message: str) -> None:
+    """Progress of slow first-use steps (model generation, compilation), on stderr."""
+    print(f"railhunt: {message}", file=sys.stderr, flush=True)
+
+
+def _load_model(creep: str, options=None):
+    """The compiled model of the variant ``options``: the pipeline's (results/<run>/model/) if one has the
+    current hash, else the cache."""
+    from . import paths
+    from .model import load
+
+    return load(creep, options=options, results=paths.RESULTS, say=_say)
+
+
 def _config(args):
     from . import config
 
@@ -46,10 +60,7 @@ def _apply_model_switches(cfg: dict, switches) -> dict:
 
 
 def cmd_linear(args) -> int:
-    from . import linear, params
-    from .model import load
-
-    from . import config
+    from . import config, linear, params
 
     cfg = _config(args)
     if args.case not in cfg["cases"]:
@@ -68,7 +79,7 @@ def cmd_linear(args) -> int:
     cfg = _apply_model_switches(cfg, args.model)
     p = params.case_vector(cfg, args.case)
     grid = params.speed_grid(cfg["linear"]["rootlocus_kmh"])
-    model = load(args.creep, options=cfg["model"])
+    model = _load_model(args.creep, cfg["model"])
     res = linear.run_linear(model, p, grid, cfg["linear"])
     s = res["summary"]
     if args.json:
@@ -85,10 +96,9 @@ def cmd_linear(args) -> int:
 
 def cmd_calibrate(args) -> int:
     from . import calibrate
-    from .model import load
 
     cfg = _apply_model_switches(_config(args), args.model)
-    model = load(cfg["calibration"]["creep"], options=cfg["model"])
+    model = _load_model(cfg["calibration"]["creep"], cfg["model"])
     cal = calibrate.calibrate(model, cfg)
     print(f"k_creep = {cal.k_creep:.6f}: Case {cfg['calibration']['case']}, {cfg['calibration']['creep']} creep, "
           f"v_cr = {cal.v_cr_kmh:.3f} km/h (target {cal.target_kmh:.2f}), f_hopf = {cal.f_hopf_hz:.4f} Hz")
@@ -107,7 +117,9 @@ def cmd_info(args) -> int:
     print(f"railhunt {__version__}")
     print(f"model variant: {options.key()}")
     for creep in ("linear", "heuristic"):
-        print(f"model hash ({creep} creep): {model_hash(creep, options)}")
+        found = compiled.pipeline_model_dir(creep, paths.RESULTS, options)
+        print(f"model hash ({creep} creep): {model_hash(creep, options)}; "
+              + (f"pipeline's generated model: {found}" if found else "no pipeline run has it (the cache is used)"))
     print(f"generated-code cache: {compiled.default_cache_dir()}")
     print(f"config: {args.config or paths.DEFAULT_CONFIG}" + (f" + {', '.join(args.overlay)}" if args.overlay else ""))
     print(f"run: {cfg['run']}, cases: {', '.join(cfg['analysis']['cases'])}, creep laws: {', '.join(cfg['analysis']['creep_laws'])}")

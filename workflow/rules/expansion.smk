@@ -16,6 +16,7 @@ rule expansion:
         modes="results/{run}/{case}/{creep}/modes.npz",
         summary="results/{run}/{case}/{creep}/expansion.json",
         approx="results/{run}/{case}/{creep}/approx_vcr.npz",
+        cpu="results/{run}/{case}/{creep}/cpu/expansion.tsv",
     params:
         parameters=case_parameters,
         settings=lambda wc: config["expansion"],

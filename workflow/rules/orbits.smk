@@ -15,6 +15,7 @@ rule orbits:
         csv="results/{run}/{case}/{creep}/orbits.csv",
         json="results/{run}/{case}/{creep}/orbits.json",
         npz="results/{run}/{case}/{creep}/orbits.npz",
+        cpu="results/{run}/{case}/{creep}/cpu/orbits.tsv",
     params:
         parameters=case_parameters,
         settings=lambda wc: config["orbits"],

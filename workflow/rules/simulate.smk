@@ -4,9 +4,9 @@ from railhunt.simulate import runs as rh_runs
 SIM_RUNS = list(config["simulate"]["runs"])
 SIM_LIB = lib(
     "simulate/__init__.py", "simulate/integrate.py", "simulate/cycles.py", "simulate/spectrum.py",
-    "simulate/limitcycle.py", "simulate/runs.py", "simulate/ramp.py", "initial_state.py", "rrlog.py", "linear.py",
-    "io.py", "stagelog.py",
+    "simulate/limitcycle.py", "simulate/ramp.py", "linear.py", "io.py", "stagelog.py",
 ) + MODEL_LIB
+RUNS_LIB = lib("simulate/runs.py", "initial_state.py", "rrlog.py")  # the named runs and their recordings (simulate stage only)
 FIG04 = config["simulate"].get("figure04", {"run": SIM_RUNS[0], "case": CASES[0]})  # names checked in railhunt.config
 
 
@@ -35,7 +35,7 @@ rule simulate:
         manifest="results/{run}/model/{creep}/manifest.json",
         linear=sim_linear_input,
         initial=sim_file_input,
-        lib=SIM_LIB,
+        lib=SIM_LIB + RUNS_LIB,
     output:
         npz="results/{run}/{case}/{creep}/sim/{name}.npz",
         rrd="results/{run}/{case}/{creep}/sim/{name}.rrd",
@@ -57,6 +57,7 @@ rule ramp:
         lib=SIM_LIB,
     output:
         "results/{run}/{case}/{creep}/ramp.json",
+        cpu="results/{run}/{case}/{creep}/cpu/ramp.tsv",
     params:
         parameters=case_parameters,
         settings=sim_settings,

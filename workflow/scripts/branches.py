@@ -8,9 +8,10 @@ from railhunt.io import read_json, write_json
 from railhunt.model import compiled
 from railhunt.multiscale import stage
 from railhunt.params import P_INDEX
-from railhunt.stagelog import Watch, stage_log
+from railhunt.stagelog import StageClock, Watch, stage_log
 
 sm = snakemake  # noqa: F821
+clock = StageClock()
 case, creep, order = sm.wildcards.case, sm.wildcards.creep, int(sm.wildcards.order)
 p = params.vector(sm.params.parameters)
 ex = dict(sm.params.expansion)
@@ -31,3 +32,4 @@ with stage_log(sm.log[0], "branches", case=case, creep=creep, order=order, param
     branches.write_csv(sm.output.csv, rows)
     write_json(sm.output.json, {"case": case, "creep": creep, **summary,
                                 "settings": st.__dict__, "expansion_settings": ex}, param_hash=ph)
+    clock.write(sm.output.cpu)

@@ -7,9 +7,10 @@ from railhunt import params
 from railhunt.io import read_json, write_json, write_npz
 from railhunt.model import compiled
 from railhunt.multiscale import stage
-from railhunt.stagelog import Watch, stage_log
+from railhunt.stagelog import StageClock, Watch, stage_log
 
 sm = snakemake  # noqa: F821
+clock = StageClock()
 case, creep = sm.wildcards.case, sm.wildcards.creep
 p = params.vector(sm.params.parameters)
 ph = params.param_hash(p, creep)
@@ -24,7 +25,8 @@ with stage_log(sm.log[0], "expansion", case=case, creep=creep, param_hash=ph, se
     watch.note("deriving the equations of the expansion (sympy)")
     log.info("derived equations:\n%s", stage.symbolic_report(3))
     watch.note(f"tracking the principal pairs from {v_cr:.2f} km/h over {grid.size} speeds ({grid[0]:g}-{grid[-1]:g} km/h)")
-    table = stage.modes_table(model, p, v_cr, lin["phi"], grid, st["track_step_kmh"])
+    with clock.phase("modes"):  # what the branches need; the checks below are not (cost module)
+        table = stage.modes_table(model, p, v_cr, lin["phi"], grid, st["track_step_kmh"])
     log.info("tracked principal pairs on %d speeds, smallest MAC between steps %.4f", grid.size, table["mac"].min())
     write_npz(sm.output.modes, **table, param_hash=ph)
     systems, modes = stage.systems_from_table(model, p, table, st)
@@ -55,3 +57,4 @@ with stage_log(sm.log[0], "expansion", case=case, creep=creep, param_hash=ph, se
                    f"order{k}": float(np.abs(ser[f"y_order{k}"]).max()) for k in (1, 2, 3)}},
                "linear_v_cr_kmh": read_json(sm.input.linear)["v_cr_kmh"]}
     write_json(sm.output.summary, summary, param_hash=ph)
+    clock.write(sm.output.cpu)

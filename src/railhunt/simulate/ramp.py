@@ -24,6 +24,7 @@ so the motion starts on the large cycle.
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -288,7 +289,7 @@ def bisect_nl(model, p, v_lo_kmh: float, v_hi_kmh: float, x_hi, settings: Settin
 
 
 def run_ramp(model, p, v_cr_kmh: float, settings: Settings, rs: RampSettings, *, label: str = "", log=None,
-             watch=None) -> dict:
+             watch=None, clock=None) -> dict:
     """The whole ramp stage for one case and creep law (the content of ``ramp.json``).
 
     1. Converge the large cycle at ``v_cr + start_above_kmh`` from the equilibrium
@@ -302,8 +303,11 @@ def run_ramp(model, p, v_cr_kmh: float, settings: Settings, rs: RampSettings, *,
     ``status`` says how it ended, ``reason`` why: ``found``; ``no_large_cycle`` (no cycle at the start),
     ``no_collapse`` (the cycle survives down to ``v_floor_kmh``) or ``budget_exhausted`` (``watch``,
     :class:`railhunt.stagelog.Watch`), each with every number found up to there and None for the rest.
+
+    ``clock`` (a :class:`railhunt.stagelog.StageClock`) times the bisection as its phase ``"bisection"``.
     """
     log = log or (lambda *_: None)
+    bisection = clock.phase("bisection") if clock is not None else contextlib.nullcontext()
     c = model.coefficients(p)
     v0 = v_cr_kmh + rs.start_above_kmh
     out = {"v_cr_kmh": v_cr_kmh, "v_start_kmh": v0, "status": "found", "reason": "",
@@ -338,13 +342,14 @@ def run_ramp(model, p, v_cr_kmh: float, settings: Settings, rs: RampSettings, *,
         v_hi, x_hi = r2.state_above(min(v0, v_lo + rs.bisect_margin_kmh))
         kw = dict(margin_kmh=rs.bisect_margin_kmh, v_floor_kmh=rs.v_floor_kmh, c=c, label=label, log=log,
                   max_jump_kmh=rs.bisect_max_jump_kmh, watch=watch, tests=tests)
-        try:
-            bis = bisect_nl(model, p, v_lo, v_hi, x_hi, settings, rs.collapse_amp_m, rs.hold_s, rs.bisect_tol_kmh,
-                            **kw)
-        except CycleLost:
-            # the margin was not enough above the fold: restart the bracket from the start cycle
-            bis = bisect_nl(model, p, v_lo, v0, start.x_final, settings, rs.collapse_amp_m, rs.hold_s,
-                            rs.bisect_tol_kmh, **kw)
+        with bisection:
+            try:
+                bis = bisect_nl(model, p, v_lo, v_hi, x_hi, settings, rs.collapse_amp_m, rs.hold_s,
+                                rs.bisect_tol_kmh, **kw)
+            except CycleLost:
+                # the margin was not enough above the fold: restart the bracket from the start cycle
+                bis = bisect_nl(model, p, v_lo, v0, start.x_final, settings, rs.collapse_amp_m, rs.hold_s,
+                                rs.bisect_tol_kmh, **kw)
         out.update(v_nl_bisect_kmh=bis.v_nl_kmh, bisect_bracket_kmh=[bis.v_lo_kmh, bis.v_hi_kmh],
                    y_w11_amp_at_v_nl_bisect_m=bis.y_w11_amp_hi_m,
                    reason=f"lowest speed where the held cycle survives, to {rs.bisect_tol_kmh:g} km/h")
