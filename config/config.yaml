@@ -63,6 +63,7 @@ parameters:
   mu:   {value: 0.3,      unit: "1", source: std, note: "friction coefficient of the heuristic saturation"}
   K_ry: {value: 14.6e+6,   unit: N/m, source: std, note: "lateral rail (flange) stiffness, True's wheelset model"}
   delta: {value: 9.1e-3,  unit: m, source: std, note: "flange clearance, True's wheelset model"}
+  flange_width: {value: 0.0, unit: m, source: paper, note: "0: the dead band (A.15) exactly; > 0 blends it (C^2) over delta +- width, for the AUTO cross-check only"}
   K_rz: {value: 1.1e+9,    unit: N/m, source: derived, note: "vertical wheel-rail stiffness, linearised Hertz at N_0"}
   g:    {value: 9.81,     unit: m/s^2, source: std}
   # track

@@ -196,6 +196,11 @@ def _semantic_checks(cfg: dict) -> None:
         lo, hi = t1["paper_range_kmh"]
         if not hi > lo:
             raise ConfigError(f"config error: validate.table1.paper_range_kmh = {[lo, hi]!r}: upper must exceed lower")
+    par = cfg.get("parameters", {})
+    fw, dl = (par.get(k, {}).get("value") for k in ("flange_width", "delta"))
+    if isinstance(fw, (int, float)) and isinstance(dl, (int, float)) and not fw < dl:
+        raise ConfigError(f"config error: parameters.flange_width.value = {fw!r}: must be < delta = {dl!r} "
+                          "(the two flanges' blends would overlap)")
     cal = cfg.get("calibration", {})
     if cal and cal.get("case") not in cfg.get("cases", {}):
         raise ConfigError(f"config error: calibration.case = {cal.get('case')!r}: not defined under 'cases'")

@@ -30,7 +30,7 @@ MODEL_PARAMS: tuple[str, ...] = (
     "h", "h_0", "h_G",
     # wheel-rail contact
     "conicity", "delta_0", "k_creep", "f_11", "f_12", "f_22", "f_33",
-    "mu", "K_ry", "delta", "K_rz", "g",
+    "mu", "K_ry", "delta", "flange_width", "K_rz", "g",
     # track
     "curv", "phi_se",
 )

@@ -192,6 +192,7 @@ properties:
     - conicity
     - delta
     - delta_0
+    - flange_width
     - f_11
     - f_12
     - f_22
@@ -544,6 +545,13 @@ properties:
           value:
             exclusiveMinimum: 0
             maximum: 0.1
+      flange_width:
+        description: half-width of the smoothing of the flange dead band (m); 0 is the exact dead band (A.15)
+        $ref: '#/$defs/entry'
+        properties:
+          value:
+            minimum: 0
+            maximum: 0.01
       K_rz:
         description: vertical wheel-rail stiffness (N/m)
         $ref: '#/$defs/entry'

@@ -72,10 +72,14 @@ def _code(expr) -> str:
     return _PR.doprint(expr)
 
 
+def cse(exprs, prefix: str):
+    """Common subexpressions ``[(symbol, expr)]`` and the reduced expressions (shared by the printers)."""
+    return sp.cse(list(exprs), symbols=sp.numbered_symbols(prefix), optimizations="basic")
+
+
 def _cse_block(exprs, indent: str, prefix: str):
     """Lines assigning common subexpressions, and the reduced expressions."""
-    syms = sp.numbered_symbols(prefix)
-    reps, reduced = sp.cse(list(exprs), symbols=syms, optimizations="basic")
+    reps, reduced = cse(exprs, prefix)
     lines = [f"{indent}{s} = {_code(e)}" for s, e in reps]
     return lines, reduced
 
@@ -85,7 +89,7 @@ def _unpack_params(indent: str, names) -> list[str]:
 
 
 def _used_params(exprs) -> list[str]:
-    free = {"K_ry", "delta"}  # the flange branch uses them outside the expressions
+    free = {"K_ry", "delta", "flange_width"}  # the flange branch uses them outside the expressions
     for e in exprs:
         free |= {s.name for s in sp.sympify(e).free_symbols}
     return [n for n in MODEL_PARAMS if n in free]
@@ -149,14 +153,39 @@ def _wheelset_functions(creep: str) -> list[str]:
 
 
 def _flange_lines(ind: str, want_derivative: bool) -> list[str]:
-    """Eq. (A.15): dead-band spring; derivative one-sided (the right limit) at the kinks."""
-    L = [f"{ind}if y > delta:", f"{ind}    F_t = K_ry * (y - delta)"]
+    """Eq. (A.15): dead-band spring; derivative one-sided (the right limit) at the kinks.
+
+    With ``flange_width > 0`` the band's edges are blended (:func:`symbolic.flange_blend`);
+    ``flange_width = 0`` runs the exact dead band, the code of the unsmoothed model.
+    """
+    L = [f"{ind}if flange_width > 0.0:"]
+    for k, (cond, F, dF, _) in enumerate(flange_pieces()):
+        head = "else" if cond is None else f"{'if' if k == 0 else 'elif'} {_code(cond)}"
+        L += [f"{ind}    {head}:", f"{ind}        F_t = {_code(F)}"]
+        L += [f"{ind}        dF_t = {_code(dF)}"] if want_derivative else []
+    L += [f"{ind}else:"]
+    ind = ind + "    "
+    L += [f"{ind}if y > delta:", f"{ind}    F_t = K_ry * (y - delta)"]
     L += [f"{ind}    dF_t = K_ry"] if want_derivative else []
     L += [f"{ind}elif y < -delta:", f"{ind}    F_t = K_ry * (y + delta)"]
     L += [f"{ind}    dF_t = K_ry"] if want_derivative else []
     L += [f"{ind}else:", f"{ind}    F_t = 0.0"]
     L += [f"{ind}    dF_t = 0.0"] if want_derivative else []
     return L
+
+
+def flange_pieces() -> list[tuple]:
+    """The smoothed flange force (``flange_width > 0``) as ``(condition, F_t, dF_t/dy, dF_t/dw)`` pieces.
+
+    In order, in the local lateral displacement ``y``; the first true condition applies, ``None`` is
+    the last (inside the clearance). The same pieces as :func:`symbolic.flange_piecewise`.
+    """
+    y, K, d, w = S.WY, S.P["K_ry"], S.P["delta"], S.P["flange_width"]
+    up, down = S.flange_blend(y), -S.flange_blend(-y)
+    zero = sp.Float(0.0)
+    return [(y >= d + w, K * (y - d), K, zero), (y <= -d - w, K * (y + d), K, zero),
+            (y > d - w, up, sp.diff(up, y), sp.diff(up, w)),
+            (y < w - d, down, sp.diff(down, y), sp.diff(down, w)), (None, zero, zero, zero)]
 
 
 def _alpha_lines(ind: str, want_derivative: bool) -> list[str]:

@@ -300,9 +300,26 @@ def saturation_piecewise(beta: sp.Expr) -> sp.Expr:
 
 
 def flange_piecewise(y: sp.Expr) -> sp.Expr:
-    """Flange contact force as a dead-band spring, Eq. (A.15)."""
-    K, d = P["K_ry"], P["delta"]
-    return sp.Piecewise((K * (y - d), y > d), (K * (y + d), y < -d), (0, True))
+    """Flange contact force as a dead-band spring, Eq. (A.15), blended over ``delta +- flange_width``.
+
+    With ``flange_width = 0`` (the default) the blend pieces are empty: the exact dead band.
+    """
+    K, d, w = P["K_ry"], P["delta"], P["flange_width"]
+    return sp.Piecewise((K * (y - d), y >= d + w), (K * (y + d), y <= -d - w),
+                        (flange_blend(y), y > d - w), (-flange_blend(-y), y < w - d), (0, True))
+
+
+def flange_blend(y: sp.Expr) -> sp.Expr:
+    """The dead band's smoothing for ``delta - w <= y <= delta + w`` (``w = flange_width > 0``).
+
+    ``F = 2 K w t^3 (1 - t / 2)`` with ``t = (y - delta + w) / (2 w)``: its slope ``K (3 t^2 - 2 t^3)``
+    rises from 0 to ``K_ry`` with zero curvature at both ends, so the force is C^2 and equals the
+    dead band exactly outside the interval (the equilibrium and the linear stability are untouched).
+    Mirrored (``-F(-y)``) for the other flange.
+    """
+    K, d, w = P["K_ry"], P["delta"], P["flange_width"]
+    t = (y - d + w) / (2 * w)
+    return 2 * K * w * t**3 * (1 - t / 2)
 
 
 def wheelset_substitution(ws: str) -> dict:

@@ -146,11 +146,15 @@ def vehicle_system(model, p, settings: dict, omega: float, label: str = "") -> O
     rowptr, col = sparsity_pattern(model.jac, c, V0, x_eq, samp)
     contact = np.array([dofs.q_index(f"y_{w}") for w in dofs.WHEELSETS], dtype=np.int64)
     gap = float(p[P_INDEX["delta"]])
-    # the flange dead band (A.15) of each wheelset: kinks at y = y_eq +- delta (y_eq = 0 on tangent track)
-    ev_idx = np.repeat(contact, 2)
-    ev_lvl = np.array([x_eq[i] + s * gap for i in contact for s in (1.0, -1.0)])
+    width = float(p[P_INDEX["flange_width"]])
+    # the flange dead band (A.15) of each wheelset: kinks at y = y_eq +- delta (y_eq = 0 on tangent track);
+    # smoothed (flange_width > 0), the ends of the blend at +-(delta -+ width), where the force's third
+    # derivative jumps
+    edges = (gap,) if width == 0.0 else (gap - width, gap + width)
+    ev_idx = np.repeat(contact, 2 * len(edges))
+    ev_lvl = np.array([x_eq[i] + s * e for i in contact for e in edges for s in (1.0, -1.0)])
     ev_rate = ev_idx + dofs.N_DOF
-    ev_act = np.tile([1.0, -1.0], contact.size)  # on the flange: above +delta, below -delta
+    ev_act = np.tile([1.0, -1.0], contact.size * len(edges))  # on the flange: above +delta, below -delta
     return OrbitSystem(
         rhs=model.rhs, jac=model.jac, c=c, n=dofs.N_STATES,
         phase_index=dofs.DY_W11, phase_sign_index=dofs.Y_W11, amp_index=dofs.Y_W11,
