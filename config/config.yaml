@@ -217,3 +217,18 @@ validate:                    # the asymptotic branches against direct integratio
     creep: heuristic
     speeds_kmh: [525.5, 550.0]        # the speeds of the paper's Table 1
     paper_range_kmh: [480.0, 641.0]   # the paper's nonlinear and linear critical speeds around them (issue 5)
+
+crosscheck:                  # AUTO-07p against railhunt on the same smoothed model (target `crosscheck`; docs/crosscheck.md)
+  combinations: [[I, linear], [I, heuristic], [II, linear], [II, heuristic]]
+  widths_m: [1.0e-4, 3.0e-5, 1.0e-5, 3.0e-6]   # flange smoothing widths: the fold against the width, and its limit
+  compare_width_m: 1.0e-4    # the width of the figure and of the reported cost
+  hopf_window_kmh: [-50.0, 50.0]      # AUTO's equilibrium continuation (Hopf points), relative to v_cr
+  speed_window_kmh: [-200.0, 10.0]    # both tools' cycle branches, relative to v_cr: from the Hopf point down
+                                      # through the folds, ending at the upper bound on the way back up
+  amplitude_max_m: 0.025     # ... or at this y_w11 amplitude
+  max_restarts: 3            # AUTO restarts from railhunt's cycle where it stops without convergence
+  restart_ahead_points: 2    # ... this many railhunt points past the one nearest AUTO's last
+  auto: {ntst: 100, ncol: 4, iad: 3, epsl: 1.0e-7, epsu: 1.0e-7, epss: 1.0e-5, ds: 0.05, dsmin: 1.0e-5, dsmax: 5.0,
+         nmx: 600, itnw: 7, nwtn: 3}
+  tolerances: {hopf_kmh: 0.01, hopf_hz: 1.0e-4, fold_kmh: 0.05, period_rel: 1.0e-4}
+  strict: false              # true: the summary fails when a check is outside its tolerance (the CI smoke run)

@@ -46,3 +46,10 @@ validate:                    # a few points, short checks
   check_s: 5.0
   sample_step_kmh: 150.0
   examples: 1
+crosscheck:                  # CI: one case and creep law, one width, a short branch (Hopf point, fold, back up 5 km/h)
+  combinations: [[II, linear]]
+  widths_m: [1.0e-4]
+  compare_width_m: 1.0e-4
+  speed_window_kmh: [-20.0, 5.0]
+  auto: {ntst: 60}
+  strict: true

@@ -13,13 +13,19 @@ SMOKE = paths.CONFIG_DIR / "smoke.yaml"
 LINEAR_TARGETS = [f"results/smoke/{c}/{k}/linear.json" for c in ("I", "II") for k in ("linear", "heuristic")]
 
 
-def snakemake(workdir, *args, configfiles=(SMOKE,), check=True, timeout=900):
-    """``snakemake -s <repo>/Snakefile -d <workdir> ...``; returns the CompletedProcess (stdout+stderr)."""
+def snakemake(workdir, *args, configfiles=(SMOKE,), check=True, timeout=900, env=None):
+    """``snakemake -s <repo>/Snakefile -d <workdir> ...``; returns the CompletedProcess (stdout+stderr).
+
+    ``env`` updates the environment of the run.
+    """
+    import os
+
     cmd = [sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "-d", str(workdir), "--cores", "2"]
     cmd += list(args)
     if configfiles:  # last: --configfile takes every following word
         cmd += ["--configfile", *map(str, configfiles)]
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout,
+                       env={**os.environ, **env} if env else None)
     r.output = r.stdout + r.stderr
     if check and r.returncode != 0:
         raise AssertionError(f"snakemake failed ({r.returncode}):\n{r.output[-4000:]}")

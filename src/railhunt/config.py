@@ -201,6 +201,19 @@ def _semantic_checks(cfg: dict) -> None:
     if isinstance(fw, (int, float)) and isinstance(dl, (int, float)) and not fw < dl:
         raise ConfigError(f"config error: parameters.flange_width.value = {fw!r}: must be < delta = {dl!r} "
                           "(the two flanges' blends would overlap)")
+    cc = cfg.get("crosscheck")
+    if cc:
+        for case, _ in cc["combinations"]:
+            if case not in cfg.get("cases", {}):
+                raise ConfigError(f"config error: crosscheck.combinations: case {case!r} is not defined under 'cases'")
+        if not any(math.isclose(cc["compare_width_m"], w, rel_tol=1e-9) for w in cc["widths_m"]):
+            raise ConfigError(f"config error: crosscheck.compare_width_m = {cc['compare_width_m']!r}: not among "
+                              f"crosscheck.widths_m = {cc['widths_m']!r}")
+        if isinstance(dl, (int, float)) and max(cc["widths_m"]) >= dl:
+            raise ConfigError(f"config error: crosscheck.widths_m = {cc['widths_m']!r}: every width must be < delta = {dl!r}")
+        lo, hi = cc["speed_window_kmh"]
+        if not lo < 0 < hi:
+            raise ConfigError(f"config error: crosscheck.speed_window_kmh = {[lo, hi]!r}: must contain 0 (the Hopf point)")
     cal = cfg.get("calibration", {})
     if cal and cal.get("case") not in cfg.get("cases", {}):
         raise ConfigError(f"config error: calibration.case = {cal.get('case')!r}: not defined under 'cases'")

@@ -19,6 +19,7 @@ required:
 - expansion
 - branches
 - validate
+- crosscheck
 $defs:
   study_axis:
     type: object
@@ -1358,3 +1359,71 @@ properties:
             maxItems: 2
             items: {type: number, exclusiveMinimum: 0, maximum: 2000}
             description: the paper's nonlinear and linear critical speeds that bracket them; our speeds at the same relative place are added (km/h)
+  crosscheck:
+    type: object
+    additionalProperties: false
+    description: AUTO-07p against railhunt on the same smoothed model (target crosscheck, docs/crosscheck.md)
+    required: [combinations, widths_m, compare_width_m]
+    properties:
+      combinations:
+        type: array
+        minItems: 1
+        items:
+          type: array
+          minItems: 2
+          maxItems: 2
+          prefixItems: [{type: string}, {enum: [linear, heuristic]}]
+        description: '[case, creep law] pairs to cross-check'
+      widths_m:
+        type: array
+        minItems: 1
+        maxItems: 12
+        items: {type: number, exclusiveMinimum: 0, maximum: 0.005}
+        description: flange smoothing widths (m); three or more give the limit of the fold as the width vanishes
+      compare_width_m: {type: number, exclusiveMinimum: 0, maximum: 0.005, description: the width of the figure and of the reported cost (m; one of widths_m)}
+      hopf_window_kmh:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: number, minimum: -1000, maximum: 1000}
+        default: [-50.0, 50.0]
+        description: speed range of AUTO's equilibrium continuation relative to v_cr (km/h)
+      speed_window_kmh:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: number, minimum: -1000, maximum: 1000}
+        default: [-200.0, 10.0]
+        description: speed range of both tools' cycle branches relative to v_cr; they end at its upper bound (km/h)
+      amplitude_max_m: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 0.025, description: a branch also ends above this y_w11 amplitude (m)}
+      max_restarts: {type: integer, minimum: 0, maximum: 20, default: 3, description: AUTO restarts from railhunt's cycles where it stops without convergence (1)}
+      restart_ahead_points: {type: integer, minimum: 1, maximum: 50, default: 2, description: a restart takes railhunt's cycle this many points past AUTO's last one (1)}
+      auto:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: AUTO-07p constants of the cycle continuation (the manual, chapter 10)
+        properties:
+          ntst: {type: integer, minimum: 2, maximum: 2000, default: 100, description: mesh intervals NTST (1)}
+          ncol: {type: integer, minimum: 2, maximum: 7, default: 4, description: collocation points per interval NCOL (1)}
+          iad: {type: integer, minimum: 0, maximum: 100, default: 3, description: mesh adaption every IAD steps (1)}
+          epsl: {type: number, exclusiveMinimum: 0, maximum: 1.0e-2, default: 1.0e-7, description: relative Newton tolerance of the parameters EPSL (1)}
+          epsu: {type: number, exclusiveMinimum: 0, maximum: 1.0e-2, default: 1.0e-7, description: relative Newton tolerance of the states EPSU (1)}
+          epss: {type: number, exclusiveMinimum: 0, maximum: 1.0e-1, default: 1.0e-5, description: relative tolerance of special points EPSS (1)}
+          ds: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.05, description: first pseudo-arclength step DS (AUTO's norm)}
+          dsmin: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0e-5, description: smallest step DSMIN}
+          dsmax: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 5.0, description: largest step DSMAX}
+          nmx: {type: integer, minimum: 1, maximum: 100000, default: 600, description: largest number of steps NMX (1)}
+          itnw: {type: integer, minimum: 2, maximum: 50, default: 7, description: Newton iterations per step ITNW (1)}
+          nwtn: {type: integer, minimum: 1, maximum: 50, default: 3, description: full Newton iterations before the chord method NWTN (1)}
+      tolerances:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: what counts as agreement
+        properties:
+          hopf_kmh: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.01, description: Hopf speed, AUTO against the linear stage (km/h)}
+          hopf_hz: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0e-4, description: Hopf frequency, AUTO against the linear stage (Hz)}
+          fold_kmh: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.05, description: folds of cycles of the two tools at equal width (km/h)}
+          period_rel: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 1.0e-4, description: periods of the two tools at equal speed and width (relative)}
+      strict: {type: boolean, default: false, description: the summary fails when a check is outside its tolerance (CI)}

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 #: the one line a user without AUTO sees
-MISSING = ("AUTO-07p not found (no $AUTO_DIR, no auto-07p on the PATH): install it with "
+MISSING = ("AUTO-07p not found ($AUTO_DIR, or the auto-07p command): install it with "
            "`apt-get install auto-07p gfortran`")
 
 
@@ -33,10 +33,14 @@ class AutoError(RuntimeError):
 
 
 def find_auto_dir() -> Path | None:
-    """AUTO's installation directory (with ``python/auto`` and ``cmds/cmds.make``), or None."""
-    cands = []
+    """AUTO's installation directory (with ``python/auto`` and ``cmds/cmds.make``), or None.
+
+    ``$AUTO_DIR``, when set, is the only place looked at; otherwise the ``auto-07p`` command's.
+    """
     if os.environ.get("AUTO_DIR"):
-        cands.append(Path(os.environ["AUTO_DIR"]))
+        cands = [Path(os.environ["AUTO_DIR"])]
+        return cands[0] if _is_auto(cands[0]) else None
+    cands = []
     exe = shutil.which("auto-07p")
     if exe:
         for line in Path(exe).read_text(errors="replace").splitlines():
@@ -44,10 +48,11 @@ def find_auto_dir() -> Path | None:
                 cands.append(Path(line.split("=", 1)[1].strip().strip("\"'")))
         cands.append(Path(exe).resolve().parents[1] / "lib" / "auto-07p")
     cands.append(Path("/usr/lib/auto-07p"))
-    for d in cands:
-        if (d / "python" / "auto" / "__init__.py").exists() and (d / "cmds" / "cmds.make").exists():
-            return d
-    return None
+    return next((d for d in cands if _is_auto(d)), None)
+
+
+def _is_auto(d: Path) -> bool:
+    return (d / "python" / "auto" / "__init__.py").exists() and (d / "cmds" / "cmds.make").exists()
 
 
 def missing_tools() -> str | None:

@@ -109,10 +109,12 @@ def hopf_points(session: ax.Session, equation: str, ndim: int, par: int, window,
     Returns the equilibrium branch and ``[{"par": value, "period": 2 pi / omega, "label": LAB}]``
     in the order AUTO found them (from the start value of ``stpnt`` upwards).
     """
-    # equilibria are cheap: tight tolerances (1e-10, special points 1e-8) and steps of 1/200 of the window
+    # equilibria are cheap: tight tolerances (1e-10, special points 1e-8) and steps of at most 1/1000 of the
+    # window: a longer step can pass two Hopf points at once and AUTO then reports neither (the vehicle's Case II
+    # has two, 2 km/h apart, and steps of 5 km/h found only the second)
     span = float(window[1]) - float(window[0])
-    consts = dict(e=equation, NDIM=ndim, IPS=1, ICP=[par], JAC=jac, ISP=2, ILP=0, ISW=1, DS=span / 200,
-                  DSMIN=span * 1e-6, DSMAX=span / 20, NMX=10000, EPSL=1e-10, EPSU=1e-10, EPSS=1e-8,
+    consts = dict(e=equation, NDIM=ndim, IPS=1, ICP=[par], JAC=jac, ISP=2, ILP=0, ISW=1, DS=span / 1000,
+                  DSMIN=span * 1e-7, DSMAX=span / 1000, NMX=100000, EPSL=1e-10, EPSU=1e-10, EPSS=1e-8,
                   RL0=float(window[0]), RL1=float(window[1]), NPR=0, IRS=0)
     if parnames:
         consts["parnames"] = parnames

@@ -1,0 +1,294 @@
+"""The comparison of AUTO-07p with railhunt: pure functions over the per-width job results.
+
+* :func:`hopf_comparison`: AUTO's critical Hopf point against the linear stage (speed, frequency);
+* :func:`auto_folds`, :func:`railhunt_folds`, :func:`match_folds`: the folds of cycles of each tool
+  with the same smoothing width, paired by speed and period;
+* :func:`compare_points`: every AUTO point against railhunt's branch at the same speed (period and
+  Floquet stability), railhunt's steps interpolated by cubic Hermite curves in arclength;
+* :func:`fit_limit`: the lowest fold as the width shrinks, ``v(w) = v0 + a w^q``, and its limit;
+* :func:`summarize`: everything for one case and creep law, with the pass/fail checks.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import brentq, least_squares
+
+#: stability labels of railhunt (orbits.branch.OrbitPoint.stability)
+STABLE, UNSTABLE, NEUTRAL = "stable", "unstable", "neutral"
+
+
+# --------------------------------------------------------------------------- Hopf
+def hopf_comparison(auto_hopf: list[dict], linear: dict, tol_kmh: float, tol_hz: float) -> dict:
+    """AUTO's critical Hopf point (its first, the equilibrium stable below it) against the linear stage."""
+    v_lin, f_lin = float(linear["v_cr_kmh"]), float(linear["f_hopf_hz"])
+    if not auto_hopf:
+        return {"linear_v_kmh": v_lin, "linear_f_hz": f_lin, "auto_v_kmh": None, "pass": False,
+                "reason": "AUTO found no Hopf point"}
+    h = min(auto_hopf, key=lambda x: x["v_kmh"])
+    dv, df = h["v_kmh"] - v_lin, h["f_hz"] - f_lin
+    return {"linear_v_kmh": v_lin, "auto_v_kmh": h["v_kmh"], "diff_kmh": dv, "linear_f_hz": f_lin,
+            "auto_f_hz": h["f_hz"], "diff_hz": df,
+            "auto_all": [{"v_kmh": x["v_kmh"], "f_hz": x["f_hz"]} for x in auto_hopf],
+            "pass": bool(abs(dv) <= tol_kmh and abs(df) <= tol_hz)}
+
+
+# --------------------------------------------------------------------------- folds
+def _turn(v: np.ndarray, i: int) -> str:
+    """'min' if the branch's speed rises on both sides of point i, 'max' if it falls, '' otherwise."""
+    lo, hi = max(i - 1, 0), min(i + 1, v.size - 1)
+    if lo == i or hi == i:
+        return ""
+    if v[lo] > v[i] and v[hi] > v[i]:
+        return "min"
+    if v[lo] < v[i] and v[hi] < v[i]:
+        return "max"
+    return ""
+
+
+def auto_folds(rows: dict) -> list[dict]:
+    """AUTO's folds (``LP``) of one branch piece: speed, period, y_max, turn, stability of the neighbours."""
+    v = np.asarray(rows["v_kmh"])
+    out = []
+    for i, k in enumerate(rows["point_type"]):
+        if k == "fold":
+            out.append({"v_kmh": float(v[i]), "period_s": float(rows["period_s"][i]),
+                        "y_max_m": float(rows["y_max_m"][i]), "turn": _turn(v, i), "index": i,
+                        "branch": rows["branch"][i]})
+    return out
+
+
+def railhunt_folds(rh: dict) -> list[dict]:
+    return [{"v_kmh": float(rh["v_kmh"][i]), "period_s": float(rh["period_s"][i]), "y_max_m": float(rh["y_max_m"][i]),
+             "turn": rh["turn"][i], "index": i} for i, k in enumerate(rh["point_type"]) if k == "fold"]
+
+
+def _neutral_near(rh: dict, v_kmh: float, y_m: float) -> bool:
+    """Whether railhunt has neutral cycles (|mu| = 1, the linear-creep family inside the clearance) near (v, y)."""
+    v, y = np.asarray(rh["v_kmh"]), np.asarray(rh["y_max_m"])
+    near = (np.abs(v - v_kmh) < 0.01) & (np.abs(y - y_m) < 1e-3)
+    return bool(any(rh["stability"][i] == NEUTRAL for i in np.nonzero(near)[0]))
+
+
+def match_folds(auto: list[dict], rh: list[dict], rh_branch: dict, tol_kmh: float, tol_rel: float) -> dict:
+    """Pair every railhunt fold with AUTO's nearest (speed, period) fold; AUTO's unpaired folds explained.
+
+    An unpaired AUTO fold on railhunt's neutral family (the vertical family of the linear-creep model at
+    the Hopf speed, where ``dV/ds`` vanishes identically and its sign is rounding) is marked
+    ``on_neutral_family``; any other unpaired fold, or a railhunt fold AUTO lacks, fails the check.
+    """
+    pairs, used = [], set()
+    for f in rh:
+        cand = [(abs(a["v_kmh"] - f["v_kmh"]) + abs(a["period_s"] / f["period_s"] - 1) * 1e3, j)
+                for j, a in enumerate(auto) if j not in used]
+        if not cand:
+            pairs.append({"railhunt": f, "auto": None, "pass": False})
+            continue
+        _, j = min(cand)
+        used.add(j)
+        a = auto[j]
+        dv, dT = a["v_kmh"] - f["v_kmh"], a["period_s"] / f["period_s"] - 1.0
+        pairs.append({"railhunt": f, "auto": a, "diff_kmh": dv, "period_rel_diff": dT,
+                      "pass": bool(abs(dv) <= tol_kmh and abs(dT) <= tol_rel and a["turn"] == f["turn"])})
+    extra = []
+    for j, a in enumerate(auto):
+        if j not in used:
+            extra.append({**a, "on_neutral_family": _neutral_near(rh_branch, a["v_kmh"], a["y_max_m"])})
+    ok = all(p["pass"] for p in pairs) and all(e["on_neutral_family"] for e in extra)
+    return {"pairs": pairs, "auto_only": extra, "pass": bool(ok and pairs)}
+
+
+# --------------------------------------------------------------------------- points
+def _hermite(t, y0, y1, d0, d1, h):
+    t2, t3 = t * t, t * t * t
+    return ((2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * h * d0 + (-2 * t3 + 3 * t2) * y1
+            + (t3 - t2) * h * d1)
+
+
+def periods_at_speed(rh: dict, v_kmh: float, n_sample: int = 16) -> list[tuple[float, str | None, int]]:
+    """railhunt's cycles at speed ``v_kmh``: ``(period, stability or None, step)`` on every step that reaches it.
+
+    Each step ``k -> k + 1`` is the cubic Hermite curve through its end points with the end tangents
+    (speed and period against arclength); the stability is the steps' common one (None where it
+    changes within the step or a point is neutral).
+    """
+    v, T, s = (np.asarray(rh[k], dtype=float) for k in ("v_kmh", "period_s", "s"))
+    dv, dT = np.asarray(rh["dv_ds"], dtype=float), np.asarray(rh["dT_ds"], dtype=float)
+    out = []
+    grid = np.linspace(0.0, 1.0, n_sample + 1)
+    for k in range(v.size - 1):
+        h = s[k + 1] - s[k]
+        if h <= 0:
+            continue
+        g = _hermite(grid, v[k], v[k + 1], dv[k], dv[k + 1], h) - v_kmh
+        for j in np.nonzero(np.sign(g[:-1]) * np.sign(g[1:]) <= 0)[0]:
+            if (g[j] == 0 and j > 0) or (g[j + 1] == 0 and j + 1 == n_sample and k < v.size - 2):
+                continue  # a root on a sample (or on the next step's first point) is found once
+            t = grid[j] if g[j] == 0 else (grid[j + 1] if g[j + 1] == 0 else brentq(
+                lambda x: _hermite(x, v[k], v[k + 1], dv[k], dv[k + 1], h) - v_kmh, grid[j], grid[j + 1],
+                xtol=1e-14))
+            st_a, st_b = rh["stability"][k], rh["stability"][k + 1]
+            stab = st_a if (st_a == st_b and st_a != NEUTRAL) else None
+            out.append((float(_hermite(t, T[k], T[k + 1], dT[k], dT[k + 1], h)), stab, k))
+    return out
+
+
+def compare_points(auto_rows: dict, rh: dict, tol_rel: float, skip_kinds=("fold", "hopf")) -> dict:
+    """Every AUTO point against railhunt at the same speed: period (nearest railhunt cycle) and stability."""
+    n = len(auto_rows["v_kmh"])
+    worst, n_T, n_st, bad_st, outside, at_change = 0.0, 0, 0, [], 0, 0
+    worst_at = None
+    for i in range(n):
+        if auto_rows["point_type"][i] in skip_kinds:
+            continue
+        va, Ta = float(auto_rows["v_kmh"][i]), float(auto_rows["period_s"][i])
+        cands = periods_at_speed(rh, va)
+        if not cands:
+            outside += 1
+            continue
+        T, stab, k = min(cands, key=lambda c: abs(c[0] - Ta))
+        d = Ta / T - 1.0
+        n_T += 1
+        if abs(d) > abs(worst):
+            worst, worst_at = d, {"v_kmh": va, "period_auto_s": Ta, "period_railhunt_s": T}
+        if stab is None:
+            at_change += 1
+            continue
+        n_st += 1
+        if (stab == STABLE) != bool(auto_rows["stable"][i]):
+            bad_st.append({"v_kmh": va, "period_s": Ta, "auto": "stable" if auto_rows["stable"][i] else "unstable",
+                           "railhunt": stab, "railhunt_step": k})
+    return {"n_auto_points": n, "n_period_compared": n_T, "max_period_rel_diff": worst, "worst": worst_at,
+            "n_outside_railhunt_branch": outside, "n_stability_compared": n_st,
+            "n_not_compared_neutral_or_change": at_change, "stability_disagreements": bad_st,
+            "pass": bool(n_T > 0 and abs(worst) <= tol_rel and not bad_st)}
+
+
+# --------------------------------------------------------------------------- convergence in the width
+def fit_limit(widths, values) -> dict | None:
+    """``v(w) = v0 + a w^q`` through the folds at three or more widths (least squares); None with fewer.
+
+    The exponent is fitted too: how fast the smoothing's error vanishes depends on how the cycles
+    cross the blend (transversally: ``q = 2``; grazing at the blend: a fractional power).
+    """
+    w, v = np.asarray(widths, dtype=float), np.asarray(values, dtype=float)
+    ok = np.isfinite(v) & (w > 0)
+    w, v = w[ok], v[ok]
+    if w.size < 3:
+        return None
+    x = np.log(w / w.max())
+
+    def res(z):
+        return z[0] + z[1] * np.exp(z[2] * x) - v
+
+    i0 = np.argmin(w)
+    z0 = [v[i0], v[np.argmax(w)] - v[i0], 1.5]
+    sol = least_squares(res, z0, method="lm", xtol=1e-15, ftol=1e-15)
+    v0, a, q = sol.x
+    return {"limit_kmh": float(v0), "exponent": float(q), "coefficient_kmh": float(a), "w_ref_m": float(w.max()),
+            "residual_max_kmh": float(np.max(np.abs(sol.fun))), "n_widths": int(w.size),
+            "form": "v(w) = limit + coefficient * (w / w_ref)^exponent"}
+
+
+def lowest_fold(folds: list[dict]) -> dict | None:
+    low = [f for f in folds if f["turn"] == "min"]
+    return min(low, key=lambda f: f["v_kmh"]) if low else None
+
+
+# --------------------------------------------------------------------------- one case
+def summarize(case: str, creep: str, linear: dict, orbits: dict, jobs: list[dict], cfg: dict) -> dict:
+    """crosscheck.json of one case and creep law from its per-width jobs (see docs/crosscheck.md)."""
+    tol = cfg["tolerances"]
+    jobs = sorted(jobs, key=lambda j: -j["width_m"])
+    w_cmp = float(cfg["compare_width_m"])
+    per_width, conv = [], []
+    for j in jobs:
+        rh, au = j["railhunt"], j["auto"]
+        a_folds = [f for piece in au["pieces"] for f in auto_folds(piece["rows"])]
+        r_folds = railhunt_folds(rh)
+        fm = match_folds(a_folds, r_folds, rh, tol["fold_kmh"], tol["period_rel"])
+        pts = [compare_points(piece["rows"], rh, tol["period_rel"]) for piece in au["pieces"]]
+        pt = {"n_auto_points": sum(p["n_auto_points"] for p in pts),
+              "n_period_compared": sum(p["n_period_compared"] for p in pts),
+              "max_period_rel_diff": max((p["max_period_rel_diff"] for p in pts), key=abs, default=0.0),
+              "n_stability_compared": sum(p["n_stability_compared"] for p in pts),
+              "n_not_compared_neutral_or_change": sum(p["n_not_compared_neutral_or_change"] for p in pts),
+              "n_outside_railhunt_branch": sum(p["n_outside_railhunt_branch"] for p in pts),
+              "stability_disagreements": [d for p in pts for d in p["stability_disagreements"]],
+              "pass": all(p["pass"] for p in pts)}
+        la, lr = lowest_fold(a_folds), lowest_fold(r_folds)
+        conv.append({"width_m": j["width_m"], "auto_fold_kmh": la["v_kmh"] if la else None,
+                     "railhunt_fold_kmh": lr["v_kmh"] if lr else None,
+                     "diff_kmh": (la["v_kmh"] - lr["v_kmh"]) if la and lr else None,
+                     "auto_period_s": la["period_s"] if la else None,
+                     "railhunt_period_s": lr["period_s"] if lr else None})
+        per_width.append({"width_m": j["width_m"], "folds": fm, "points": pt, "timing": j["timing"],
+                          "auto_end": [p["end"] for p in au["pieces"]], "auto_restarts": au["restarts"],
+                          "railhunt_end": rh["end"], "auto_settings": au["settings"],
+                          "hopf": hopf_comparison(au["hopf_points"], linear, tol["hopf_kmh"], tol["hopf_hz"])})
+    cmp_job = min(per_width, key=lambda x: abs(x["width_m"] - w_cmp))
+    exact = orbits.get("v_nl_kmh")
+    fit = fit_limit([c["width_m"] for c in conv], [c["auto_fold_kmh"] for c in conv])
+    fit_rh = fit_limit([c["width_m"] for c in conv], [c["railhunt_fold_kmh"] for c in conv])
+    convergence = {"exact_fold_kmh": exact, "exact_source": "railhunt orbits stage (flange_width = 0), lowest fold",
+                   "rows": conv, "auto_fit": fit, "railhunt_fit": fit_rh,
+                   "auto_limit_minus_exact_kmh": (fit["limit_kmh"] - exact) if (fit and exact is not None) else None}
+    checks = [
+        {"item": "Hopf speed, AUTO - linear stage", "value": cmp_job["hopf"].get("diff_kmh"), "unit": "km/h",
+         "tolerance": tol["hopf_kmh"], "pass": all(abs(w["hopf"].get("diff_kmh") or np.inf) <= tol["hopf_kmh"]
+                                                    for w in per_width)},
+        {"item": "Hopf frequency, AUTO - linear stage", "value": cmp_job["hopf"].get("diff_hz"), "unit": "Hz",
+         "tolerance": tol["hopf_hz"], "pass": all(abs(w["hopf"].get("diff_hz") or np.inf) <= tol["hopf_hz"]
+                                                  for w in per_width)},
+    ]
+    for w in per_width:
+        pairs = w["folds"]["pairs"]
+        checks.append({"item": f"folds, same width {w['width_m']:.0e} m (AUTO - railhunt)", "unit": "km/h",
+                       "value": max((p.get("diff_kmh") or 0.0 for p in pairs), key=abs, default=None),
+                       "tolerance": tol["fold_kmh"], "pass": w["folds"]["pass"]})
+        checks.append({"item": f"periods at equal speed, width {w['width_m']:.0e} m (relative)", "unit": "1",
+                       "value": w["points"]["max_period_rel_diff"], "tolerance": tol["period_rel"],
+                       "pass": bool(w["points"]["n_period_compared"] > 0
+                                    and abs(w["points"]["max_period_rel_diff"]) <= tol["period_rel"])})
+        checks.append({"item": f"Floquet stability, width {w['width_m']:.0e} m (disagreeing points)", "unit": "points",
+                       "value": len(w["points"]["stability_disagreements"]), "tolerance": 0,
+                       "pass": bool(w["points"]["n_stability_compared"] > 0
+                                    and not w["points"]["stability_disagreements"])})
+    return {
+        "case": case, "creep": creep, "tolerances": tol, "compare_width_m": cmp_job["width_m"],
+        "hopf": cmp_job["hopf"], "widths": per_width, "convergence": convergence,
+        "timing": {**cmp_job["timing"], "width_m": cmp_job["width_m"],
+                   "note": "measured in one job, AUTO after railhunt on the same branch (Hopf point to the stop "
+                           "speed); wall and CPU ratio AUTO / railhunt"},
+        "checks": checks, "passed": bool(all(c["pass"] for c in checks)),
+    }
+
+
+# --------------------------------------------------------------------------- tables
+#: columns of auto/branch.csv and auto/railhunt.csv (one row per point, every width)
+AUTO_COLUMNS = ("width_m", "v_kmh", "period_s", "y_max_m", "stable", "max_abs_multiplier", "point_type", "branch")
+RAILHUNT_COLUMNS = AUTO_COLUMNS
+
+
+def auto_table(jobs: list[dict]) -> list[dict]:
+    """AUTO's points of every width job as rows (branch: ``hopf``, or ``restart<k>`` after a restart)."""
+    rows = []
+    for j in sorted(jobs, key=lambda j: -j["width_m"]):
+        for piece in j["auto"]["pieces"]:
+            r = piece["rows"]
+            for i in range(len(r["v_kmh"])):
+                rows.append({"width_m": j["width_m"], **{k: r[k][i] for k in AUTO_COLUMNS[1:]}})
+    return rows
+
+
+def railhunt_table(jobs: list[dict]) -> list[dict]:
+    """railhunt's points of every width job as rows (``stable`` false for neutral cycles: see point_type)."""
+    rows = []
+    for j in sorted(jobs, key=lambda j: -j["width_m"]):
+        r = j["railhunt"]
+        for i in range(len(r["v_kmh"])):
+            rows.append({"width_m": j["width_m"], "v_kmh": r["v_kmh"][i], "period_s": r["period_s"][i],
+                         "y_max_m": r["y_max_m"][i], "stable": r["stability"][i] == STABLE,
+                         "max_abs_multiplier": r["max_abs_multiplier"][i], "point_type": r["point_type"][i],
+                         "branch": "hopf"})
+    return rows

@@ -1,0 +1,38 @@
+"""The `crosscheck` target: its DAG, and the one-line stop on a machine without AUTO-07p."""
+
+from __future__ import annotations
+
+import pytest
+
+from railhunt.crosscheck import auto as ax
+
+from .workflow_utils import scheduled_jobs, snakemake
+
+pytestmark = pytest.mark.workflow
+
+
+def test_target_stops_at_once_without_auto(tmp_path):
+    r = snakemake(tmp_path, "crosscheck", check=False, env={"AUTO_DIR": str(tmp_path / "no-auto")})
+    assert r.returncode != 0
+    lines = [ln for ln in r.output.splitlines() if "apt-get install auto-07p gfortran" in ln]
+    assert lines == ["crosscheck: AUTO-07p not found ($AUTO_DIR, or the auto-07p command): install it with "
+                     "`apt-get install auto-07p gfortran`"]
+    assert "Traceback" not in r.output
+    assert not (tmp_path / "results").exists()
+
+
+@pytest.mark.skipif(ax.missing_tools() is not None, reason=str(ax.missing_tools()))
+def test_crosscheck_dag_is_not_part_of_all_and_has_one_job_per_width(tmp_path):
+    r = snakemake(tmp_path, "-n", configfiles=())
+    assert not any(rule.startswith("crosscheck") for rule, _ in scheduled_jobs(r.output))
+    r = snakemake(tmp_path, "-n", "crosscheck", configfiles=())
+    jobs = scheduled_jobs(r.output)
+    widths = {(w["case"], w["creep"], w["width"]) for rule, w in jobs if rule == "crosscheck_width"}
+    assert len(widths) == 16 and {w for _, _, w in widths} == {"0.0001", "3e-05", "1e-05", "3e-06"}
+    assert sum(rule == "crosscheck_case" for rule, _ in jobs) == 4
+    assert sorted(w["case"] for rule, w in jobs if rule == "crosscheck_figure") == ["I", "II"]
+    # the smoke overlay: one case and creep law, one width
+    r = snakemake(tmp_path, "-n", "crosscheck")
+    jobs = scheduled_jobs(r.output)
+    assert {(w["case"], w["creep"], w["width"]) for rule, w in jobs if rule == "crosscheck_width"} == {
+        ("II", "linear", "0.0001")}
