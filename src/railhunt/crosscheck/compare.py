@@ -169,7 +169,8 @@ def fit_limit(widths, values) -> dict | None:
     """``v(w) = v0 + a w^q`` through the folds at three or more widths (least squares); None with fewer.
 
     The exponent is fitted too: how fast the smoothing's error vanishes depends on how the cycles
-    cross the blend (transversally: ``q = 2``; grazing at the blend: a fractional power).
+    cross the blend (transversally, the impulse error is ``O(w^2)``; a wheelset whose excursion just
+    reaches the blend spends ``O(sqrt(w))`` of its period there, ``O(w^1.5)``).
     """
     w, v = np.asarray(widths, dtype=float), np.asarray(values, dtype=float)
     ok = np.isfinite(v) & (w > 0)
@@ -228,8 +229,10 @@ def summarize(case: str, creep: str, linear: dict, orbits: dict, jobs: list[dict
                           "hopf": hopf_comparison(au["hopf_points"], linear, tol["hopf_kmh"], tol["hopf_hz"])})
     cmp_job = min(per_width, key=lambda x: abs(x["width_m"] - w_cmp))
     exact = orbits.get("v_nl_kmh")
-    fit = fit_limit([c["width_m"] for c in conv], [c["auto_fold_kmh"] for c in conv])
-    fit_rh = fit_limit([c["width_m"] for c in conv], [c["railhunt_fold_kmh"] for c in conv])
+    # the limit from the three smallest widths: the larger ones are not yet in the asymptotic regime
+    small = sorted(conv, key=lambda c: c["width_m"])[:3]
+    fit = fit_limit([c["width_m"] for c in small], [c["auto_fold_kmh"] for c in small])
+    fit_rh = fit_limit([c["width_m"] for c in small], [c["railhunt_fold_kmh"] for c in small])
     convergence = {"exact_fold_kmh": exact, "exact_source": "railhunt orbits stage (flange_width = 0), lowest fold",
                    "rows": conv, "auto_fit": fit, "railhunt_fit": fit_rh,
                    "auto_limit_minus_exact_kmh": (fit["limit_kmh"] - exact) if (fit and exact is not None) else None}

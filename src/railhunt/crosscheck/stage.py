@@ -52,7 +52,8 @@ def railhunt_branch(model, p, modes: dict, orbit_settings: dict, v_stop_kmh: flo
     x_eq = np.asarray(modes["x_eq"], dtype=float)
     sys_ = vehicle_system(model, p, orbit_settings, omega, label="railhunt")
     st = replace(continuation_settings(orbit_settings, v_cr), v_max_kmh=float(v_stop_kmh))
-    sh.residual(sys_, sys_.pack(x_eq, 2 * np.pi / omega, v_cr / 3.6), 4)  # compile or load the kernels first
+    T0 = 2 * np.pi / omega
+    sh.residual(sys_, sys_.pack(x_eq, T0, v_cr / 3.6), sys_.steps(T0))  # compile or load the kernels first
     t0, c0 = time.perf_counter(), time.process_time()
     start = hopf_start(sys_, v_cr / 3.6, omega, np.asarray(modes["phi"])[:, 0], x_eq,
                        float(orbit_settings["hopf_amplitude_m"]), tol=st.tol)

@@ -1,9 +1,9 @@
 """The AUTO-07p cross-check of one case: both tools' branches overlaid, and the fold against the smoothing width.
 
-One row per creep law: y_max and the period against speed at the compared width (railhunt's
-branch as lines, stable solid and unstable dashed; AUTO's points as markers, filled where AUTO
-finds the cycle stable), and the lowest fold of each tool against the width with railhunt's exact
-(unsmoothed) fold and the extrapolated limit of AUTO's folds.
+One row per creep law: y_max against speed at the compared width (railhunt's branch as lines,
+stable solid and unstable dashed; AUTO's points as markers, filled where AUTO finds the cycle
+stable), the same near the lowest fold, the period against speed, and the lowest fold of each tool
+against the width with railhunt's exact (unsmoothed) fold and the extrapolated limit of AUTO's folds.
 """
 
 from __future__ import annotations
@@ -21,11 +21,13 @@ def _at_width(t: dict, w: float) -> dict:
 
 def crosscheck_figure(case: str, entries: list[tuple[str, dict, dict, dict]]):
     """Figure of one case: ``entries`` are ``(creep, crosscheck.json, AUTO branch table, railhunt table)``."""
-    fig, axes = new_figure(len(entries), 3, figsize=(13.0, 3.6 * len(entries)), layout="constrained", squeeze=False)
+    fig, axes = new_figure(len(entries), 4, figsize=(17.0, 3.6 * len(entries)), layout="constrained", squeeze=False)
     for row, (creep, cc, au, rh) in zip(axes, entries):
         w = float(cc["compare_width_m"])
         a, r = _at_width(au, w), _at_width(rh, w)
-        for ax, q, scale, lab in ((row[0], "y_max_m", 1e3, "max $y_{w11}$ (mm)"), (row[1], "period_s", 1.0, "period (s)")):
+        for ax, q, scale, lab in ((row[0], "y_max_m", 1e3, "max $y_{w11}$ (mm)"),
+                                  (row[1], "y_max_m", 1e3, "max $y_{w11}$ (mm), near the lowest fold"),
+                                  (row[2], "period_s", 1.0, "period (s)")):
             draw_branches(ax, r, q, color="k", label="railhunt (shooting)")
             st = np.asarray(a["stable"]).astype(bool)
             v, y = np.asarray(a["v_kmh"], dtype=float), np.asarray(a[q], dtype=float) * scale
@@ -35,13 +37,24 @@ def crosscheck_figure(case: str, entries: list[tuple[str, dict, dict, dict]]):
             ax.plot(v[fold], y[fold], "v", ms=7, color="tab:red", label="AUTO fold (LP)")
             ax.set_xlabel("speed (km/h)")
             ax.set_ylabel(lab)
+        folds = [f["auto"] for wd in cc["widths"] if wd["width_m"] == cc["compare_width_m"]
+                 for f in wd["folds"]["pairs"] if f.get("auto")]
+        if folds:
+            f = min(folds, key=lambda x: x["v_kmh"])
+            vv = np.r_[np.asarray(a["v_kmh"], dtype=float), np.asarray(r["v_kmh"], dtype=float)]
+            yy = np.r_[np.asarray(a["y_max_m"], dtype=float), np.asarray(r["y_max_m"], dtype=float)] * 1e3
+            near = (vv > f["v_kmh"] - 0.5) & (vv < f["v_kmh"] + 3.0) & (np.abs(yy - 1e3 * f["y_max_m"]) < 0.3)
+            row[1].set_xlim(f["v_kmh"] - 0.5, f["v_kmh"] + 3.0)
+            if near.any():
+                pad = 0.1 * (yy[near].max() - yy[near].min()) + 1e-3
+                row[1].set_ylim(yy[near].min() - pad, yy[near].max() + pad)
         h = cc["hopf"]
         row[0].set_title(f"Case {case}, {creep} creep, width {w:.0e} m: Hopf {h['auto_v_kmh']:.4f} km/h (AUTO), "
                          f"{h['linear_v_kmh']:.4f} (linear stage)", fontsize=8)
         row[0].legend(loc="best", fontsize=7)
         # the lowest fold against the width
         cv = cc["convergence"]
-        ax = row[2]
+        ax = row[3]
         ws = np.array([c["width_m"] for c in cv["rows"]], dtype=float)
         va = np.array([np.nan if c["auto_fold_kmh"] is None else c["auto_fold_kmh"] for c in cv["rows"]])
         vr = np.array([np.nan if c["railhunt_fold_kmh"] is None else c["railhunt_fold_kmh"] for c in cv["rows"]])

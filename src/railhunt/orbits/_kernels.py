@@ -215,7 +215,14 @@ def _integrate(x0, T, V, c, N, dV, rowptr, col, ev_idx, ev_lvl, ev_rate, ev_act,
     for step in range(N):
         left = h
         skip = -1  # the level just landed on (exactly): its side is the one the motion enters
+        pieces = 0
         while left > 1e-13 * h:
+            pieces += 1
+            if pieces > 64 * (ne + 1) * max(sub, 1):
+                # a trajectory that blew up crosses the levels at ever smaller fractions: stop it (non-finite)
+                for i in range(n):
+                    x[i] = np.nan
+                break
             active = False
             for e in range(ne):
                 if e != skip:
