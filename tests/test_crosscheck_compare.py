@@ -139,3 +139,26 @@ def test_summary_and_report_of_a_synthetic_case():
     assert "Checks outside tolerance" in "\n".join(report.markdown_section({("II", "linear"): bad}))
     rows = compare.auto_table(jobs)
     assert len(rows) == 3 * len(SIG) and set(rows[0]) == set(compare.AUTO_COLUMNS)
+
+
+def test_pieces_between_folds_and_exact_railhunt_cycles():
+    """AUTO's rows cut at its fold meet railhunt's piece on the same side of its fold; railhunt's cycles computed at
+    AUTO's speeds replace the interpolation, and points next to a shifted fold are left to the fold check."""
+    rh = railhunt_branch()
+    rows = auto_rows(SIG, fold_at=17)
+    plan = compare.piece_plan(len(SIG), [17], rh, 0, [0.0, 0.0])
+    assert [p["rows"] for p in plan] == [(0, 17), (17, len(SIG) - 1)]
+    assert [(p["steps"].start, p["steps"].stop) for p in plan] == [(0, 10), (10, 20)]
+    res = compare.compare_points(rows, rh, TOL["period_rel"], plan)
+    assert res["pass"] and abs(res["max_period_rel_diff"]) < 1e-12
+    # railhunt's own cycles at AUTO's speeds: their periods and stability are used where given
+    exact = {"period_s": [None] * len(SIG), "stability": [None] * len(SIG)}
+    exact["period_s"][5], exact["stability"][5] = rows["period_s"][5] * (1 - 2e-4), "unstable"
+    exact["period_s"][30], exact["stability"][30] = rows["period_s"][30], "unstable"  # AUTO says stable here
+    res = compare.compare_points(rows, rh, TOL["period_rel"], plan, exact)
+    assert res["n_railhunt_exact"] == 2 and res["max_period_rel_diff"] == pytest.approx(2e-4, rel=1e-3)
+    assert [d["v_kmh"] for d in res["stability_disagreements"]] == [pytest.approx(rows["v_kmh"][30])]
+    # a fold 0.01 km/h apart: the points where dT/dv times that shift exceeds half the tolerance are not compared
+    shifted = compare.piece_plan(len(SIG), [17], rh, 0, [0.01, 0.01])
+    near = compare.compare_points(rows, rh, TOL["period_rel"], shifted)
+    assert near["n_near_fold"] > 0 and near["n_period_compared"] + near["n_near_fold"] == res["n_period_compared"]

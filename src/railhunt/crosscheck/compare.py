@@ -99,69 +99,123 @@ def match_folds(auto: list[dict], rh: list[dict], rh_branch: dict, tol_kmh: floa
 
 
 # --------------------------------------------------------------------------- points
-def _hermite(t, y0, y1, d0, d1, h):
+def hermite(t, y0, y1, d0, d1, h):
+    """The cubic Hermite curve at ``t`` in [0, 1] between values ``y0``, ``y1`` with slopes ``d0``, ``d1`` per unit
+    arclength over a step of length ``h`` (arrays allowed)."""
     t2, t3 = t * t, t * t * t
     return ((2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * h * d0 + (-2 * t3 + 3 * t2) * y1
             + (t3 - t2) * h * d1)
 
 
-def periods_at_speed(rh: dict, v_kmh: float, n_sample: int = 16) -> list[tuple[float, str | None, int]]:
-    """railhunt's cycles at speed ``v_kmh``: ``(period, stability or None, step)`` on every step that reaches it.
+def _dhermite(t, y0, y1, d0, d1, h):
+    t2 = t * t
+    return ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * h * d0 + (-6 * t2 + 6 * t) * y1 + (3 * t2 - 2 * t) * h * d1)
 
-    Each step ``k -> k + 1`` is the cubic Hermite curve through its end points with the end tangents
-    (speed and period against arclength); the stability is the steps' common one (None where it
-    changes within the step or a point is neutral).
+
+def periods_at_speed(rh: dict, v_kmh: float, steps=None, n_sample: int = 16) -> list[tuple]:
+    """railhunt's cycles at speed ``v_kmh``: ``(period, stability or None, step, dT/dv, t)`` on every step reaching it.
+
+    Each step ``k -> k + 1`` (of ``steps``, default all) is the cubic Hermite curve through its end points
+    with the end tangents (speed and period against arclength); the stability is the step's common one
+    (None where it changes within the step or a point is neutral); ``dT/dv`` the slope there (s per km/h);
+    ``t`` in [0, 1] the place on the step.
     """
     v, T, s = (np.asarray(rh[k], dtype=float) for k in ("v_kmh", "period_s", "s"))
     dv, dT = np.asarray(rh["dv_ds"], dtype=float), np.asarray(rh["dT_ds"], dtype=float)
     out = []
     grid = np.linspace(0.0, 1.0, n_sample + 1)
-    for k in range(v.size - 1):
+    ks = range(v.size - 1) if steps is None else steps
+    for k in ks:
         h = s[k + 1] - s[k]
         if h <= 0:
             continue
-        g = _hermite(grid, v[k], v[k + 1], dv[k], dv[k + 1], h) - v_kmh
+        g = hermite(grid, v[k], v[k + 1], dv[k], dv[k + 1], h) - v_kmh
         for j in np.nonzero(np.sign(g[:-1]) * np.sign(g[1:]) <= 0)[0]:
-            if (g[j] == 0 and j > 0) or (g[j + 1] == 0 and j + 1 == n_sample and k < v.size - 2):
+            if (g[j] == 0 and j > 0) or (g[j + 1] == 0 and j + 1 == n_sample and k < ks[-1]):
                 continue  # a root on a sample (or on the next step's first point) is found once
             t = grid[j] if g[j] == 0 else (grid[j + 1] if g[j + 1] == 0 else brentq(
-                lambda x: _hermite(x, v[k], v[k + 1], dv[k], dv[k + 1], h) - v_kmh, grid[j], grid[j + 1],
+                lambda x: hermite(x, v[k], v[k + 1], dv[k], dv[k + 1], h) - v_kmh, grid[j], grid[j + 1],
                 xtol=1e-14))
             st_a, st_b = rh["stability"][k], rh["stability"][k + 1]
             stab = st_a if (st_a == st_b and st_a != NEUTRAL) else None
-            out.append((float(_hermite(t, T[k], T[k + 1], dT[k], dT[k + 1], h)), stab, k))
+            dvdt = _dhermite(t, v[k], v[k + 1], dv[k], dv[k + 1], h)
+            slope = _dhermite(t, T[k], T[k + 1], dT[k], dT[k + 1], h) / dvdt if dvdt != 0 else np.inf
+            out.append((float(hermite(t, T[k], T[k + 1], dT[k], dT[k + 1], h)), stab, k, float(slope), float(t)))
     return out
 
 
-def compare_points(auto_rows: dict, rh: dict, tol_rel: float, skip_kinds=("fold", "hopf")) -> dict:
-    """Every AUTO point against railhunt at the same speed: period (nearest railhunt cycle) and stability."""
+def _pieces(n: int, splits) -> list[tuple[int, int]]:
+    """Index ranges ``[a, b]`` of a branch of ``n`` points cut at ``splits`` (the cut point belongs to both)."""
+    cuts = [0] + sorted(i for i in splits if 0 < i < n - 1) + [n - 1]
+    return list(zip(cuts[:-1], cuts[1:]))
+
+
+def match_point(rh: dict, v_kmh: float, period_s: float, steps) -> tuple | None:
+    """railhunt's cycle matching an AUTO point: the candidate of :func:`periods_at_speed` on ``steps`` nearest in period."""
+    cands = periods_at_speed(rh, v_kmh, steps=steps)
+    return min(cands, key=lambda c: abs(c[0] - period_s)) if cands else None
+
+
+def piece_plan(n_rows: int, splits, rh: dict, first: int, shifts) -> list[dict]:
+    """Which railhunt steps each stretch of an AUTO run meets: AUTO's rows cut at its paired folds ``splits``,
+    railhunt's points at its folds; the m-th stretch meets railhunt's piece ``first + m`` (or none)."""
+    rh_pieces = _pieces(len(rh["v_kmh"]), [i for i, k in enumerate(rh["point_type"]) if k == "fold"])
+    plan = []
+    for m, (a0, a1) in enumerate(_pieces(n_rows, splits)):
+        r = first + m
+        plan.append({"rows": (a0, a1), "steps": range(*rh_pieces[r]) if r < len(rh_pieces) else None,
+                     "shift_kmh": shifts[r] if r < len(shifts) else 0.0})
+    return plan
+
+
+def compare_points(auto_rows: dict, rh: dict, tol_rel: float, plan: list[dict] | None = None, exact: dict | None = None,
+                   skip_kinds=("fold", "hopf")) -> dict:
+    """Every AUTO point against railhunt at the same speed on the same piece of branch: period and stability.
+
+    ``plan`` (:func:`piece_plan`; default: one piece each, no folds) says which railhunt steps each AUTO
+    row meets, so that the speed is monotone on the piece. railhunt's period and stability there are
+    ``exact`` (cycles computed by railhunt at AUTO's speeds, :func:`railhunt.crosscheck.stage.railhunt_at`:
+    ``period_s`` and ``stability`` per row, None where not computed) or else the cubic Hermite
+    interpolation of its steps. ``shift_kmh`` of a piece is the larger speed difference of the folds that
+    bound it: where railhunt's slope ``dT/dv`` times that shift exceeds half the period tolerance (within a
+    few hundredths of a km/h of a fold, where the period at equal speed measures the fold's offset, which is
+    compared on its own), the period is not compared.
+    """
     n = len(auto_rows["v_kmh"])
-    worst, n_T, n_st, bad_st, outside, at_change = 0.0, 0, 0, [], 0, 0
-    worst_at = None
-    for i in range(n):
-        if auto_rows["point_type"][i] in skip_kinds:
-            continue
-        va, Ta = float(auto_rows["v_kmh"][i]), float(auto_rows["period_s"][i])
-        cands = periods_at_speed(rh, va)
-        if not cands:
-            outside += 1
-            continue
-        T, stab, k = min(cands, key=lambda c: abs(c[0] - Ta))
-        d = Ta / T - 1.0
-        n_T += 1
-        if abs(d) > abs(worst):
-            worst, worst_at = d, {"v_kmh": va, "period_auto_s": Ta, "period_railhunt_s": T}
-        if stab is None:
-            at_change += 1
-            continue
-        n_st += 1
-        if (stab == STABLE) != bool(auto_rows["stable"][i]):
-            bad_st.append({"v_kmh": va, "period_s": Ta, "auto": "stable" if auto_rows["stable"][i] else "unstable",
-                           "railhunt": stab, "railhunt_step": k})
-    return {"n_auto_points": n, "n_period_compared": n_T, "max_period_rel_diff": worst, "worst": worst_at,
-            "n_outside_railhunt_branch": outside, "n_stability_compared": n_st,
-            "n_not_compared_neutral_or_change": at_change, "stability_disagreements": bad_st,
-            "pass": bool(n_T > 0 and abs(worst) <= tol_rel and not bad_st)}
+    plan = plan or [{"rows": (0, n - 1), "steps": range(len(rh["v_kmh"]) - 1), "shift_kmh": 0.0}]
+    worst, worst_at, n_T, n_st, bad_st, outside, at_change, near_fold, n_exact = 0.0, None, 0, 0, [], 0, 0, 0, 0
+    for piece in plan:
+        a0, a1 = piece["rows"]
+        for i in range(a0, a1 + 1):
+            if auto_rows["point_type"][i] in skip_kinds:
+                continue
+            va, Ta = float(auto_rows["v_kmh"][i]), float(auto_rows["period_s"][i])
+            c = match_point(rh, va, Ta, piece["steps"]) if piece["steps"] is not None else None
+            if c is None:
+                outside += 1
+                continue
+            T, stab, k, slope, _ = c
+            if exact is not None and exact["period_s"][i] is not None:
+                T, stab, n_exact = exact["period_s"][i], exact["stability"][i], n_exact + 1
+                stab = None if stab == NEUTRAL else stab
+            d = Ta / T - 1.0
+            if abs(slope) * piece["shift_kmh"] > 0.5 * tol_rel * T:
+                near_fold += 1
+            else:
+                n_T += 1
+                if abs(d) > abs(worst):
+                    worst, worst_at = d, {"v_kmh": va, "period_auto_s": Ta, "period_railhunt_s": T}
+            if stab is None:
+                at_change += 1
+                continue
+            n_st += 1
+            if (stab == STABLE) != bool(auto_rows["stable"][i]):
+                bad_st.append({"v_kmh": va, "period_s": Ta, "auto": "stable" if auto_rows["stable"][i] else "unstable",
+                               "railhunt": stab, "railhunt_step": k})
+    return {"n_auto_points": n, "n_period_compared": n_T, "n_railhunt_exact": n_exact, "max_period_rel_diff": worst,
+            "worst": worst_at, "n_near_fold": near_fold, "n_outside_railhunt_branch": outside,
+            "n_stability_compared": n_st, "n_not_compared_neutral_or_change": at_change,
+            "stability_disagreements": bad_st, "pass": bool(n_T > 0 and abs(worst) <= tol_rel and not bad_st)}
 
 
 # --------------------------------------------------------------------------- convergence in the width
@@ -191,6 +245,29 @@ def fit_limit(widths, values) -> dict | None:
             "form": "v(w) = limit + coefficient * (w / w_ref)^exponent"}
 
 
+def plans(au: dict, rh: dict, fm: dict) -> dict[str, list[dict]]:
+    """:func:`piece_plan` of every AUTO run (the Hopf start and the restarts) against railhunt's branch."""
+    rh_folds = [i for i, k in enumerate(rh["point_type"]) if k == "fold"]
+    shift = {p["railhunt"]["index"]: abs(p["diff_kmh"]) for p in fm["pairs"] if p.get("auto")}
+    bounds = [None] + rh_folds + [None]
+    shifts = [max([shift.get(b, 0.0) for b in (lo, hi) if b is not None] or [0.0])
+              for lo, hi in zip(bounds[:-1], bounds[1:])]
+    restarts = {f"restart{k + 1}": r["from_railhunt_point"] for k, r in enumerate(au["restarts"])}
+    out = {}
+    for piece in au["pieces"]:
+        name = piece["name"]
+        splits = [p["auto"]["index"] for p in fm["pairs"] if p.get("auto") and p["auto"]["branch"] == name]
+        first = sum(1 for i in rh_folds if i < restarts[name]) if name in restarts else 0
+        out[name] = piece_plan(len(piece["rows"]["v_kmh"]), splits, rh, first, shifts)
+    return out
+
+
+def fold_match(au: dict, rh: dict, tol: dict) -> dict:
+    """:func:`match_folds` of all AUTO runs of a job against railhunt's folds."""
+    a_folds = [f for piece in au["pieces"] for f in auto_folds(piece["rows"])]
+    return match_folds(a_folds, railhunt_folds(rh), rh, tol["fold_kmh"], tol["period_rel"])
+
+
 def lowest_fold(folds: list[dict]) -> dict | None:
     low = [f for f in folds if f["turn"] == "min"]
     return min(low, key=lambda f: f["v_kmh"]) if low else None
@@ -207,11 +284,15 @@ def summarize(case: str, creep: str, linear: dict, orbits: dict, jobs: list[dict
         rh, au = j["railhunt"], j["auto"]
         a_folds = [f for piece in au["pieces"] for f in auto_folds(piece["rows"])]
         r_folds = railhunt_folds(rh)
-        fm = match_folds(a_folds, r_folds, rh, tol["fold_kmh"], tol["period_rel"])
-        pts = [compare_points(piece["rows"], rh, tol["period_rel"]) for piece in au["pieces"]]
+        fm = fold_match(au, rh, tol)
+        pl = plans(au, rh, fm)
+        pts = [compare_points(piece["rows"], rh, tol["period_rel"], pl[piece["name"]], piece.get("railhunt_at"))
+               for piece in au["pieces"]]
         pt = {"n_auto_points": sum(p["n_auto_points"] for p in pts),
               "n_period_compared": sum(p["n_period_compared"] for p in pts),
               "max_period_rel_diff": max((p["max_period_rel_diff"] for p in pts), key=abs, default=0.0),
+              "n_near_fold": sum(p["n_near_fold"] for p in pts),
+              "n_railhunt_exact": sum(p["n_railhunt_exact"] for p in pts),
               "n_stability_compared": sum(p["n_stability_compared"] for p in pts),
               "n_not_compared_neutral_or_change": sum(p["n_not_compared_neutral_or_change"] for p in pts),
               "n_outside_railhunt_branch": sum(p["n_outside_railhunt_branch"] for p in pts),

@@ -9,7 +9,9 @@
    points, then the cycles from the critical Hopf point (IPS=2, orthogonal collocation) over the
    same speed range, with folds and Floquet multipliers;
 3. where AUTO stops without convergence (``MX``) before the end, a restart from railhunt's own
-   cycle a few points farther along the branch (AUTO's ``dat`` start), up to ``max_restarts``.
+   cycle a few points farther along the branch (AUTO's ``dat`` start), up to ``max_restarts``;
+4. railhunt's own cycles at the speeds of AUTO's points (:func:`railhunt_at`), so that periods and
+   stability are compared between computed cycles, not against an interpolation.
 
 Both tools run in the same process one after the other, so their times (wall and CPU) form a
 ratio measured under the same load. The result is a plain dict (the job's JSON).
@@ -30,7 +32,7 @@ from ..orbits.start import hopf_start
 from ..orbits.system import vehicle_system
 from ..params import P_INDEX
 from . import auto as ax
-from . import driver
+from . import compare, driver
 from . import problem as pb
 
 EQUATION = "veh"
@@ -87,6 +89,40 @@ def branch_arrays(sys_, br, neutral_tol: float) -> dict:
         "dv_ds": [float(q.tau[n + 1] * sys_.V_scale * 3.6) for q in pts],
         "dT_ds": [float(q.tau[n] * sys_.T_scale) for q in pts],
     }
+
+
+def railhunt_at(rh: dict, rows: dict, plan: list[dict], tol: float, neutral_tol: float,
+                skip_kinds=("fold", "hopf")) -> dict:
+    """railhunt's own cycles at the speeds of AUTO's points (``rows``), each on the piece of its branch that
+    :func:`.compare.piece_plan` assigns: a shooting solve at fixed speed from the cubic Hermite interpolation
+    of railhunt's step there (all unknowns), its period and Floquet stability. None where the solve fails
+    (the comparison then interpolates)."""
+    sys_, pts, s = rh["system"], rh["branch"].points, np.asarray(rh["s"])
+    n = len(rows["v_kmh"])
+    out = {"period_s": [None] * n, "stability": [None] * n}
+    r = sh.unit_row(sys_, -1)
+    for piece in plan:
+        if piece["steps"] is None:
+            continue
+        for i in range(piece["rows"][0], piece["rows"][1] + 1):
+            if rows["point_type"][i] in skip_kinds:
+                continue
+            c = compare.match_point(rh, float(rows["v_kmh"][i]), float(rows["period_s"][i]), piece["steps"])
+            if c is None:
+                continue
+            k, t = c[2], c[4]
+            a, b, h = pts[k], pts[k + 1], s[k + 1] - s[k]
+            guess = compare.hermite(t, a.u, b.u, a.tau, b.tau, h)
+            V = float(rows["v_kmh"][i]) / 3.6
+            try:
+                cyc = sh.correct(sys_, guess, r, V / sys_.V_scale, N=sys_.steps(guess[-2] * sys_.T_scale), tol=tol,
+                                 max_iter=20, max_step=max(2.0 * h, 0.05))
+                mu = sh.floquet(sys_, cyc).max_abs
+            except (sh.ShootingError, np.linalg.LinAlgError):
+                continue
+            out["period_s"][i] = cyc.T
+            out["stability"][i] = "stable" if mu < 1 - neutral_tol else ("unstable" if mu > 1 + neutral_tol else "neutral")
+    return out
 
 
 # --------------------------------------------------------------------------- AUTO
@@ -203,6 +239,16 @@ def run_width(model, p, modes: dict, orbit_settings: dict, cfg: dict, width: flo
     prob = auto_problem(model.creep, p, modes, width, v_cr + float(cfg["hopf_window_kmh"][0]),
                         float(orbit_settings["scales"]["position_m"]))
     au = auto_branches(workdir, auto_log, prob, v_cr, cfg, rh, log)
+    # railhunt's cycles at AUTO's speeds (after the timing: the comparison's own cost)
+    t0 = time.perf_counter()
+    tol = {"fold_kmh": np.inf, "period_rel": np.inf}  # pairing only: the checks are made in the comparison
+    pl = compare.plans(au, rh, compare.fold_match(au, rh, tol))
+    st = continuation_settings(settings, v_cr)
+    for piece in au["pieces"]:
+        piece["railhunt_at"] = railhunt_at(rh, piece["rows"], pl[piece["name"]], st.tol, st.neutral_tol)
+    got = sum(v is not None for piece in au["pieces"] for v in piece["railhunt_at"]["period_s"])
+    log.info("railhunt's cycles at %d of AUTO's %d speeds in %.1f s", got,
+             sum(len(p["rows"]["v_kmh"]) for p in au["pieces"]), time.perf_counter() - t0)
     rh_out = {k: v for k, v in rh.items() if k not in ("system", "branch")}
     timing = {"auto_wall_s": au.pop("wall_s"), "auto_cpu_s": au.pop("cpu_s"), "railhunt_wall_s": rh_out.pop("wall_s"),
               "railhunt_cpu_s": rh_out.pop("cpu_s"), "auto_points": sum(x["n_points"] for x in au["pieces"]),
