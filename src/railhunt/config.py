@@ -638,6 +638,26 @@ def _check_variants(cfg: dict) -> None:
     variants.check(cfg)
 
 
+def _check_crosscheck(cfg: dict) -> None:
+    par = cfg.get("parameters", {})
+    fw, dl = (par.get(k, {}).get("value") for k in ("flange_width", "delta"))
+    if isinstance(fw, (int, float)) and isinstance(dl, (int, float)) and not fw < dl:
+        raise _err("parameters.flange_width.value", fw, f"must be < delta = {dl!r} (the two flanges' blends would overlap)")
+    cc = cfg.get("crosscheck")
+    if not cc:
+        return
+    for case, _ in cc["combinations"]:
+        if case not in cfg.get("cases", {}):
+            raise _err("crosscheck.combinations", case, "not a case defined under 'cases'")
+    if not any(math.isclose(cc["compare_width_m"], w, rel_tol=1e-9) for w in cc["widths_m"]):
+        raise _err("crosscheck.compare_width_m", cc["compare_width_m"], f"not among crosscheck.widths_m = {cc['widths_m']!r}")
+    if isinstance(dl, (int, float)) and max(cc["widths_m"]) >= dl:
+        raise _err("crosscheck.widths_m", cc["widths_m"], f"every width must be < delta = {dl!r}")
+    lo, hi = cc["speed_window_kmh"]
+    if not lo < 0 < hi:
+        raise _err("crosscheck.speed_window_kmh", [lo, hi], "must contain 0 (the Hopf point)")
+
+
 def semantic_checks(cfg: dict, check_files: bool = True) -> None:
     """Cross-key checks a JSON schema cannot express (``cfg`` has passed the schema, defaults filled)."""
     for key in ("linear.rootlocus_kmh", "expansion.modes_kmh"):
@@ -651,3 +671,4 @@ def semantic_checks(cfg: dict, check_files: bool = True) -> None:
     _check_steps(cfg)
     _check_initial(cfg, check_files)
     _check_variants(cfg)
+    _check_crosscheck(cfg)
