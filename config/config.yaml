@@ -1,10 +1,11 @@
 # railhunt: full reproduction of Kim & Seok (2010), J. Sound Vib. 329:4017.
-# Every parameter carries its provenance tag (see ../shared/parameters.md):
+# Every parameter carries its provenance tag (values and sources: docs/parameters.md):
 #   paper   printed in Kim & Seok (2010)
 #   zhai    high-speed passenger car of W. Zhai, Vehicle-Track Coupled Dynamics
 #   std     standard value for standard-gauge high-speed stock
 #   derived computed from other values (the formula is in `note` or in railhunt.params)
 #   calib   the one calibrated value (railhunt calibrate)
+#   ident   fitted by the identification study (config/identified/, never in this baseline)
 # Units are SI; stiffness and damping are per element (one axle box, one side).
 # Validated against workflow/schemas/config.schema.yaml.
 
@@ -216,3 +217,44 @@ validate:                    # the asymptotic branches against direct integratio
     creep: heuristic
     speeds_kmh: [525.5, 550.0]        # the speeds of the paper's Table 1
     paper_range_kmh: [480.0, 641.0]   # the paper's nonlinear and linear critical speeds around them (issue 5)
+
+identify:                    # which vehicle did the paper compute? (target `identify`; docs/parameters.md)
+  # The only fitted numbers: the paper's linear-creep critical speeds (keys of railhunt.published).
+  targets: [v_cr/I/linear, v_cr/II/linear]
+  # Predicted for every solution by the linear stage (the nonlinear numbers come from the pipeline runs).
+  predictions: [v_cr/I/heuristic, v_cr/II/heuristic]
+  # The free parameters: every unprinted one that enters the linear critical speed, each group one number in a
+  # physical range (sources in docs/parameters.md); log scale for stiffnesses and conicity.
+  free:
+    K_px:     {range: [5.0e+6, 40.0e+6], scale: log}
+    K_py:     {range: [0.5e+6, 10.0e+6], scale: log}
+    K_pz:     {range: [0.3e+6, 2.0e+6], scale: log}
+    K_sx:     {range: [0.1e+6, 1.0e+6], scale: log}
+    K_sy:     {range: [0.1e+6, 0.6e+6], scale: log}
+    K_sz:     {range: [0.2e+6, 1.0e+6], scale: log}
+    r_0:      {range: [0.40, 0.46]}
+    L_c:      {range: [8.0, 9.5]}
+    L_t:      {keys: [L_t1, L_t2], range: [1.0, 1.5]}
+    b_t:      {keys: [b_t1, b_t2, b_t3, b_t4], range: [0.9, 1.1]}
+    b_c:      {keys: [b_c1, b_c2, b_c3, b_c4], range: [0.9, 1.3]}
+    h:        {range: [0.9, 1.5]}
+    h_0:      {range: [0.1, 0.5]}
+    h_G:      {range: [0.0, 0.3]}
+    conicity: {range: [0.01, 0.3], scale: log}
+    k_creep:  {range: [0.5, 1.0]}
+  n_starts: 32               # start points: the baseline, then a scrambled Sobol' sequence
+  chunks: 2                  # jobs the starts are split into
+  seed: 2010
+  tol_kmh: 0.01              # a solution reproduces each target within this
+  max_nfev: 60               # residual evaluations per start and homotopy step
+  homotopy_steps: 4          # the goal moves from the start's own speeds to the targets in this many steps
+  window_kmh: {start: 60.0, stop: 1200.0, step: 20.0}   # where critical speeds are searched
+  distinct_rms: 0.05         # solutions closer than this (RMS over unit coordinates) count as one
+  runs: [id1, id2, id3, id4] # frozen solutions (config/identified/<name>.yaml) run through the whole pipeline
+  report: true               # the report (and `all`) include the fit, the runs' predictions and the v_nl sensitivity
+  sensitivity:               # one-at-a-time v_cr and v_nl (bisection) sensitivity to every unprinted parameter
+    step_of_range: 0.1       # each group moved by a tenth of its range
+    extra:                   # not in the fit (they leave the linear speeds unchanged), but in the sensitivity
+      K_ry:  {range: [5.0e+6, 50.0e+6], scale: log}
+      delta: {range: [5.0e-3, 12.0e-3]}
+      mu:    {range: [0.15, 0.45]}

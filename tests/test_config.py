@@ -11,7 +11,7 @@ import yaml
 from railhunt import config, params, paths
 from railhunt.params import ConfigError
 
-#: provenance tags as ../shared/parameters.md gives them (a sample of each kind)
+#: provenance tags as docs/parameters.md gives them (a sample of each kind)
 EXPECTED_TAGS = {
     "m_c": "paper", "I_wy": "paper", "K_px": "zhai", "K_sz": "zhai", "C_py": "zhai", "r_0": "zhai", "L_c": "zhai",
     "a": "std", "h_G": "std", "conicity": "std", "mu": "std", "K_ry": "std", "delta": "std",

@@ -36,7 +36,7 @@ def test_all_eigenvalues_stable_at_low_speed(model, cfg, case, v_kmh):
 
 
 def test_shipped_config_is_calibrated_to_377_kmh(hopf_I):
-    """../shared/parameters.md: the one calibration target, Case I with linear creep."""
+    """docs/parameters.md: the one calibration target, Case I with linear creep."""
     assert hopf_I["summary"]["v_cr_kmh"] == pytest.approx(377.0, abs=0.5)
 
 
@@ -119,7 +119,7 @@ def test_calibration_recovers_the_shipped_factor(model_linear, cfg):
     cal = calibrate.calibrate(model_linear, cfg, grid_kmh=np.arange(300.0, 460.0, 20.0))
     assert cal.v_cr_kmh == pytest.approx(377.0, abs=0.01)
     assert cal.k_creep == pytest.approx(cfg["parameters"]["k_creep"]["value"], rel=1e-4)
-    assert 0.5 < cal.k_creep < 1.0  # ../shared/parameters.md: a value far outside would say the model differs
+    assert 0.5 < cal.k_creep < 1.0  # docs/parameters.md: a value far outside would say the model differs
 
 
 def test_heuristic_creep_lowers_the_hunting_speed_through_equilibrium_saturation(model_heuristic, p_I):

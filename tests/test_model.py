@@ -134,7 +134,7 @@ def test_static_load_path(model_linear, p_I):
     load = (g("m_c") / 4 + g("m_t") / 2 + g("m_w")) * g("g")
     # the vertical creep-force components add a little; 1e-3 relative covers them
     assert -2 * g("K_rz") * x[dofs.q_index("z_w11")] == pytest.approx(load, rel=1e-3)
-    assert load / 2 == pytest.approx(55.9e3, rel=2e-3)  # N_0 of ../shared/parameters.md
+    assert load / 2 == pytest.approx(55.9e3, rel=2e-3)  # N_0 of docs/parameters.md
 
 
 def test_tangent_track_linearisation_decouples_vertical_from_lateral(model, p_I):

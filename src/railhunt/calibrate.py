@@ -1,4 +1,4 @@
-"""The one calibrated parameter: the creep factor ``k_creep`` (../shared/parameters.md).
+"""The one calibrated parameter: the creep factor ``k_creep`` (docs/parameters.md).
 
 ``k_creep`` scales the four Kalker coefficients together. It is chosen so that
 the linear critical speed of the calibration case (Case I, linear creep) equals

@@ -142,7 +142,7 @@ def fix_phase(phi: np.ndarray, chi: np.ndarray, index: int = dofs.Y_W11) -> tupl
     """Scale a right/left pair so that ``phi[index] = 1`` (keeping ``chi^T phi = 1``).
 
     Fixing a component removes the eigensolver's arbitrary, speed-dependent phase,
-    which would corrupt anything continued in speed (../shared/DESIGN.md).
+    which would corrupt anything continued in speed.
     """
     s = phi[index]
     if abs(s) < 1e-14 * np.abs(phi).max():

@@ -2,8 +2,8 @@
 
 SI units throughout; speeds appear in km/h only at the edges (config grids, CLI,
 result files with ``_kmh`` in the key). Every parameter in the config carries a
-provenance tag (``paper``, ``zhai``, ``std``, ``derived``, ``calib``; see
-../shared/parameters.md).
+provenance tag (``paper``, ``zhai``, ``std``, ``derived``, ``calib``, ``ident``; see
+docs/parameters.md).
 """
 
 from __future__ import annotations

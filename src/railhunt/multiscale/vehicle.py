@@ -3,7 +3,7 @@
 * The principal modes (the critical pair and its shadow) are the eigenpairs of
   A(V) at the running speed, tracked continuously in V from the Hopf modes of the
   linear stage by eigenvector overlap (MAC) and normalised by fixing their y_w11
-  entry to 1 (../shared/DESIGN.md: the fixed normalisation removes the
+  entry to 1 (the fixed normalisation removes the
   eigensolver's speed-dependent phase). lambda'_p = +/- i omega(V) with
   omega(V) = Im lambda_1(V); the real parts and the offset lambda_3 - i omega go
   into the forcing (F_p = f'_p + (lambda_p - lambda'_p) xi_p), which at the Hopf
