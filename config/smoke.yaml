@@ -46,3 +46,11 @@ validate:                    # a few points, short checks
   check_s: 5.0
   sample_step_kmh: 150.0
   examples: 1
+identify:                    # the fit from two starts over the shipped ranges, no pipeline runs of its solutions
+  n_starts: 2
+  chunks: 1
+  max_nfev: 20
+  homotopy_steps: 2
+  runs: []
+  sensitivity:
+    only: [K_py, conicity, delta]

@@ -14,13 +14,40 @@ from .workflow_utils import LINEAR_TARGETS, scheduled_jobs, snakemake
 pytestmark = pytest.mark.workflow
 
 
-def test_full_dag_dry_run(tmp_path):
+def test_full_dag_dry_run(tmp_path, cfg):
+    """The default DAG: the paper run, and every identified vehicle as a run of its own sharing the paper run's
+    generated model."""
     r = snakemake(tmp_path, "-n", configfiles=())
     jobs = scheduled_jobs(r.output)
-    linear = {(w["case"], w["creep"]) for rule, w in jobs if rule == "linear"}
-    assert linear == {("I", "linear"), ("I", "heuristic"), ("II", "linear"), ("II", "heuristic")}
-    assert {w["run"] for _, w in jobs if "run" in w} == {"paper"}
-    assert sum(rule == "model" for rule, _ in jobs) == 2
+    runs = {"paper", *cfg["identify"]["runs"]}
+    assert len(runs) > 1
+    for run in runs:
+        linear = {(w["case"], w["creep"]) for rule, w in jobs if rule == "linear" and w["run"] == run}
+        assert linear == {("I", "linear"), ("I", "heuristic"), ("II", "linear"), ("II", "heuristic")}, run
+    assert {w["run"] for _, w in jobs if "run" in w} == runs
+    assert sorted(w["run"] for rule, w in jobs if rule == "model") == ["paper", "paper"]
+    assert {rule for rule, _ in jobs} >= {"identify_chunk", "identify_summary", "vnl_sensitivity", "run_summary"}
+
+
+def test_identified_runs_take_their_parameters_from_the_frozen_overlays(cfg):
+    from railhunt.identify.frozen import identified_parameters
+
+    got = identified_parameters(cfg, paths.CONFIG_DIR / "identified")
+    assert set(got) == set(cfg["identify"]["runs"])
+    for name, pars in got.items():
+        overlay = yaml.safe_load((paths.CONFIG_DIR / "identified" / f"{name}.yaml").read_text())
+        for k, e in overlay["parameters"].items():
+            assert pars[k]["value"] == e["value"] and pars[k]["source"] == "ident"
+        untouched = set(pars) - set(overlay["parameters"])
+        assert all(pars[k] == cfg["parameters"][k] for k in untouched)
+
+
+def test_a_broken_identified_overlay_stops_the_workflow(tmp_path):
+    bad = tmp_path / "runs.yaml"
+    bad.write_text(yaml.safe_dump({"identify": {"runs": ["nosuchrun"]}}))
+    r = snakemake(tmp_path, "-n", configfiles=(paths.CONFIG_DIR / "smoke.yaml", bad), check=False)
+    assert r.returncode != 0
+    assert "identify.runs: 'nosuchrun' has no overlay" in r.output and "Traceback" not in r.output
 
 
 def test_bad_config_stops_before_any_stage(tmp_path):

@@ -18,7 +18,7 @@ def fig_order():
 
 rule branches:
     input:
-        manifest="results/{run}/model/{creep}/manifest.json",
+        manifest=manifest(),
         linear="results/{run}/{case}/{creep}/linear.json",
         modes="results/{run}/{case}/{creep}/modes.npz",
         lib=MULTISCALE_LIB + MODEL_LIB + lib("branches.py", "continuation/__init__.py", "continuation/problem.py",

@@ -19,8 +19,22 @@ CASES = list(config["analysis"]["cases"])
 CREEPS = list(config["analysis"]["creep_laws"])
 
 
+try:
+    # the identified vehicles: run names with their own parameters (config/identified/<name>.yaml)
+    from railhunt.identify.frozen import identified_parameters
+
+    ID_PARAMETERS = identified_parameters(config, REPO / "config" / "identified")
+except ConfigError as _e:
+    sys.stderr.write(f"{_e}\n")
+    raise SystemExit(1)
+IDENT = config["identify"]
+ID_RUNS = list(ID_PARAMETERS)
+#: the parameter section of every run this workflow can make: the configured run and the identified vehicles
+RUN_PARAMETERS = {RUN: config["parameters"], **ID_PARAMETERS}
+
+
 wildcard_constraints:
-    run=RUN,
+    run="|".join(RUN_PARAMETERS),
     case="|".join(CASES),
     creep="linear|heuristic",
 
@@ -34,12 +48,28 @@ def lib(*modules):
     return out
 
 
+def model_run(run: str) -> str:
+    """The run whose `model` stage generates the code a run uses: an identified run shares the base run's
+    (the model depends on the source only, never on parameter values)."""
+    return RUN if run in ID_PARAMETERS else run
+
+
+def manifest(creep=None):
+    """Input function: the generated model's manifest for the job's creep law (or ``creep``)."""
+    return lambda wc: f"results/{model_run(wc.run)}/model/{creep or wc.creep}/manifest.json"
+
+
 MODEL_LIB = lib("model/symbolic.py", "model/codegen.py", "model/compiled.py", "dofs.py", "params.py")
 
 
+def run_parameters(wc):
+    """The ``parameters`` section of the run ``wc.run`` (an identified run has its own)."""
+    return RUN_PARAMETERS[wc.run]
+
+
 def case_parameters(wc):
-    """Resolved parameter values of one case: the only parameter slice a case's rules see."""
-    return rh_params.resolve(config["parameters"], config["cases"][wc.case])
+    """Resolved parameter values of one case of a run: the only parameter slice a case's rules see."""
+    return rh_params.resolve(RUN_PARAMETERS[wc.run], config["cases"][wc.case])
 
 
 def grid(spec):

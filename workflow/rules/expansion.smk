@@ -8,7 +8,7 @@ MULTISCALE_LIB = lib("multiscale/__init__.py", "multiscale/symbolic.py", "multis
 
 rule expansion:
     input:
-        manifest="results/{run}/model/{creep}/manifest.json",
+        manifest=manifest(),
         linear="results/{run}/{case}/{creep}/linear.json",
         linear_modes="results/{run}/{case}/{creep}/linear_modes.npz",
         lib=MULTISCALE_LIB + MODEL_LIB,

@@ -3,7 +3,7 @@
 
 rule linear:
     input:
-        manifest="results/{run}/model/{creep}/manifest.json",
+        manifest=manifest(),
         lib=lib("linear.py", "io.py") + MODEL_LIB,
     output:
         summary="results/{run}/{case}/{creep}/linear.json",
@@ -42,12 +42,12 @@ rule calibrate:
 rule calibration:
     """The creep factor that puts the calibration case at the target speed."""
     input:
-        manifest=lambda wc: f"results/{wc.run}/model/{config['calibration']['creep']}/manifest.json",
+        manifest=manifest(config['calibration']['creep']),
         lib=lib("calibrate.py", "linear.py") + MODEL_LIB,
     output:
         "results/{run}/calibration.json",
     params:
-        cfg=lambda wc: {k: config[k] for k in ("parameters", "cases", "linear", "calibration")},
+        cfg=lambda wc: {"parameters": RUN_PARAMETERS[wc.run], **{k: config[k] for k in ("cases", "linear", "calibration")}},
     log:
         "logs/{run}/calibrate.log",
     script:

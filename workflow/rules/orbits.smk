@@ -8,7 +8,7 @@ ORBITS_LIB = lib(
 
 rule orbits:
     input:
-        manifest="results/{run}/model/{creep}/manifest.json",
+        manifest=manifest(),
         modes="results/{run}/{case}/{creep}/linear_modes.npz",
         lib=ORBITS_LIB + MODEL_LIB,
     output:

@@ -16,23 +16,35 @@ def _report_inputs(wc):
                 d[f"bif{o}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/bifurcation_order{o}.json"
     for f in FIGS + EXTRA_FIGS:
         d[f"png_{f}"] = f"results/{wc.run}/figures/{f}.png"
+    if IDENT["report"] and wc.run == RUN:
+        d["identify"] = f"results/{wc.run}/identify/identify.json"
+        for c in CASES:
+            for k in CREEPS:
+                d[f"vnlsens_{c}_{k}"] = f"results/{wc.run}/identify/vnl_sensitivity_{c}_{k}.json"
+        for n in ID_RUNS:
+            d[f"idsummary_{n}"] = f"results/{n}/summary.json"
     return d
 
 
 rule report:
     input:
         unpack(_report_inputs),
-        lib=lib("report.py"),
+        lib=lib("report.py", "comparison.py", "runsummary.py", "published.py", "captions.py", "identify/render.py",
+                "io.py"),
     output:
         md=report("results/{run}/report.md", category="Report"),
         numbers="results/{run}/paper/numbers.tex",
+        comparison="results/{run}/paper/comparison.tex",
+        identification="results/{run}/paper/identification.tex",
         results="results/{run}/paper/results.tex",
         conclusions="results/{run}/paper/conclusions.tex",
     params:
-        parameters=lambda wc: config["parameters"],
+        parameters=run_parameters,
         cases=CASES,
         creeps=CREEPS,
         figures=FIGS + EXTRA_FIGS,
+        targets=lambda wc: IDENT["targets"] if IDENT["report"] and wc.run == RUN else [],
+        id_runs=lambda wc: ID_RUNS if IDENT["report"] and wc.run == RUN else [],
     log:
         "logs/{run}/report.log",
     script:
@@ -43,19 +55,24 @@ rule paper_sources:
     """paper/generated/: the numbers, generated sections and figures that paper/ms.tex includes."""
     input:
         numbers=f"results/{RUN}/paper/numbers.tex",
+        comparison=f"results/{RUN}/paper/comparison.tex",
+        identification=f"results/{RUN}/paper/identification.tex",
         results=f"results/{RUN}/paper/results.tex",
         conclusions=f"results/{RUN}/paper/conclusions.tex",
         figures=[f"results/{RUN}/figures/{f}.pdf" for f in FIGS + ["rootlocus_I_linear"]],
     output:
         numbers="paper/generated/numbers.tex",
+        comparison="paper/generated/comparison.tex",
+        identification="paper/generated/identification.tex",
         results="paper/generated/results.tex",
         conclusions="paper/generated/conclusions.tex",
         figures=[f"paper/generated/figures/{f}.pdf" for f in FIGS + ["rootlocus_I_linear"]],
     run:
         from railhunt.io import atomic_write_bytes
 
-        for src, dst in zip([input.numbers, input.results, input.conclusions] + list(input.figures),
-                            [output.numbers, output.results, output.conclusions] + list(output.figures)):
+        texts = ("numbers", "comparison", "identification", "results", "conclusions")
+        for src, dst in zip([input[t] for t in texts] + list(input.figures),
+                            [output[t] for t in texts] + list(output.figures)):
             atomic_write_bytes(dst, Path(src).read_bytes())
 
 

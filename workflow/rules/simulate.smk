@@ -34,7 +34,7 @@ def sim_file_input(wc):
 
 rule simulate:
     input:
-        manifest="results/{run}/model/{creep}/manifest.json",
+        manifest=manifest(),
         linear=sim_linear_input,
         initial=sim_file_input,
         lib=SIM_LIB,
@@ -54,7 +54,7 @@ rule simulate:
 
 rule ramp:
     input:
-        manifest="results/{run}/model/{creep}/manifest.json",
+        manifest=manifest(),
         linear="results/{run}/{case}/{creep}/linear.json",
         lib=SIM_LIB,
     output:

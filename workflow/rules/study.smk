@@ -16,7 +16,7 @@ rule study:
 
 rule study_point:
     input:
-        manifest=f"results/{{run}}/model/{STUDY['creep']}/manifest.json",
+        manifest=manifest(STUDY['creep']),
         lib=lib("study.py", "linear.py", "simulate/ramp.py", "simulate/limitcycle.py", "simulate/integrate.py")
         + MODEL_LIB,
     output:

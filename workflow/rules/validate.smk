@@ -9,7 +9,7 @@ VAL_LIB = lib("validate.py", "branches.py", "multiscale/__init__.py", "multiscal
 
 def _val_inputs(wc):
     d = {
-        "manifest": f"results/{wc.run}/model/{wc.creep}/manifest.json",
+        "manifest": manifest()(wc),
         "linear": f"results/{wc.run}/{wc.case}/{wc.creep}/linear.json",
         "modes": f"results/{wc.run}/{wc.case}/{wc.creep}/modes.npz",
         "ramp": f"results/{wc.run}/{wc.case}/{wc.creep}/ramp.json",
@@ -45,7 +45,7 @@ rule validate:
 rule table1:
     """The paper's Table 1 for our model (the configured case, by default Case II with heuristic creep)."""
     input:
-        manifest=f"results/{{run}}/model/{T1['creep']}/manifest.json",
+        manifest=manifest(T1['creep']),
         linear=f"results/{{run}}/{T1['case']}/{T1['creep']}/linear.json",
         modes=f"results/{{run}}/{T1['case']}/{T1['creep']}/modes.npz",
         csv1=f"results/{{run}}/{T1['case']}/{T1['creep']}/branches_order1.csv",
@@ -55,7 +55,7 @@ rule table1:
     output:
         report(f"results/{{run}}/{T1['case']}/{T1['creep']}/table1.csv", category="Validation"),
     params:
-        parameters=lambda wc: rh_params.resolve(config["parameters"], config["cases"][T1["case"]]),
+        parameters=lambda wc: rh_params.resolve(RUN_PARAMETERS[wc.run], config["cases"][T1["case"]]),
         settings=lambda wc: VAL,
         simulate=lambda wc: sim_settings(),
         branches=branch_settings,  # orders 1 and 2 only, whatever else is computed
@@ -89,12 +89,13 @@ rule fig05_06:
 rule sensitivity:
     """One-at-a-time swap of the case dampings: which one moves the hunting speed (linear creep)."""
     input:
-        manifest="results/{run}/model/linear/manifest.json",
+        manifest=manifest("linear"),
+        heuristic=manifest("heuristic"),
         lib=lib("sensitivity.py", "linear.py") + MODEL_LIB,
     output:
         "results/{run}/sensitivity.json",
     params:
-        cfg=lambda wc: {k: config[k] for k in ("parameters", "cases", "analysis", "linear")},
+        cfg=lambda wc: {"parameters": RUN_PARAMETERS[wc.run], **{k: config[k] for k in ("cases", "analysis", "linear")}},
         grid_kmh=lambda wc: grid(config["linear"]["rootlocus_kmh"]),
     log:
         "logs/{run}/sensitivity.log",

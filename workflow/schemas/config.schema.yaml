@@ -19,7 +19,31 @@ required:
 - expansion
 - branches
 - validate
+- identify
 $defs:
+  free_groups:
+    type: object
+    maxProperties: 40
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [range]
+      properties:
+        keys:
+          type: array
+          minItems: 1
+          items: {type: string, pattern: '^[A-Za-z_][A-Za-z0-9_]*$'}
+          description: config parameters set to the group's value (default the group name)
+        range:
+          type: array
+          minItems: 2
+          maxItems: 2
+          items: {type: number}
+          description: physical range of the group (SI units of its parameters)
+        scale:
+          enum: [linear, log]
+          default: linear
+          description: map of the unit interval onto the range
   study_axis:
     type: object
     additionalProperties: false
@@ -39,7 +63,8 @@ $defs:
     - std
     - derived
     - calib
-    description: provenance tag of the value (../shared/parameters.md)
+    - ident
+    description: provenance tag of the value (docs/parameters.md)
   speed_grid:
     type: object
     additionalProperties: false
@@ -1350,3 +1375,62 @@ properties:
             maxItems: 2
             items: {type: number, exclusiveMinimum: 0, maximum: 2000}
             description: the paper's nonlinear and linear critical speeds that bracket them; our speeds at the same relative place are added (km/h)
+  identify:
+    type: object
+    additionalProperties: false
+    required: [targets, predictions, free, n_starts, chunks, seed, tol_kmh, max_nfev, homotopy_steps, window_kmh,
+               distinct_rms, runs, report, sensitivity]
+    description: identification of the paper's vehicle from its two linear-creep critical speeds (docs/parameters.md)
+    properties:
+      targets:
+        type: array
+        minItems: 1
+        maxItems: 4
+        uniqueItems: true
+        items: {type: string, pattern: '^v_cr/[A-Za-z0-9]+/(linear|heuristic)$'}
+        description: published linear critical speeds fitted (keys of railhunt.published)
+      predictions:
+        type: array
+        maxItems: 4
+        uniqueItems: true
+        items: {type: string, pattern: '^v_cr/[A-Za-z0-9]+/(linear|heuristic)$'}
+        description: published linear critical speeds predicted for every solution
+      free:
+        $ref: '#/$defs/free_groups'
+        minProperties: 1
+        description: free parameter groups of the fit, each one number in its range
+      n_starts: {type: integer, minimum: 1, maximum: 10000, description: start points of the multi-start fit}
+      chunks: {type: integer, minimum: 1, maximum: 64, description: jobs the starts are split into}
+      seed: {type: integer, minimum: 0, description: seed of the scrambled Sobol' start points}
+      tol_kmh: {type: number, exclusiveMinimum: 0, maximum: 10, description: largest miss of a target by a solution (km/h)}
+      max_nfev: {type: integer, minimum: 1, maximum: 10000, description: residual evaluations per start and homotopy step}
+      homotopy_steps: {type: integer, minimum: 1, maximum: 50, description: steps in which the goal moves from a start's own speeds to the targets}
+      window_kmh:
+        $ref: '#/$defs/speed_grid'
+        description: speed window and coarse scan step of the critical-speed search (km/h)
+      distinct_rms: {type: number, exclusiveMinimum: 0, maximum: 1, description: solutions closer than this (RMS unit distance) are one}
+      runs:
+        type: array
+        maxItems: 20
+        uniqueItems: true
+        items: {type: string, pattern: '^[A-Za-z0-9_-]+$'}
+        description: frozen solutions config/identified/<name>.yaml run through the whole pipeline
+      report:
+        type: boolean
+        description: the run's report (and `all`) include the identification, its runs' predictions and the v_nl sensitivity
+      sensitivity:
+        type: object
+        additionalProperties: false
+        required: [step_of_range, extra]
+        properties:
+          step_of_range: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: step of each group as a fraction of its range}
+          extra:
+            $ref: '#/$defs/free_groups'
+            description: groups only the nonlinear critical speed sees (flange, friction)
+          only:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: string}
+            description: the groups studied (default every group of free and extra)
+        description: one-at-a-time sensitivity of v_cr and v_nl to every unprinted parameter

@@ -1,0 +1,128 @@
+"""The identification's section of the report (markdown) and of the paper (TeX)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+
+def _g(x, fmt="{:.4g}"):
+    return "-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else fmt.format(x)
+
+
+def _value_fmt(v: float) -> str:
+    return f"{v:.4g}"
+
+
+def solutions_table(ident: Mapping, runs: list[str]) -> tuple[list[str], list[list[str]]]:
+    """Header and rows: each free parameter's baseline, range, value in each run's vehicle, and identifiability."""
+    sols = ident["solutions"][:len(runs)]
+    idf = {d["parameter"]: d for d in ident["identifiability"]}
+    head = ["parameter", "baseline", "range", *runs, "span of all solutions", "sensitivity (km/h per range)"]
+    rows = []
+    for f in ident["free"]:
+        k = f["keys"][0]
+        d = idf.get(f["name"], {})
+        rows.append([f["name"], _value_fmt(f["baseline"]), f"{_value_fmt(f['range'][0])}-{_value_fmt(f['range'][1])}"
+                     + (" (log)" if f["scale"] == "log" else ""), *(_value_fmt(s["values"][k]) for s in sols),
+                     _g(d.get("span"), "{:.0%}"), _g(d.get("sensitivity"), "{:.0f}")])
+    return head, rows
+
+
+def sensitivity_rows(vnl: Mapping[str, Mapping], n: int = 5) -> tuple[list[str], list[list[str]]]:
+    head = ["case", "creep", "baseline v_cr / v_nl (km/h)", "parameter", "d v_nl (km/h)", "d v_cr (km/h)"]
+    rows = []
+    for ck, vs in vnl.items():
+        c, k = ck.split("/")
+        b = vs["baseline"]
+        for i, r in enumerate(vs["rows"][:n]):
+            rows.append([c if i == 0 else "", k if i == 0 else "",
+                         f"{_g(b.get('v_cr_kmh'), '{:.2f}')} / {_g(b.get('v_nl_kmh'), '{:.2f}')}" if i == 0 else "",
+                         r["parameter"], _g(r["d_v_nl_kmh"], "{:+.1f}"), _g(r["d_v_cr_kmh"], "{:+.1f}")])
+    return head, rows
+
+
+def findings(ident: Mapping, vnl: Mapping[str, Mapping]) -> list[str]:
+    """Statements about the identification, each with its numbers."""
+    out = []
+    n = ident["n_distinct_verified"]
+    free = ident["free"]
+    if n:
+        wide = [d["parameter"] for d in ident["identifiability"] if d["span"] > 0.5]
+        out.append(f"{n} distinct vehicles inside the physical ranges reproduce both fitted speeds "
+                   f"({', '.join(f'{k} = {v:g}' for k, v in ident['targets'].items())} km/h) to "
+                   f"{ident.get('tol_kmh', 0.01):g} km/h; {len(wide)} of the {len(free)} free parameters span more than "
+                   f"half their range over them ({', '.join(wide)}): two critical speeds do not identify the vehicle.")
+    for k, p in ident["predictions"].items():
+        if p["n"]:
+            out.append(f"Predicted, not fitted: {k} = {p['median']:.1f} km/h (median; {p['min']:.1f} to {p['max']:.1f} "
+                       f"over the {p['n']} vehicles) against the paper's {p['paper']}.")
+    for ck, vs in vnl.items():
+        top = [r for r in vs["rows"] if r["d_v_nl_kmh"] is not None][:3]
+        if top:
+            out.append(f"Case {ck}: v_nl moves most with " + ", ".join(
+                f"{r['parameter']} ({r['d_v_nl_kmh']:+.1f} km/h per {100 * vs['step_of_range']:.0f} % of its range; "
+                f"v_cr {r['d_v_cr_kmh']:+.1f})" for r in top) + ".")
+    return out
+
+
+def markdown(ident: Mapping, vnl: Mapping[str, Mapping], runs: list[str]) -> list[str]:
+    """The report section: fit, solutions of the runs, identifiability, predictions, v_nl sensitivity."""
+    L = ["## Which vehicle did the paper compute? The identification", "",
+         f"The unprinted parameters ({len(ident['free'])} groups, ranges and sources in `docs/parameters.md`) fitted "
+         f"to the paper's two linear-creep critical speeds only ({', '.join(ident['targets'])}); multi-start trust-"
+         f"region least squares from {ident['n_starts']} starts (the baseline and a scrambled Sobol' sequence): "
+         f"{ident['n_converged']} converged, {ident['n_distinct_verified']} distinct solutions confirmed by the linear "
+         f"stage itself (`{ident.get('status')}`{': ' + ident['reason'] if ident.get('reason') else ''}). "
+         f"The runs {', '.join(runs)} are the solution nearest the textbook baseline, then the most different ones; "
+         "each went through the whole pipeline (`config/identified/<run>.yaml`).", ""]
+    L += [f"- {s}" for s in findings(ident, vnl)] + [""]
+    head, rows = solutions_table(ident, runs)
+    L += ["Span: how much of its range a parameter covers over all solutions (100 %: anything goes); sensitivity: "
+          "the largest change of a fitted speed over the whole range (local, median over solutions).", "",
+          "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    L += ["| " + " | ".join(r) + " |" for r in rows]
+    fr = ident.get("frozen") or {}
+    if fr:
+        L += ["", "Frozen vehicles (`config/identified/`) against this fit: " + "; ".join(
+            f"{n}: targets {'reproduced' if f['reproduces_targets'] else 'NOT reproduced'}, RMS distance "
+            f"{_g(f['distance_to_nearest'], '{:.3f}')} to solution {f['nearest_solution_rank']}"
+            for n, f in fr.items()) + "."]
+    if vnl:
+        head, rows = sensitivity_rows(vnl)
+        L += ["", "### Which unprinted parameter moves the nonlinear critical speed", "",
+              "One at a time at the baseline vehicle: each parameter moved by a tenth of its range; v_nl by the "
+              "constant-speed bisection of direct integration.", "",
+              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        L += ["| " + " | ".join(r) + " |" for r in rows]
+    return L
+
+
+def _tex(s: str) -> str:
+    return s.replace("%", "\\%").replace("_", "\\_").replace("&", "\\&").replace("#", "\\#")
+
+
+def tex(ident: Mapping, vnl: Mapping[str, Mapping], runs: list[str]) -> str:
+    """``identification.tex``: the solutions table, the findings and the v_nl sensitivity table."""
+    head, rows = solutions_table(ident, runs)
+    L = ["% generated by railhunt.identify.render: do not edit",
+         "\\begin{table}[htbp]\\centering\\scriptsize",
+         "\\begin{tabular}{l" + "r" * (len(head) - 1) + "}\\toprule",
+         " & ".join(_tex(h) for h in head) + "\\\\\\midrule"]
+    L += [" & ".join(_tex(c) for c in r) + "\\\\" for r in rows]
+    L += ["\\bottomrule\\end{tabular}",
+          "\\caption{Identified vehicles: the free parameters of the runs " + _tex(", ".join(runs)) + ", the span of "
+          "every solution over each range and the largest sensitivity of the fitted speeds (km/h per range).}",
+          "\\label{tab:identified}\\end{table}", "\\begin{itemize}"]
+    L += [f"\\item {_tex(s)}" for s in findings(ident, vnl)]
+    L += ["\\end{itemize}"]
+    if vnl:
+        head, rows = sensitivity_rows(vnl)
+        L += ["\\begin{table}[htbp]\\centering\\small", "\\begin{tabular}{lllrrr}\\toprule",
+              " & ".join(_tex(h) for h in head) + "\\\\\\midrule"]
+        L += [" & ".join(_tex(c) for c in r) + "\\\\" for r in rows]
+        L += ["\\bottomrule\\end{tabular}",
+              "\\caption{The unprinted parameters that move the nonlinear critical speed most (bisection of direct "
+              "integration), each moved by a tenth of its range at the baseline vehicle.}",
+              "\\label{tab:vnlsens}\\end{table}"]
+    return "\n".join(L) + "\n"

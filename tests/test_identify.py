@@ -1,0 +1,222 @@
+"""Identification of the paper's vehicle: the fit on problems with known answers, the fast critical speed
+against the linear stage, the frozen vehicles against their two targets, the comparison's pairing."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from railhunt import comparison, linear, params, published, runsummary
+from railhunt import config as rh_config
+from railhunt.identify import fit as F
+from railhunt.identify import space as S
+from railhunt.identify import stage, vehicle
+from railhunt.identify.speeds import NoCrossing, SpeedWindow, critical_speed
+from railhunt.params import ConfigError
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+# --------------------------------------------------------------------------- the fit on known problems
+def test_solve_reaches_a_known_solution_family():
+    """Two equations, four unknowns: every converged point satisfies both (the family is a 2-D plane)."""
+    def r(u):
+        return np.array([u[0] + u[1] - 0.8, u[2] - 2 * u[3] + 0.1])
+
+    sols = [F.solve(r, u0, tol=1e-9, max_nfev=50, start=i) for i, u0 in enumerate(F.starts(4, 8, seed=1))]
+    ok = [s for s in sols if s.converged]
+    assert len(ok) == 8
+    for s in ok:
+        np.testing.assert_allclose(r(s.u), 0.0, atol=1e-9)
+        assert np.all((s.u >= 0) & (s.u <= 1))
+    # the solutions sample the family: u0 alone is not identified, u0 + u1 is
+    idf = {d["parameter"]: d for d in F.identifiability(ok, ("a", "b", "c", "d"))}
+    assert idf["a"]["span"] > 0.2
+    assert np.ptp([s.u[0] + s.u[1] for s in ok]) < 1e-8
+
+
+def test_solve_uses_the_given_jacobian_and_is_exact_on_a_linear_problem():
+    calls = []
+    A = np.array([[1.0, 2.0, 0.0], [0.0, 1.0, -1.0]])
+
+    def jac(u):
+        calls.append(1)
+        return A
+
+    s = F.solve(lambda u: A @ u - np.array([1.0, 0.2]), np.full(3, 0.5), tol=1e-12, max_nfev=20, jacobian=jac)
+    assert s.converged and calls
+    np.testing.assert_allclose(A @ s.u, [1.0, 0.2], atol=1e-12)
+
+
+def test_a_start_outside_the_solution_set_is_not_converged():
+    """No point of the cube solves u0 = 2: the fit says so instead of returning a wrong 'solution'."""
+    s = F.solve(lambda u: np.array([u[0] - 2.0]), np.array([0.5, 0.5]), tol=1e-6, max_nfev=30)
+    assert not s.converged and s.u[0] == pytest.approx(1.0)
+
+
+def test_distinct_and_spread_order():
+    mk = lambda u: F.Solution(0, np.zeros(2), np.array(u), np.zeros(1), 1, True, "")  # noqa: E731
+    sols = [mk([0.1, 0.1]), mk([0.1001, 0.1]), mk([0.9, 0.9]), mk([0.5, 0.1])]
+    d = F.distinct(sols, 0.05)
+    assert len(d) == 3
+    order = F.spread_order(d, first=0)
+    assert [tuple(d[i].u) for i in order][:2] == [(0.1, 0.1), (0.9, 0.9)]
+
+
+# --------------------------------------------------------------------------- the space
+def test_space_maps_the_unit_cube_onto_the_ranges(cfg):
+    sp = S.FitSpace.from_config(cfg["identify"]["free"], cfg["parameters"])
+    lo, hi = sp.values(np.zeros(sp.dim)), sp.values(np.ones(sp.dim))
+    for g in sp.groups:
+        for k in g.keys:
+            assert lo[k] == pytest.approx(g.lo) and hi[k] == pytest.approx(g.hi)
+    u = sp.unit_of(cfg["parameters"])
+    v = sp.values(u)
+    for g in sp.groups:
+        assert v[g.keys[0]] == pytest.approx(float(cfg["parameters"][g.keys[0]]["value"]))
+    # a log group: the middle of the cube is the geometric mean
+    g = next(g for g in sp.groups if g.log)
+    assert g.value(0.5) == pytest.approx(math.sqrt(g.lo * g.hi))
+
+
+@pytest.mark.parametrize("free, match", [
+    ({"nope": {"range": [1.0, 2.0]}}, "'nope' is not a parameter"),
+    ({"K_py": {"range": [2.0, 1.0]}}, "need lo < hi"),
+    ({"h_G": {"range": [0.0, 0.3], "scale": "log"}}, "log scale needs lo > 0"),
+    ({"N_0": {"range": [1.0, 2.0]}}, "derived"),
+    ({"a": {"keys": ["L_t1"], "range": [1.0, 2.0]}, "b": {"keys": ["L_t1"], "range": [1.0, 2.0]}}, "already free"),
+])
+def test_space_refuses_bad_groups(cfg, free, match):
+    with pytest.raises(ConfigError, match=match):
+        S.FitSpace.from_config(free, cfg["parameters"])
+
+
+def test_settings_refuse_an_unpublished_target(cfg):
+    bad = dict(cfg["identify"], targets=["v_cr/III/linear"])
+    with pytest.raises(ConfigError, match="not a published linear critical speed"):
+        stage.Settings.from_config(bad)
+    with pytest.raises(ConfigError, match="also a fit target"):
+        stage.Settings.from_config(dict(cfg["identify"], predictions=["v_cr/I/linear"]))
+
+
+# --------------------------------------------------------------------------- the vehicle
+@pytest.mark.parametrize("case", ["I", "II"])
+def test_fast_critical_speed_equals_the_linear_stage(model, cfg, case):
+    p = params.case_vector(cfg, case)
+    ref = linear.run_linear(model, p, params.speed_grid(cfg["linear"]["rootlocus_kmh"]), cfg["linear"])
+    v = critical_speed(model, p, SpeedWindow(tol_kmh=1e-4))
+    assert v == pytest.approx(ref["summary"]["v_cr_kmh"], abs=0.01)
+    # warm-started from a nearby guess: the same root
+    assert critical_speed(model, p, SpeedWindow(tol_kmh=1e-4), guess_kmh=v + 30) == pytest.approx(v, abs=1e-3)
+
+
+def test_fast_critical_speed_says_when_there_is_no_crossing(model_linear, p_I):
+    with pytest.raises(NoCrossing, match="no oscillatory lateral eigenvalue crosses"):
+        critical_speed(model_linear, p_I, SpeedWindow(60.0, 300.0, 20.0))
+
+
+def test_speed_gradient_matches_differences(model_linear, cfg):
+    """d v_cr / d u by eigenvalue perturbation against central differences of the root itself."""
+    st = stage.Settings.from_config(cfg["identify"])
+    sp = stage.space_of(st, cfg["parameters"])
+    res = vehicle.SpeedTargets({"linear": model_linear}, cfg["parameters"], cfg["cases"], sp,
+                               stage.targets(st), SpeedWindow(tol_kmh=1e-8))
+    u = sp.unit_of(cfg["parameters"])
+    J = res.jacobian(u)
+    for i in (sp.names.index("K_py"), sp.names.index("conicity"), sp.names.index("k_creep")):
+        h = 1e-4
+        up, um = u.copy(), u.copy()
+        up[i] += h
+        um[i] -= h
+        fd = (res.speeds(up) - res.speeds(um)) / (2 * h)
+        np.testing.assert_allclose(J[:, i], fd, rtol=2e-3, atol=0.05)
+
+
+@pytest.mark.parametrize("name", ["id1", "id2", "id3", "id4"])
+def test_frozen_identified_vehicles_reproduce_the_two_fitted_speeds(model_linear, cfg, name):
+    """config/identified/<name>.yaml: the fit's solutions, frozen; the linear stage gives 377 and 644 km/h."""
+    overlay = rh_config.read_yaml(REPO / "config" / "identified" / f"{name}.yaml")
+    merged = rh_config.validate(rh_config.deep_merge(cfg, overlay))
+    assert merged["run"] == name
+    assert {e["source"] for k, e in merged["parameters"].items() if k in overlay["parameters"]} == {"ident"}
+    grid = params.speed_grid(cfg["linear"]["rootlocus_kmh"])
+    for key in cfg["identify"]["targets"]:
+        _, case, creep = key.split("/")
+        r = linear.run_linear(model_linear, params.case_vector(merged, case), grid, cfg["linear"])
+        assert r["summary"]["v_cr_kmh"] == pytest.approx(published.value(key), abs=0.05)
+        assert r["summary"]["stable_below_v_cr"]
+
+
+# --------------------------------------------------------------------------- the comparison
+def _summary(v_cr=None, table1=None, **case):
+    pc = {f"{c}/{k}": runsummary.case_summary() for c in ("I", "II") for k in ("linear", "heuristic")}
+    for ck, v in (v_cr or {}).items():
+        pc[ck]["v_cr_kmh"] = v
+    for ck, d in case.items():
+        pc[ck.replace("_", "/")].update(d)
+    return {"per_case": pc, "table1": table1}
+
+
+def test_ours_picks_the_like_for_like_numbers():
+    s = _summary({"I/linear": 377.0}, I_linear={"v_nl_order2_kmh": 300.0, "v_nl_orbits_kmh": 312.0,
+                                                  "hopf_criticality": "degenerate", "n_branches": 4})
+    assert runsummary.ours(s, "v_cr/I/linear") == 377.0
+    assert runsummary.ours(s, "v_nl/I/linear") == 300.0  # the second approximation's fold, as in the paper
+    assert runsummary.ours(s, "hopf/I/linear") == "degenerate"
+    assert runsummary.ours(s, "branches/I/linear") == 4
+    assert runsummary.ours(s, "v_cr/II/linear") is None
+
+
+def test_table1_cycles_are_matched_by_amplitude():
+    rows = [{"speed": "paper 525.5", "v_kmh": 525.5, "cycle": 1.0, "y_max_sim_m": 0.0108, "y_max_first_m": None,
+             "err_first_pct": None, "y_max_second_m": 0.0125, "err_second_pct": 15.7},
+            {"speed": "paper 550", "v_kmh": 550.0, "cycle": 1.0, "y_max_sim_m": 0.0021, "y_max_first_m": 0.0030,
+             "err_first_pct": 42.0, "y_max_second_m": 0.00215, "err_second_pct": 2.4}]
+    s = _summary(table1=rows)
+    assert runsummary.ours(s, "table1/525.5/II/direct") == 0.0108
+    assert runsummary.ours(s, "table1/525.5/I/direct") == "no such cycle"  # 10.8 mm is not the 1.7 mm cycle
+    assert runsummary.ours(s, "table1/525.5/II/first") == "not found"
+    assert runsummary.ours(s, "table1/550/I/second_err") == 2.4
+    assert runsummary.ours(s, "table1/err1_max") == 42.0
+    assert runsummary.ours(s, "table1/err2_max") == 15.7
+
+
+def test_every_published_number_gets_a_row_with_a_cause():
+    base = _summary({"I/linear": 377.0, "I/heuristic": 368.18, "II/linear": 352.57, "II/heuristic": 349.91},
+                    I_linear={"v_nl_order2_kmh": 298.9, "v_nl_orbits_kmh": 312.16,
+                              "order2_over_order1_in_contact": 0.6})
+    ids = {"id1": _summary({"I/linear": 377.0, "I/heuristic": 374.0, "II/linear": 644.0, "II/heuristic": 642.0}),
+           "id2": _summary({"I/linear": 377.0, "I/heuristic": 360.0, "II/linear": 644.0, "II/heuristic": 630.0})}
+    sens = {"swapped": [{"case": "II", "key": "C_sx", "value": 200e3, "from_case": "I", "v_cr_kmh": 552.2,
+                         "change_kmh": 199.6}],
+            "saturation_at_rest": {"I": {"alpha": 0.9874, "v_cr_linear_scaled_kmh": 369.0},
+                                   "II": {"alpha": 0.99, "v_cr_linear_scaled_kmh": 350.5}}}
+    ev = comparison.Evidence(sensitivity=sens, k_creep=0.83158)
+    rs = {r.key: r for r in comparison.rows(base, ids, ev, targets=["v_cr/I/linear", "v_cr/II/linear"])}
+    assert set(rs) == set(published.BY_KEY)
+    assert rs["v_cr/I/heuristic"].difference == pytest.approx(-7.82)
+    c = rs["v_cr/I/heuristic"].cause
+    assert "alpha = 0.9874" in c and "369.00" in c and "explains 8.00 of the 8.82" in c
+    assert "stay below it (360.00 to 374.00, nearest 2.00 away)" in c
+    assert rs["v_cr/II/linear"].identified["median"] == 644.0 and "Fitted by the identification" in rs["v_cr/II/linear"].cause
+    assert "C_sx" in rs["v_cr/II/linear"].cause and "552.20" in rs["v_cr/II/linear"].cause
+    v = rs["v_nl/I/linear"].cause
+    assert "312.16" in v and "-13.3 km/h from the expansion" in v and "-54.8 km/h" in v
+    md = "\n".join(comparison.markdown(list(rs.values()), with_identified=True))
+    assert "| linear critical (hunting) speed, Case I, linear creep (km/h) |" in md
+    assert "identified vehicles: median [range]" in md
+    assert "withheld" not in md
+
+
+def test_no_tracked_file_refers_outside_the_repository():
+    """A user's clone has nothing beside it: no tracked file may point at ../shared or an absolute work path."""
+    import subprocess
+
+    out = subprocess.run(["git", "grep", "-n", "-I", "-E", r"\.\./shared|/work/(shared|main|wt)", "--", "."],
+                         cwd=REPO, capture_output=True, text=True)
+    if out.returncode == 128:
+        pytest.skip("not a git checkout")
+    assert out.stdout == "", f"tracked files refer outside the repository:\n{out.stdout}"

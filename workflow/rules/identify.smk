@@ -1,0 +1,115 @@
+# Identification of the paper's vehicle (target `identify`; docs/parameters.md): the unprinted parameters and
+# k_creep fitted to the paper's two linear-creep critical speeds, then every identified vehicle run through the
+# whole pipeline (run names `identify.runs`, parameters from config/identified/<name>.yaml), and the sensitivity
+# of the nonlinear critical speed to every unprinted parameter.
+from railhunt.identify.frozen import read_overlay
+
+IDENT_LIB = lib("identify/__init__.py", "identify/frozen.py", "identify/space.py", "identify/speeds.py", "identify/vehicle.py",
+                "identify/fit.py", "identify/stage.py", "published.py", "linear.py", "io.py", "stagelog.py")
+SUMMARY_LIB = lib("runsummary.py", "published.py", "io.py")
+
+
+def _identify_cfg(wc):
+    return {"parameters": RUN_PARAMETERS[wc.run], **{k: config[k] for k in ("cases", "linear", "identify")}}
+
+
+rule identify:
+    """Target: the fit, its solutions and the pipeline's predictions for every identified vehicle."""
+    input:
+        f"results/{RUN}/identify/identify.json",
+        expand("results/{run}/identify/vnl_sensitivity_{case}_{creep}.json", run=RUN, case=CASES, creep=CREEPS),
+        expand("results/{id}/summary.json", id=ID_RUNS),
+
+
+rule identify_fit:
+    """Target: the multi-start fit only (no pipeline runs): solutions and candidate overlays."""
+    input:
+        f"results/{RUN}/identify/identify.json",
+
+
+rule identify_chunk:
+    """One share of the start points of the multi-start fit."""
+    input:
+        manifest=manifest("linear"),
+        lib=IDENT_LIB + MODEL_LIB,
+    output:
+        "results/{run}/identify/fit_{chunk}.json",
+    wildcard_constraints:
+        chunk=r"\d+",
+    params:
+        cfg=_identify_cfg,
+    log:
+        "logs/{run}/identify_chunk_{chunk}.log",
+    script:
+        "../scripts/identify_chunk.py"
+
+
+rule identify_summary:
+    """Every solution checked with the linear stage, identifiability, predictions, candidate overlays."""
+    input:
+        chunks=expand("results/{{run}}/identify/fit_{k}.json", k=range(IDENT["chunks"])),
+        manifests=[manifest("linear"), manifest("heuristic")],
+        frozen=[f"config/identified/{n}.yaml" for n in ID_RUNS],
+        lib=IDENT_LIB + MODEL_LIB,
+    output:
+        json="results/{run}/identify/identify.json",
+        csv="results/{run}/identify/solutions.csv",
+        overlays=directory("results/{run}/identify/overlays"),
+    params:
+        cfg=_identify_cfg,
+        frozen=lambda wc: {n: read_overlay(REPO / "config" / "identified", n)["parameters"] for n in ID_RUNS},
+        grid_kmh=lambda wc: grid(config["linear"]["rootlocus_kmh"]),
+    log:
+        "logs/{run}/identify_summary.log",
+    script:
+        "../scripts/identify_summary.py"
+
+
+rule vnl_sensitivity:
+    """Which unprinted parameter moves the nonlinear critical speed most (bisection of direct integration)."""
+    input:
+        manifest=manifest(),
+        lib=IDENT_LIB + lib("identify/sensitivity.py", "study.py", "simulate/ramp.py", "simulate/limitcycle.py",
+                            "simulate/integrate.py") + MODEL_LIB,
+    output:
+        "results/{run}/identify/vnl_sensitivity_{case}_{creep}.json",
+    params:
+        parameters=run_parameters,
+        case=lambda wc: config["cases"][wc.case],
+        identify=lambda wc: config["identify"],
+        linear=lambda wc: config["linear"],
+        grid_kmh=lambda wc: grid(config["linear"]["rootlocus_kmh"]),
+        simulate=lambda wc: sim_settings(),
+        ramp=lambda wc: config["ramp"],
+    log:
+        "logs/{run}/vnl_sensitivity_{case}_{creep}.log",
+    script:
+        "../scripts/vnl_sensitivity.py"
+
+
+def _summary_inputs(wc):
+    d = {"table1": f"results/{wc.run}/{T1['case']}/{T1['creep']}/table1.csv"}
+    for c in CASES:
+        for k in CREEPS:
+            d[f"linear_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/linear.json"
+            d[f"orbits_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/orbits.json"
+            d[f"ramp_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/ramp.json"
+            for o in (1, 2):
+                d[f"bif{o}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/bifurcation_order{o}.json"
+    return d
+
+
+rule run_summary:
+    """The numbers of one run that the comparison with the paper needs, in one file."""
+    input:
+        unpack(_summary_inputs),
+        lib=SUMMARY_LIB,
+    output:
+        "results/{run}/summary.json",
+    params:
+        cases=CASES,
+        creeps=CREEPS,
+    log:
+        "logs/{run}/run_summary.log",
+    script:
+        "../scripts/run_summary.py"
