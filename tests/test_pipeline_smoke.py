@@ -59,7 +59,7 @@ def test_table1_and_report(smoke_dir):
     assert {r["speed"] for r in t1} >= {"paper 525.5", "paper 550"}
     md = (smoke_dir / "results/smoke/report.md").read_text()
     assert "| linear critical (hunting) speed, Case I, linear creep (km/h) |" in md
-    assert "withheld in the project's copy; checked independently" in md
+    assert "withheld" not in md and "| 644 |" in md  # every published number is in, as printed
     assert "## Nonlinear critical speed by every method" in md
     tex = (smoke_dir / "paper/generated/numbers.tex").read_text()
     assert "\\newcommand{\\rhvcrIlinear}{37" in tex and "\\newcommand{\\rhRun}{smoke}" in tex

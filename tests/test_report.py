@@ -1,16 +1,19 @@
-"""The report: published numbers paired with ours, withheld ones marked, TeX macros."""
+"""The report: published numbers paired with ours, only declared inputs read, TeX macros."""
 
 from __future__ import annotations
 
 import json
 
-from railhunt import report
+import pytest
+
+from railhunt import comparison, published, report
 
 
 def _write(d, case, creep, name, data):
     p = d / case / creep / f"{name}.json"
     p.parent.mkdir(parents=True, exist_ok=True)
     p.write_text(json.dumps(data))
+    return p
 
 
 def _lin(v, f):
@@ -19,34 +22,39 @@ def _lin(v, f):
 
 def test_comparison_rows_pair_published_and_computed(tmp_path):
     run = tmp_path / "paper"
-    _write(run, "I", "linear", "linear", _lin(377.004, 1.4974))
-    _write(run, "I", "heuristic", "linear", _lin(368.18, 1.469))
-    _write(run, "I", "linear", "bifurcation_order2", {"v_nl_kmh": 301.5, "n_branches": 2,
-                                                      "coexisting_below_v_cr": {"total": 3, "stable": 1, "unstable": 2}})
-    res = report.collect(run)
-    rows = {r["key"]: r for r in report.comparison_rows(res)}
-    assert rows["v_cr/I/linear"]["paper"] == "377" and rows["v_cr/I/linear"]["ours"] == "377.00"
-    assert rows["v_cr/I/heuristic"]["difference"] == "-7.82"
-    assert rows["v_nl/I/linear"]["paper"] == "withheld" and rows["v_nl/I/linear"]["ours"] == "301.50"
-    assert "checked independently" in rows["v_nl/I/linear"]["note"]
-    assert rows["branches/I/linear"]["difference"] == "-1"
-    assert rows["coexist/I/linear"]["difference"] == "-5"
-    assert rows["coexist/I/linear"]["ours"] == "3" and rows["coexist_stable/I/linear"]["ours"] == "1"
-    assert "not computed" in rows["v_cr/II/linear"]["note"]
+    files = {"linear_I_linear": _write(run, "I", "linear", "linear", _lin(377.004, 1.4974)),
+             "linear_I_heuristic": _write(run, "I", "heuristic", "linear", _lin(368.18, 1.469)),
+             "bif2_I_linear": _write(run, "I", "linear", "bifurcation_order2",
+                                     {"v_nl_kmh": 301.5, "n_branches": 2,
+                                      "coexisting_below_v_cr": {"total": 3, "stable": 1, "unstable": 2}}),
+             # a file the rule does not name is not read (a stale result of another configuration)
+             }
+    _write(run, "I", "linear", "bifurcation_order3", {"v_nl_kmh": 999.0})
+    res = report.collect(files, "paper")
+    assert "bifurcation_order3" not in res["per_case"][("I", "linear")]
+    rows = {r.key: r for r in comparison.rows(report.summary(res), {}, comparison.Evidence())}
+    assert rows["v_cr/I/linear"].paper == 377 and rows["v_cr/I/linear"].ours == pytest.approx(377.004)
+    assert rows["v_cr/I/heuristic"].difference == pytest.approx(-7.82)
+    assert rows["v_nl/I/linear"].paper == 367 and rows["v_nl/I/linear"].ours == 301.5
+    assert rows["branches/I/linear"].difference == -1
+    assert rows["coexist/I/linear"].difference == -5
+    assert rows["coexist/I/linear"].ours == 3 and rows["coexist_stable/I/linear"].ours == 1
+    assert rows["v_cr/II/linear"].ours is None
     tex = report.render_tex(res, list(rows.values()))
     assert "\\newcommand{\\rhvcrIlinear}{377.00}" in tex
     assert "\\newcommand{\\rhvcrIIlinear}{n/a}" in tex
     md = report.render_markdown(res, list(rows.values()), [("Root locus", "figures/rootlocus_I_linear.png")],
                                 {"counts": {"paper": 2}, "not_from_paper": {"K_px": (1e7, "zhai")}})
     assert "| linear critical (hunting) speed, Case I, linear creep (km/h) |" in md
+    assert "withheld" not in md
     assert "![Root locus](figures/rootlocus_I_linear.png)" in md and "| `K_px` | 10000000.0 | zhai |" in md
 
 
 def test_macro_names_are_letters_only():
-    for p in report.PUBLISHED:
+    for p in published.PUBLISHED:
         name = report._macro_name(p.key)
         assert name.isalpha(), name
-    assert len({report._macro_name(p.key) for p in report.PUBLISHED}) == len(report.PUBLISHED)
+    assert len({report._macro_name(p.key) for p in published.PUBLISHED}) == len(published.PUBLISHED)
 
 
 def test_result_files_are_ordinary_readable_files(tmp_path):

@@ -1,8 +1,7 @@
-"""The reproduction report: every number the paper states beside ours, figures, provenance.
+"""The reproduction report: every number the paper states beside ours, findings, figures, provenance.
 
-:data:`PUBLISHED` lists the paper's numbers (Kim & Seok 2010) with where they are stated. A value of
-``None`` means the number is withheld in the project's copy of the paper (it is checked independently);
-we report ours and say so. :func:`collect` reads a run's result files; :func:`comparison_rows` pairs them;
+:func:`collect` parses a run's result files, given by name (the report rule's inputs; nothing else is read);
+:mod:`railhunt.comparison` pairs them with :mod:`railhunt.published` and states the cause of each difference;
 :func:`render_markdown` and :func:`render_tex` write ``report.md`` and ``numbers.tex``.
 """
 
@@ -13,151 +12,56 @@ import json
 import math
 import re
 from collections import Counter
-from dataclasses import dataclass
+from collections.abc import Mapping
 from pathlib import Path
 
-from . import __version__
+from . import __version__, captions, comparison, published, runsummary
 
-WITHHELD = None
-PAPER_TABLE1 = ("II", "heuristic")  # the case and creep law of the paper's Table 1
+PAPER_TABLE1 = published.TABLE1_CASE  # the case and creep law of the paper's Table 1
 CASE_RESULTS = ("linear", "ramp", "orbits", "validation", "expansion", "approx_errors")  # <name>.json per case
-
-
-@dataclass(frozen=True)
-class Published:
-    key: str
-    quantity: str
-    value: float | int | str | None
-    unit: str
-    where: str
-
-
-PUBLISHED: tuple[Published, ...] = (
-    Published("v_cr/I/linear", "linear critical (hunting) speed, Case I, linear creep", 377, "km/h", "Sec. 6.1, 6.3 (calibration target)"),
-    Published("v_cr/I/heuristic", "linear critical speed, Case I, heuristic creep", 376, "km/h", "Sec. 6.1, 6.3"),
-    Published("v_cr/II/linear", "linear critical speed, Case II, linear creep", WITHHELD, "km/h", "Sec. 6.3, Fig. 10(a)"),
-    Published("v_cr/II/heuristic", "linear critical speed, Case II, heuristic creep", WITHHELD, "km/h", "Sec. 6.3, Fig. 10(b)"),
-    Published("f_hopf/I/linear", "Hopf frequency, Case I, linear creep", "not stated", "Hz", "Fig. 3 (spectra only)"),
-    Published("v_nl/I/linear", "nonlinear critical speed (fold B), Case I, linear creep", WITHHELD, "km/h", "Sec. 6.3, Fig. 8"),
-    Published("v_nl/I/heuristic", "nonlinear critical speed, Case I, heuristic creep", WITHHELD, "km/h", "Sec. 6.3, Fig. 9"),
-    Published("v_nl/II/linear", "nonlinear critical speed, Case II, linear creep", WITHHELD, "km/h", "Sec. 6.3, Fig. 10(a)"),
-    Published("v_nl/II/heuristic", "nonlinear critical speed, Case II, heuristic creep", WITHHELD, "km/h", "Sec. 6.3, Fig. 10(b)"),
-    Published("branches/I/linear", "number of branches, Case I, linear creep", 3, "", "Sec. 6.3, Fig. 8"),
-    Published("branches/I/heuristic", "number of branches, Case I, heuristic creep", 3, "", "Sec. 6.3, Fig. 9"),
-    Published("branches/II/linear", "number of branches, Case II, linear creep", 2, "", "Sec. 6.3, Fig. 10(a)"),
-    Published("branches/II/heuristic", "number of branches, Case II, heuristic creep", 3, "", "Sec. 6.3, Fig. 10(b)"),
-    Published("coexist/I/linear", "largest number of coexisting limit cycles below v_cr, Case I, linear creep", 8, "", "Sec. 6.3"),
-    Published("coexist_stable/I/linear", "of which stable", 3, "", "Sec. 6.3"),
-    Published("fundamental_db/I", "fundamental above the higher harmonics at the hunting speed", 30, "dB (at least)", "Sec. 6.1, Fig. 3"),
-    Published("table1/err1_max", "Table 1: largest error of the first approximation", WITHHELD, "%", "Sec. 6.2, Table 1"),
-    Published("table1/err2_max", "Table 1: largest error of the second approximation", WITHHELD, "%", "Sec. 6.2, Table 1"),
-)
 
 
 # --------------------------------------------------------------------------- reading results
 def _read_json(path: Path):
-    try:
-        return json.loads(Path(path).read_text())
-    except FileNotFoundError:
-        return None
+    return json.loads(Path(path).read_text())
 
 
 def _read_csv(path: Path):
-    try:
-        with open(path, newline="") as fh:
-            return list(csv.DictReader(line for line in fh if not line.startswith("#")))
-    except FileNotFoundError:
-        return None
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(line for line in fh if not line.startswith("#")))
 
 
-def collect(run_dir: Path | str, cases=("I", "II"), creeps=("linear", "heuristic")) -> dict:
-    """Every known result file of a run that exists, parsed: ``{(case, creep): {name: data}}`` plus globals."""
-    run_dir = Path(run_dir)
-    out: dict = {"per_case": {}, "run": run_dir.name}
+def collect(files: Mapping[str, str | Path], run: str, cases=("I", "II"), creeps=("linear", "heuristic")) -> dict:
+    """The result files of a run, parsed: ``{"per_case": {(case, creep): {name: data}}, "run": run}``.
+
+    ``files`` maps input names to paths: ``<name>_<case>_<creep>`` for the names of :data:`CASE_RESULTS`,
+    ``bif<k>_<case>_<creep>`` for ``bifurcation_order<k>.json`` and ``table1``; a file not named there is not
+    read, so the report shows only what its rule declares.
+    """
+    out: dict = {"per_case": {}, "run": run}
     for case in cases:
         for creep in creeps:
-            d = run_dir / case / creep
             entry = {}
-            for name in CASE_RESULTS + tuple(f"bifurcation_order{k}" for k in (1, 2, 3)):
-                j = _read_json(d / f"{name}.json")
-                if j is not None:
-                    entry[name] = j
-            t = _read_csv(d / "table1.csv")
-            if t is not None:
-                entry["table1"] = t
+            for name in CASE_RESULTS:
+                f = files.get(f"{name}_{case}_{creep}")
+                if f is not None:
+                    entry[name] = _read_json(f)
+            for k in (1, 2, 3):
+                f = files.get(f"bif{k}_{case}_{creep}")
+                if f is not None:
+                    entry[f"bifurcation_order{k}"] = _read_json(f)
             out["per_case"][(case, creep)] = entry
+    if files.get("table1"):
+        out["per_case"].setdefault(PAPER_TABLE1, {})["table1"] = _read_csv(files["table1"])
     return out
 
 
-# --------------------------------------------------------------------------- comparison
-def _ours(results: dict, key: str):
-    """Our value for a published key (None if the stage has not produced it)."""
-    parts = key.split("/")
-    pc = results["per_case"]
-    if parts[0] in ("v_cr", "f_hopf", "v_nl", "branches", "coexist", "coexist_stable") and len(parts) == 3:
-        e = pc.get((parts[1], parts[2]), {})
-        if parts[0] == "v_cr":
-            return e.get("linear", {}).get("v_cr_kmh")
-        if parts[0] == "f_hopf":
-            return e.get("linear", {}).get("f_hopf_hz")
-        b = e.get("bifurcation_order2", {})
-        if parts[0] == "v_nl":
-            return b.get("v_nl_kmh")
-        if parts[0] == "branches":
-            return b.get("n_branches")
-        if parts[0] == "coexist":
-            return (b.get("coexisting_below_v_cr") or {}).get("total")
-        if parts[0] == "coexist_stable":
-            return (b.get("coexisting_below_v_cr") or {}).get("stable")
-    if parts[0] == "fundamental_db":
-        sims = [pc.get((parts[1], k), {}).get("validation", {}).get("fundamental_above_harmonics_db") for k in ("linear", "heuristic")]
-        sims = [s for s in sims if s is not None]
-        return min(sims) if sims else None
-    if parts[0] == "table1":
-        rows = [r for r in (pc.get(PAPER_TABLE1, {}).get("table1") or []) if r["speed"].startswith("paper")]
-        col = {"err1_max": "err_first_pct", "err2_max": "err_second_pct"}[parts[1]]
-        vals = [abs(float(r[col])) for r in rows if r.get(col) not in (None, "", "nan")]
-        if rows and not vals:
-            return "no cycle found"
-        return max(vals) if vals else None
-    return None
-
-
-def _fmt(v, unit=""):
-    if v is None:
-        return "-"
-    if isinstance(v, str):
-        return v
-    if isinstance(v, bool):
-        return "yes" if v else "no"
-    if isinstance(v, int) or (isinstance(v, float) and v.is_integer() and abs(v) >= 1 and unit in ("", "dB (at least)")):
-        return f"{int(v)}"
-    if unit == "km/h":
-        return f"{v:.2f}"
-    if unit == "Hz":
-        return f"{v:.4f}"
-    return f"{v:.4g}"
-
-
-def comparison_rows(results: dict) -> list[dict]:
-    """One row per published number: quantity, paper, ours, difference, note."""
-    rows = []
-    for p in PUBLISHED:
-        ours = _ours(results, p.key)
-        if p.value is WITHHELD:
-            paper, diff, note = "withheld", "-", "withheld in the project's copy; checked independently"
-        elif isinstance(p.value, str):
-            paper, diff, note = p.value, "-", ""
-        else:
-            paper = _fmt(p.value, p.unit)
-            diff = "-" if not is_finite_number(ours) else _fmt(ours - p.value, p.unit if p.unit == "km/h" else "")
-            note = ""
-        if ours is None:
-            note = (note + "; " if note else "") + "not computed in this run"
-        rows.append({"key": p.key, "quantity": p.quantity, "unit": p.unit, "where": p.where,
-                     "paper": paper, "ours": _fmt(ours, p.unit), "difference": diff, "note": note,
-                     "ours_value": ours})
-    return rows
+def summary(results: dict) -> dict:
+    """:func:`railhunt.runsummary.from_parsed` of collected results (the like-for-like numbers)."""
+    names = {"linear": "linear", "bif1": "bifurcation_order1", "bif2": "bifurcation_order2", "orbits": "orbits",
+             "ramp": "ramp", "validation": "validation"}
+    parsed = {ck: {n: e.get(f) for n, f in names.items()} for ck, e in results["per_case"].items()}
+    return runsummary.from_parsed(parsed, results["per_case"].get(PAPER_TABLE1, {}).get("table1"))
 
 
 def provenance_summary(parameters: dict) -> dict:
@@ -168,18 +72,24 @@ def provenance_summary(parameters: dict) -> dict:
 
 
 # --------------------------------------------------------------------------- rendering
-def render_markdown(results: dict, rows: list[dict], figures: list[tuple[str, str]], provenance: dict,
-                    findings: list[str] = (), sections: list[str] = ()) -> str:
+def render_markdown(results: dict, rows: list[comparison.Row], figures: list[tuple[str, str]], provenance: dict,
+                    findings: list[str] = (), sections: list[str] = (), with_identified: bool = False) -> str:
     """``report.md``: the comparison table, findings, further ``sections`` (lines), the figures, provenance."""
     L = [f"# railhunt reproduction report: run `{results['run']}`", "",
          f"railhunt {__version__}. Kim & Seok (2010), J. Sound Vib. 329:4017-4039, reproduced with the 31-DOF model of "
-         "`docs/model.md`; parameters not printed in the paper come from `../shared/parameters.md` (provenance below). "
-         "The one calibrated value is `k_creep` (Case I, linear creep, at 377 km/h).", "",
+         "`docs/model.md`; parameters not printed in the paper come from a textbook vehicle (`docs/parameters.md`, "
+         "provenance below). The one calibrated value is `k_creep` (Case I, linear creep, at 377 km/h).", "",
          "## Published numbers beside ours", "",
-         "| quantity | where | paper | railhunt | difference | note |", "|---|---|---|---|---|---|"]
-    for r in rows:
-        unit = f" ({r['unit']})" if r["unit"] else ""
-        L.append(f"| {r['quantity']}{unit} | {r['where']} | {r['paper']} | {r['ours']} | {r['difference']} | {r['note']} |")
+         "Paper: the number as printed. railhunt (baseline): ours, like for like (the nonlinear critical speed is "
+         "the fold of the second approximation, as in the paper; the exact one is in the cause and in the next "
+         "sections). Difference: ours minus the paper's. "
+         + ("Identified vehicles: the same number computed by the whole pipeline for each vehicle the identification "
+            "found (fitted to the two linear-creep critical speeds only; every other number is a prediction), as "
+            "median [smallest, largest] (n = how many runs have a value). " if with_identified else "")
+         + "`-`: not computed in this run or no such number (the cause says which); `no such cycle`: none of our "
+         "stable cycles at that speed lies within a factor 2 of the paper's amplitude; `not found`: that "
+         "approximation has no stable cycle there.", ""]
+    L += comparison.markdown(rows, with_identified)
     L += ["", "## Linear stability of all cases", "",
           "| case | creep | v_cr (km/h) | f_hopf (Hz) | shadow pair (1/s) | kappa |", "|---|---|---|---|---|---|"]
     for case, creep, lin in _per_case(results, "linear"):
@@ -191,8 +101,9 @@ def render_markdown(results: dict, rows: list[dict], figures: list[tuple[str, st
     L += list(sections)
     if figures:
         L += ["", "## Figures", ""]
-        for title, rel in figures:
-            L += [f"### {title}", "", f"![{title}]({rel})", ""]
+        for name, rel in figures:
+            title, text = captions.caption(name)
+            L += [f"### {title}", "", f"![{title}]({rel})", "", text, ""]
     L += ["## Parameter provenance", "",
           "Tags: " + ", ".join(f"{k}: {v}" for k, v in provenance["counts"].items()) + ".", "",
           "| parameter | value | tag |", "|---|---|---|"]
@@ -201,18 +112,37 @@ def render_markdown(results: dict, rows: list[dict], figures: list[tuple[str, st
     return "\n".join(L) + "\n"
 
 
-def _macro_name(key: str) -> str:
-    """``v_cr/II/heuristic`` -> ``vcrIIheuristic`` (TeX macro names are letters only)."""
-    roman = key.replace("_", "").replace("/", "")
-    letters = re.sub(r"[^A-Za-z]", "", roman.replace("1", "one").replace("2", "two").replace("3", "three"))
-    return "rh" + letters
+_DIGITS = ("zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine")
 
 
-def render_tex(results: dict, rows: list[dict], extra: dict | None = None) -> str:
-    """``numbers.tex``: one ``\\newcommand`` per number, so every number in the paper comes from results."""
+def _macro_name(key: str, prefix: str = "rh") -> str:
+    """``v_cr/II/heuristic`` -> ``rhvcrIIheuristic``; digits become words and a decimal point ``p``
+    (``table1/525.5/I/direct`` -> ``rhtableonefivetwofivepfiveIdirect``): TeX macro names are letters only."""
+    spelled = "".join(_DIGITS[int(ch)] if ch.isdigit() else "p" if ch == "." else ch for ch in key)
+    return prefix + re.sub(r"[^A-Za-z]", "", spelled)
+
+
+def _tex_value(v, unit: str) -> str:
+    """A macro's text: numbers in the table's units (lengths in mm), ``n/a`` where there is none."""
+    if v is None:
+        return "n/a"
+    if unit == "m" and is_finite_number(v):
+        return f"{v * 1e3:.3f}"
+    return _tex_escape(comparison._fmt(v, unit))
+
+
+def render_tex(results: dict, rows: list[comparison.Row], extra: dict | None = None) -> str:
+    """``numbers.tex``: one ``\\newcommand`` per number, so every number in the paper comes from results.
+
+    ``\\rh<key>`` is ours, ``\\rhid<key>`` the identified vehicles' median (where there are identified runs).
+    """
     L = ["% generated by railhunt.report: do not edit", f"\\newcommand{{\\rhRun}}{{{results['run']}}}",
          f"\\newcommand{{\\rhVersion}}{{{__version__}}}"]
-    macros = {_macro_name(r["key"]): (r["ours"] if r["ours"] != "-" else "n/a") for r in rows}
+    macros = {}
+    for r in rows:
+        macros[_macro_name(r.key)] = _tex_value(r.ours, r.unit)
+        if r.identified is not None:
+            macros[_macro_name(r.key, "rhid")] = _tex_value(r.identified.get("median"), r.unit)
     for k, v in (extra or {}).items():
         macros.setdefault(_macro_name(k), v)  # a published key already defines it
     L += [f"\\newcommand{{\\{name}}}{{{v}}}" for name, v in macros.items()]
@@ -280,15 +210,20 @@ def _num(v, fmt="{:.2f}"):
 def render_nonlinear(rows: list[dict]) -> list[str]:
     L = ["## Nonlinear critical speed by every method", "",
          "The lowest speed at which a stable hunting cycle exists (km/h). Orders 1-3: the lowest stable fold of the "
-         "steady states of the modulation equations connected to large hunting; ramp: collapse speed of a slow speed "
-         "ramp (and the change at half the rate); bisection: lowest speed where the cycle survives at constant speed; "
-         "orbits: the fold of the exact periodic orbits of the full 62-state model.", "",
-         "| case | creep | v_cr | order 1 | order 2 | order 3 | ramp (rate halved: change) | bisection | orbits | order 2 - orbits |",
+         "steady states of the modulation equations on a branch with stable flange-contact cycles (order 2 is the "
+         "paper's definition); ramp: the speed at which the cycle collapses during a slow speed ramp down, and in "
+         "brackets how much higher it collapses at half the rate (positive: the ramp lags the fold, less so when "
+         "slower); bisection: the lowest speed at which the cycle survives at constant speed (the ramp's zero-rate "
+         "limit); orbits: the fold of the exact periodic orbits of the full 62-state model. Last column: the second "
+         "approximation minus the exact fold. `-`: that method was not run (order 3 outside its overlay) or found "
+         "no fold in its speed window (the stage's JSON says which).", "",
+         "| case | creep | v_cr | order 1 | order 2 | order 3 | ramp (half rate: change) | bisection | orbits | order 2 - orbits |",
          "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         d = r["order2_kmh"] - r["orbits_kmh"] if is_finite_number(r["order2_kmh"]) and is_finite_number(r["orbits_kmh"]) else None
+        half = -r["ramp_halving_diff_kmh"] if is_finite_number(r["ramp_halving_diff_kmh"]) else None
         L.append(f"| {r['case']} | {r['creep']} | {_num(r['v_cr_kmh'])} | {_num(r['order1_kmh'])} | {_num(r['order2_kmh'])} | "
-                 f"{_num(r['order3_kmh'])} | {_num(r['ramp_kmh'])} ({_num(r['ramp_halving_diff_kmh'], '{:+.2f}')}) | "
+                 f"{_num(r['order3_kmh'])} | {_num(r['ramp_kmh'])} ({_num(half, '{:+.2f}')}) | "
                  f"{_num(r['bisect_kmh'])} | {_num(r['orbits_kmh'], '{:.3f}')} | {_num(d, '{:+.2f}')} |")
     return L
 
@@ -308,6 +243,11 @@ def render_errors(results: dict) -> list[str]:
 
 def render_branches(results: dict) -> list[str]:
     L = ["## Branches of the second approximation", "",
+         "Hopf point A: the criticality of the branch leaving the equilibrium at v_cr. `degenerate`: with linear creep "
+         "the model is linear inside the flange clearance, so the cubic (first Lyapunov) coefficient vanishes and the "
+         "branch leaves A vertically; where it bends once the flange is reached says whether the cycles below v_cr "
+         "are there (to lower speeds: subcritical in effect). Special points: the folds B (the nonlinear critical "
+         "speed on branch I), C and D (on branch II), in km/h.", "",
          "| case | creep | branches | coexisting below v_cr (stable / unstable) | Hopf point A | special points |",
          "|---|---|---|---|---|---|"]
     for case, creep, b in _per_case(results, "bifurcation_order2"):
@@ -397,16 +337,14 @@ def findings(results: dict, sens: dict | None, parameters: dict | None = None, n
     out = []
     pc = results["per_case"]
     lin = {k: _g(e, "linear", "v_cr_kmh") for k, e in pc.items()}
-    if parameters and is_finite_number(lin.get(("I", "heuristic"))):
-        v = lambda n: float(parameters[n]["value"])  # noqa: E731
-        k, d0 = v("k_creep"), math.atan(v("conicity"))
-        N0 = (v("m_c") / 4 + v("m_t") / 2 + v("m_w")) * v("g") / 2
-        beta = k * v("f_12") * d0 / v("r_0") / (v("mu") * N0 * math.hypot(1, d0))
-        alpha = 1 - beta / 3 + beta**2 / 27
+    sat = ((sens or {}).get("saturation_at_rest") or {}).get("I")
+    if sat and is_finite_number(lin.get(("I", "heuristic"))) and is_finite_number(lin.get(("I", "linear"))):
+        a, eq = sat["alpha"], sat["v_cr_linear_scaled_kmh"]
         out.append(f"Case I with heuristic creep hunts at {lin[('I', 'heuristic')]:.2f} km/h against the paper's 376: at "
-                   f"rest each wheel carries the spin creep force k f_12 delta_0 / r_0 = {k * v('f_12') * d0 / v('r_0'):.0f} N, "
-                   f"so beta = {beta:.4f} and the saturation factor alpha = {alpha:.4f} scales every creep coefficient of "
-                   f"the linearised model down by {100 * (1 - alpha):.2f} %.")
+                   f"rest the spin creep of the coned wheels already saturates the creep forces (alpha = {a:.4f}, every "
+                   f"creep coefficient {100 * (1 - a):.2f} % lower); linear creep with k_creep * alpha hunts at "
+                   f"{eq:.2f} km/h, so the saturation at rest accounts for {lin[('I', 'linear')] - eq:.2f} of the "
+                   f"{lin[('I', 'linear')] - lin[('I', 'heuristic')]:.2f} km/h between the two laws.")
     if sens and len(sens["base"]) >= 2:
         base = sens["base"]
         for c in base:
@@ -446,7 +384,8 @@ def findings(results: dict, sens: dict | None, parameters: dict | None = None, n
                    f"{min(s[2] for s in ser):.0%}-{max(s[2] for s in ser):.0%} of the first-order one (median), against "
                    f"{min(s[3] for s in ser if is_finite_number(s[3])):.1%}-{max(s[3] for s in ser if is_finite_number(s[3])):.1%} "
                    "without contact: the expansion is not asymptotic in flange contact, where the stiff flange "
-                   "(K_ry = 14.6 MN/m) dominates.")
+                   + (f"(K_ry = {float(parameters['K_ry']['value']) / 1e6:.3g} MN/m) " if parameters else "")
+                   + "dominates.")
     t1 = pc.get(PAPER_TABLE1, {}).get("table1") or []
     paper_rows = [r for r in t1 if r["speed"].startswith("paper")]
     if paper_rows:
@@ -485,21 +424,11 @@ def render_results_tex(results: dict, nl: list[dict], table1_rows: list[dict] | 
                      f"{pc_(r['err_first_pct'])} & {mm(r['y_max_second_m'])} & {pc_(r['err_second_pct'])}\\\\")
         L += ["\\bottomrule\\end{tabular}", "\\caption{Case II with heuristic creep: every stable cycle of the first and "
               "second approximations; n/f: not found by that approximation.}", "\\end{table}"]
-    captions = {
-        "fig03": "Spectra of $y_{w11}$ of the first three approximations and of direct integration at the hunting speed.",
-        "fig04": "Limit cycles at the hunting speed (direct integration), linear and heuristic creep.",
-        "fig05": "Direct integrations started on stable steady states of the second approximation.",
-        "fig06": "Direct integrations started on unstable steady states of the second approximation.",
-        "fig07": "Steady amplitudes $a_1$, $a_2$ and phase difference $\\hat\\theta$ (Case I).",
-        "fig08": "Bifurcation diagram, Case I, linear creep (second approximation).",
-        "fig09": "Bifurcation diagram, Case I, heuristic creep (second approximation).",
-        "fig10": "Bifurcation diagrams, Case II, linear and heuristic creep (second approximation).",
-    }
     L.append("\\subsection{Figures}")
     for f in figs:
-        if f in captions:
-            L += ["\\begin{figure}[h]\\centering", f"\\includegraphics[width=0.9\\textwidth]{{{f}.pdf}}",
-                  f"\\caption{{{captions[f]}}}", "\\end{figure}", "\\clearpage" if f in ("fig06",) else ""]
+        L += ["\\begin{figure}[h]\\centering", f"\\includegraphics[width=0.9\\textwidth]{{{f}.pdf}}",
+              f"\\caption{{{_tex_escape(captions.caption(f)[1])}}}", "\\end{figure}",
+              "\\clearpage" if f in ("fig06",) else ""]
     return "\n".join(x for x in L if x != "") + "\n"
 
 

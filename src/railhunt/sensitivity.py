@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import copy
 
+import numpy as np
+
 from . import linear, params
 
 
@@ -44,3 +46,32 @@ def one_at_a_time(model, cfg: dict, grid_kmh, settings: dict) -> dict:
                                        "v_cr_kmh": v, "change_kmh": None if v is None else v - out["base"][c],
                                        "error": err})
     return out
+
+
+def saturation_at_rest(p: np.ndarray, x_eq: np.ndarray, V: float) -> dict:
+    """The heuristic saturation argument beta and factor alpha (A.32) of every wheelset at the equilibrium.
+
+    Evaluated from the symbolic model (the generated code computes the same expressions inside its kernels): at
+    rest on tangent track the lateral creepages vanish, but the spin creepage of the coned wheels does not, so
+    beta > 0 and alpha < 1 scale every creep force of the linearised heuristic model.
+    """
+    import sympy as sp
+
+    from . import dofs
+    from .model import symbolic as S
+
+    wf = S.wheelset_forces("heuristic")
+    args = S.state_symbols() + S.param_symbols() + [S.V]
+    out = {}
+    for ws in dofs.WHEELSETS:
+        beta = sp.lambdify(args, wf.beta.xreplace(S.wheelset_substitution(ws)), "math")(*x_eq, *p, V)
+        out[ws] = {"beta": float(beta), "alpha": float(S.saturation_piecewise(sp.Float(beta)))}
+    return out
+
+
+def creep_equivalent(model_linear, cfg: dict, case: str, alpha: float, grid_kmh, settings: dict) -> float:
+    """v_cr of ``case`` with *linear* creep and every creep coefficient scaled by ``alpha`` (k_creep * alpha):
+    how much of the heuristic law's lower hunting speed the saturation at rest explains."""
+    p = params.case_vector(cfg, case)
+    p[params.P_INDEX["k_creep"]] *= alpha
+    return linear.run_linear(model_linear, p, grid_kmh, settings)["summary"]["v_cr_kmh"]
