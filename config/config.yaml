@@ -254,6 +254,7 @@ identify:                    # which vehicle did the paper compute? (target `ide
   report: true               # the report (and `all`) include the fit, the runs' predictions and the v_nl sensitivity
   sensitivity:               # one-at-a-time v_cr and v_nl (bisection) sensitivity to every unprinted parameter
     step_of_range: 0.1       # each group moved by a tenth of its range
+    ramp_rate_kmh_per_s: 0.5 # replaces ramp.rate_kmh_per_s: the ramp only brackets the bisection, which sets v_nl
     extra:                   # not in the fit (they leave the linear speeds unchanged), but in the sensitivity
       K_ry:  {range: [5.0e+6, 50.0e+6], scale: log}
       delta: {range: [5.0e-3, 12.0e-3]}

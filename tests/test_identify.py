@@ -220,3 +220,4 @@ def test_no_tracked_file_refers_outside_the_repository():
     if out.returncode == 128:
         pytest.skip("not a git checkout")
     assert out.stdout == "", f"tracked files refer outside the repository:\n{out.stdout}"
+

@@ -48,7 +48,7 @@ rule identify_summary:
     """Every solution checked with the linear stage, identifiability, predictions, candidate overlays."""
     input:
         chunks=expand("results/{{run}}/identify/fit_{k}.json", k=range(IDENT["chunks"])),
-        manifests=[manifest("linear"), manifest("heuristic")],
+        manifests=lambda wc: [manifest(k)(wc) for k in ("linear", "heuristic")],
         frozen=[f"config/identified/{n}.yaml" for n in ID_RUNS],
         lib=IDENT_LIB + MODEL_LIB,
     output:
@@ -80,7 +80,7 @@ rule vnl_sensitivity:
         linear=lambda wc: config["linear"],
         grid_kmh=lambda wc: grid(config["linear"]["rootlocus_kmh"]),
         simulate=lambda wc: sim_settings(),
-        ramp=lambda wc: config["ramp"],
+        ramp=lambda wc: {**config["ramp"], "rate_kmh_per_s": IDENT["sensitivity"]["ramp_rate_kmh_per_s"]},
     log:
         "logs/{run}/vnl_sensitivity_{case}_{creep}.log",
     script:

@@ -1421,7 +1421,7 @@ properties:
       sensitivity:
         type: object
         additionalProperties: false
-        required: [step_of_range, extra]
+        required: [step_of_range, extra, ramp_rate_kmh_per_s]
         properties:
           step_of_range: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: step of each group as a fraction of its range}
           extra:
@@ -1433,4 +1433,9 @@ properties:
             uniqueItems: true
             items: {type: string}
             description: the groups studied (default every group of free and extra)
+          ramp_rate_kmh_per_s:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 20
+            description: speed-ramp rate of the sensitivity runs (km/h per s), replacing ramp.rate_kmh_per_s
         description: one-at-a-time sensitivity of v_cr and v_nl to every unprinted parameter

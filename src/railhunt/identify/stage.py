@@ -256,8 +256,10 @@ def _merge_parameters(base: Mapping, overlay: Mapping) -> dict:
 
 def overlay_text(name: str, solution: dict, space: FitSpace, parameters: Mapping) -> str:
     """The config overlay (YAML) of one solution: run name and the free parameters, tagged ``ident``."""
-    L = [f"# Identified vehicle {name}: the unprinted parameters and k_creep fitted to the paper's two linear-creep",
-         "# critical speeds (Case I 377 km/h, Case II 644 km/h); every other number is a prediction.",
+    speeds = ", ".join(f"{k} = {v:.2f}" for k, v in solution["speeds_kmh"].items())
+    L = [f"# Identified vehicle {name}: the unprinted parameters and k_creep fitted to the paper's linear-creep",
+         "# critical speeds only; every other number is a prediction. The linear stage gives (km/h):",
+         f"# {speeds}.",
          f"# Written by `snakemake identify_fit` (solution rank {solution['rank']}, start {solution['start']}).",
          f"#   snakemake --configfile config/identified/{name}.yaml   runs the whole pipeline on it",
          f"run: {name}", "parameters:"]
