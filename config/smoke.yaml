@@ -54,3 +54,4 @@ identify:                    # the fit from two starts over the shipped ranges, 
   runs: []
   sensitivity:
     only: [K_py, conicity, delta]
+    ramp_rate_kmh_per_s: 2.0   # as the smoke ramp

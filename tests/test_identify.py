@@ -38,6 +38,21 @@ def test_solve_reaches_a_known_solution_family():
     assert np.ptp([s.u[0] + s.u[1] for s in ok]) < 1e-8
 
 
+def test_fit_recovers_known_parameters_of_a_determined_problem():
+    """As many targets as unknowns: the targets made from known parameters give back those parameters."""
+    u_true = np.array([0.3, 0.7])
+
+    def g(u):  # two smooth, monotone "speeds" of two parameters
+        return np.array([300.0 + 150.0 * u[0] ** 2 + 40.0 * u[1], 500.0 + 80.0 * np.exp(u[1]) - 60.0 * u[0]])
+
+    target = g(u_true)
+    sols = [F.solve(lambda u: g(u) - target, u0, tol=1e-8, max_nfev=60, start=i)
+            for i, u0 in enumerate(F.starts(2, 6, seed=3))]
+    assert all(s.converged for s in sols)
+    for s in sols:
+        np.testing.assert_allclose(s.u, u_true, atol=1e-7)
+
+
 def test_solve_uses_the_given_jacobian_and_is_exact_on_a_linear_problem():
     calls = []
     A = np.array([[1.0, 2.0, 0.0], [0.0, 1.0, -1.0]])
