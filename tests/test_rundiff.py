@@ -1,0 +1,34 @@
+"""railhunt.rundiff: two result trees compared number by number."""
+
+from __future__ import annotations
+
+import json
+
+from railhunt import rundiff
+
+
+def _tree(root, v, extra=None):
+    (root / "I").mkdir(parents=True)
+    (root / "I" / "a.json").write_text(json.dumps({"v_kmh": v, "param_hash": "x", "rows": [1, 2, "ok"]}))
+    (root / "I" / "t.csv").write_text("# railhunt_version: 0\nv,y\n1.0,2.0\n")
+    if extra:
+        (root / extra).write_text("{}")
+
+
+def test_identical_trees_compare_equal(tmp_path, capsys):
+    _tree(tmp_path / "a", 377.0)
+    _tree(tmp_path / "b", 377.0)
+    assert rundiff.compare(tmp_path / "a", tmp_path / "b") == 0
+    assert "2 files compared, 0 differ" in capsys.readouterr().out
+
+
+def test_a_changed_number_and_an_unpaired_file_are_reported(tmp_path, capsys):
+    _tree(tmp_path / "a", 377.0)
+    _tree(tmp_path / "b", 377.001, extra="only.json")
+    assert rundiff.compare(tmp_path / "a", tmp_path / "b") == 1
+    out = capsys.readouterr().out
+    assert "only in B: only.json" in out and "I/a.json: 1 differences" in out and "/v_kmh" in out
+    # within a tolerance they agree
+    assert rundiff.compare(tmp_path / "a", tmp_path / "b", rtol=1e-5, ignore=()) == 1  # the unpaired file remains
+    assert "0 differ" not in capsys.readouterr().out
+    assert rundiff.diff({"v": 377.0}, {"v": 377.001}, rtol=1e-5, atol=0.0, ignore=set()) == []
