@@ -70,8 +70,8 @@ def markdown(ident: Mapping, vnl: Mapping[str, Mapping], runs: list[str]) -> lis
     """The report section: fit, solutions of the runs, identifiability, predictions, v_nl sensitivity."""
     L = ["## Which vehicle did the paper compute? The identification", "",
          f"The unprinted parameters ({len(ident['free'])} groups, ranges and sources in `docs/parameters.md`) fitted "
-         f"to the paper's two linear-creep critical speeds only ({', '.join(ident['targets'])}); multi-start trust-"
-         f"region least squares from {ident['n_starts']} starts (the baseline and a scrambled Sobol' sequence): "
+         f"to the paper's two linear-creep critical speeds only ({', '.join(ident['targets'])}); multi-start bounded "
+         f"least squares (scipy's dogbox) from {ident['n_starts']} starts (the baseline and a scrambled Sobol' sequence): "
          f"{ident['n_converged']} converged, {ident['n_distinct_verified']} distinct solutions confirmed by the linear "
          f"stage itself (`{ident.get('status')}`{': ' + ident['reason'] if ident.get('reason') else ''}). "
          f"The runs {', '.join(runs)} are the solution nearest the textbook baseline, then the most different ones; "
