@@ -53,3 +53,12 @@ crosscheck:                  # CI: one case and creep law, one width, a short br
   speed_window_kmh: [-20.0, 5.0]
   auto: {ntst: 60}
   strict: true
+identify:                    # the fit from two starts over the shipped ranges, no pipeline runs of its solutions
+  n_starts: 2
+  chunks: 1
+  max_nfev: 20
+  homotopy_steps: 2
+  runs: []
+  sensitivity:
+    only: [K_py, conicity, delta]
+    ramp_rate_kmh_per_s: 2.0   # as the smoke ramp

@@ -167,8 +167,8 @@ def text_numbers(results: dict, nl: list[dict], published, cost_summary: dict, p
     """The numbers the article's text quotes, as ``key -> formatted value`` (macro ``\\rh`` + the key's
     letters, :func:`railhunt.report.render_tex`); ``--`` where the run has none.
 
-    Keys: ``paper/<published key>`` (the original's value with its unit, from :data:`railhunt.report.PUBLISHED`;
-    "withheld" where the project's copy withholds it), ``vcr|fhopf|kappa|nbranches|ncoexist|ncoexiststable/<case>/
+    Keys: ``paper/<published key>`` (the original's value with its unit, from :data:`railhunt.published.PUBLISHED`);
+    ``vcr|fhopf|kappa|nbranches|ncoexist|ncoexiststable/<case>/
     <creep>``, ``vnl/<method>/<case>/<creep>``, ``dvnl/ordertwo/max`` and ``dvnl/bisect/max`` (largest
     |v_nl - v_nl(exact)|, km/h), ``kcreep``, ``cost/<method>/min|max`` (CPU s), ``costerr/<method>/vnlmax``
     (km/h), ``/ymax`` and ``/ymed`` (largest y_max error and largest median over the cases, %),
@@ -180,7 +180,7 @@ def text_numbers(results: dict, nl: list[dict], published, cost_summary: dict, p
     out = {"kcreep": f"{parameters['k_creep']['value']:g}"}
     for p in published:
         v = p.value
-        out[f"paper/{p.key}"] = ("withheld" if v is None else v if isinstance(v, str)
+        out[f"paper/{p.key}"] = ("--" if v is None else v if isinstance(v, str)
                                  else f"{v:g}" + _UNITS.get(p.unit, ""))
     d2, db = [], []
     for r in nl:

@@ -32,7 +32,7 @@ def _needs_auto(*_):
 rule crosscheck_width:
     """Both tools on one case, creep law and flange smoothing width (AUTO's files stay in a temporary directory)."""
     input:
-        manifest="results/{run}/model/{creep}/manifest.json",
+        manifest=manifest(),
         modes="results/{run}/{case}/{creep}/linear_modes.npz",
         lib=CROSSCHECK_LIB + ORBITS_LIB + MODEL_LIB,
     output:

@@ -19,6 +19,13 @@ def _report_inputs(wc):
     for f in FIGS + EXTRA_FIGS:
         d[f"png_{f}"] = f"results/{wc.run}/figures/{f}.png"
     d.update(_cost_inputs(wc))
+    if IDENT["report"] and wc.run == RUN:
+        d["identify"] = f"results/{wc.run}/identify/identify.json"
+        for c in CASES:
+            for k in CREEPS:
+                d[f"vnlsens_{c}_{k}"] = f"results/{wc.run}/identify/vnl_sensitivity_{c}_{k}.json"
+        for n in ID_RUNS:
+            d[f"idsummary_{n}"] = f"results/{n}/summary.json"
     return d
 
 
@@ -38,18 +45,21 @@ def _cost_inputs(wc):
 rule report:
     input:
         unpack(_report_inputs),
-        lib=lib("report.py", "cost.py", "article.py", "article_comparison.py", "orbits/table.py", "stagelog.py"),
+        lib=lib("report.py", "cost.py", "article.py", "comparison.py", "runsummary.py", "published.py", "captions.py",
+                "identify/render.py", "orbits/table.py", "stagelog.py", "io.py"),
     output:
         md=report("results/{run}/report.md", category="Report"),
         tex=expand("results/{{run}}/paper/{name}.tex", name=rh_article.SOURCES),
     params:
-        parameters=lambda wc: config["parameters"],
+        parameters=run_parameters,
         case_params=lambda wc: {c: config["cases"][c] for c in CASES},
         settings=lambda wc: rh_article.config_settings(config),
         cases=CASES,
         creeps=CREEPS,
         orders=config["branches"]["orders"],
         figures=FIGS + EXTRA_FIGS,
+        targets=lambda wc: IDENT["targets"] if IDENT["report"] and wc.run == RUN else [],
+        id_runs=lambda wc: ID_RUNS if IDENT["report"] and wc.run == RUN else [],
     log:
         "logs/{run}/report.log",
     script:

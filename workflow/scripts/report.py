@@ -1,17 +1,26 @@
-"""Stage `report`: report.md with every published number beside ours, and the paper's generated TeX."""
+"""Stage `report`: report.md with every published number beside ours, and the article's generated TeX."""
 from pathlib import Path
 
-from railhunt import article, article_comparison, cost, report
+from railhunt import article, comparison, cost, published, report
+from railhunt.identify import render as id_render
 from railhunt.io import atomic_write_text, read_json
 from railhunt.stagelog import stage_log
 
 sm = snakemake  # noqa: F821
+run = sm.wildcards.run
 run_dir = Path(sm.output.md).parent
 tex = dict(zip(article.SOURCES, sm.output.tex))
-with stage_log(sm.log[0], "report", run=run_dir.name):
-    res = report.collect(run_dir, sm.params.cases, sm.params.creeps)
+files = {k: v for k, v in sm.input.items() if k != "lib"}
+with stage_log(sm.log[0], "report", run=run):
+    res = report.collect(files, run, sm.params.cases, sm.params.creeps)
     sens = read_json(sm.input.sensitivity)
-    rows = report.comparison_rows(res)
+    ident = read_json(files["identify"]) if "identify" in files else None
+    vnl = {f"{c}/{k}": read_json(files[f"vnlsens_{c}_{k}"]) for c in sm.params.cases for k in sm.params.creeps
+           if f"vnlsens_{c}_{k}" in files}
+    ids = {n: read_json(files[f"idsummary_{n}"]) for n in sm.params.id_runs}
+    evidence = comparison.Evidence(sensitivity=sens, vnl_sensitivity=vnl, identify=ident,
+                                   k_creep=float(sm.params.parameters["k_creep"]["value"]))
+    rows = comparison.rows(report.summary(res), ids, evidence, targets=sm.params.targets)
     t1 = res["per_case"].get(report.PAPER_TABLE1, {}).get("table1")
     nl = report.nonlinear_speeds(res)
     found = report.findings(res, sens, sm.params.parameters, nl=nl)
@@ -21,7 +30,11 @@ with stage_log(sm.log[0], "report", run=run_dir.name):
     prov = report.provenance_summary(sm.params.parameters)
     figs = [(f, f"figures/{f}.png") for f in sm.params.figures]
     sections = report.detail_sections(res, nl, t1, sens)[:-1] + [""] + cost.render_markdown(cost_rows, cost_shared)
-    text = report.render_markdown(res, rows, figs, prov, findings=found, sections=sections)
+    if ident is not None:
+        sections = id_render.markdown(ident, vnl, list(sm.params.id_runs)) + [""] + sections
+        found += id_render.findings(ident, vnl)
+    text = report.render_markdown(res, rows, figs, prov, findings=found, sections=sections,
+                                  with_identified=bool(ids))
     atomic_write_text(sm.output.md, text)
     macros = {"k_creep": f"{sm.params.parameters['k_creep']['value']:g}"}
     for r in nl:
@@ -30,12 +43,13 @@ with stage_log(sm.log[0], "report", run=run_dir.name):
     for (c, k), e in res["per_case"].items():
         if e.get("linear"):
             macros[f"f_hopf/{c}/{k}"] = f"{e['linear']['f_hopf_hz']:.4f}"
-    macros.update(article.text_numbers(res, nl, report.PUBLISHED, cost.summary(cost_rows), sm.params.parameters,
+    macros.update(article.text_numbers(res, nl, published.PUBLISHED, cost.summary(cost_rows), sm.params.parameters,
                                        sens, t1, cost.verdict(cost_rows)))
     macros.update(article.settings_numbers(sm.params.settings, sm.params.parameters, res))
     atomic_write_text(tex["numbers"], report.render_tex(res, rows, macros))
-    atomic_write_text(tex["comparison"], article_comparison.comparison_tex(rows))
-    atomic_write_text(tex["identification"], article_comparison.identification_tex())
+    atomic_write_text(tex["comparison"], comparison.tex(rows, with_identified=bool(ids)))
+    atomic_write_text(tex["identification"], id_render.tex(ident, vnl, list(sm.params.id_runs)) if ident
+                      else id_render.tex_none())
     atomic_write_text(tex["parameters"], article.parameters_tex(sm.params.parameters, sm.params.case_params))
     atomic_write_text(tex["nonlinear"], article.nonlinear_tex(nl))
     atomic_write_text(tex["table1"], article.table1_tex(t1))
