@@ -261,6 +261,7 @@ crosscheck:                  # AUTO-07p against railhunt on the same smoothed mo
          nmx: 600, itnw: 7, nwtn: 3}
   tolerances: {hopf_kmh: 0.01, hopf_hz: 1.0e-4, fold_kmh: 0.05, period_rel: 1.0e-4}
   strict: false              # true: the summary fails when a check is outside its tolerance (the CI smoke run)
+  report: false              # true: report.md and the article include the cross-check (then `all` needs AUTO-07p)
 identify:                    # which vehicle did the paper compute? (target `identify`; docs/parameters.md)
   # The only fitted numbers: the paper's linear-creep critical speeds (keys of railhunt.published).
   targets: [v_cr/I/linear, v_cr/II/linear]

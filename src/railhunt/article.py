@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 
 #: the generated files paper/ms.tex inputs (``<name>.tex``)
-SOURCES = ("numbers", "comparison", "identification", "parameters", "nonlinear", "table1", "cost",
+SOURCES = ("numbers", "comparison", "identification", "crosscheck", "parameters", "nonlinear", "table1", "cost",
            "conclusions")
 
 

@@ -26,7 +26,15 @@ def _report_inputs(wc):
                 d[f"vnlsens_{c}_{k}"] = f"results/{wc.run}/identify/vnl_sensitivity_{c}_{k}.json"
         for n in ID_RUNS:
             d[f"idsummary_{n}"] = f"results/{n}/summary.json"
+    for c, k in _crosscheck_combos(wc):
+        d[f"crosscheck_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/crosscheck.json"
     return d
+
+
+def _crosscheck_combos(wc):
+    """The cross-check results the report includes (config crosscheck.report; the run's own only)."""
+    cc = config["crosscheck"]
+    return [tuple(x) for x in cc["combinations"]] if cc["report"] and wc.run == RUN else []
 
 
 def _cost_inputs(wc):
@@ -46,7 +54,7 @@ rule report:
     input:
         unpack(_report_inputs),
         lib=lib("report.py", "cost.py", "article.py", "comparison.py", "runsummary.py", "published.py", "captions.py",
-                "identify/render.py", "orbits/table.py", "stagelog.py", "io.py"),
+                "identify/render.py", "crosscheck/report.py", "orbits/table.py", "stagelog.py", "io.py"),
     output:
         md=report("results/{run}/report.md", category="Report"),
         tex=expand("results/{{run}}/paper/{name}.tex", name=rh_article.SOURCES),
@@ -60,6 +68,7 @@ rule report:
         figures=FIGS + EXTRA_FIGS,
         targets=lambda wc: IDENT["targets"] if IDENT["report"] and wc.run == RUN else [],
         id_runs=lambda wc: ID_RUNS if IDENT["report"] and wc.run == RUN else [],
+        crosscheck=_crosscheck_combos,
     log:
         "logs/{run}/report.log",
     script:

@@ -1550,6 +1550,7 @@ properties:
           fold_kmh: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.05, description: folds of cycles of the two tools at equal width (km/h)}
           period_rel: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 1.0e-4, description: periods of the two tools at equal speed and width (relative)}
       strict: {type: boolean, default: false, description: the summary fails when a check is outside its tolerance (CI)}
+      report: {type: boolean, default: false, description: 'the run''s report and article include the cross-check section (the report then needs the crosscheck target''s results, so AUTO-07p)'}
   identify:
     type: object
     additionalProperties: false

@@ -2,6 +2,7 @@
 from pathlib import Path
 
 from railhunt import article, comparison, cost, published, report
+from railhunt.crosscheck import report as cc_report
 from railhunt.identify import render as id_render
 from railhunt.io import atomic_write_text, read_json
 from railhunt.stagelog import stage_log
@@ -18,6 +19,7 @@ with stage_log(sm.log[0], "report", run=run):
     vnl = {f"{c}/{k}": read_json(files[f"vnlsens_{c}_{k}"]) for c in sm.params.cases for k in sm.params.creeps
            if f"vnlsens_{c}_{k}" in files}
     ids = {n: read_json(files[f"idsummary_{n}"]) for n in sm.params.id_runs}
+    cc = {(c, k): read_json(files[f"crosscheck_{c}_{k}"]) for c, k in sm.params.crosscheck}
     evidence = comparison.Evidence(sensitivity=sens, vnl_sensitivity=vnl, identify=ident,
                                    k_creep=float(sm.params.parameters["k_creep"]["value"]))
     rows = comparison.rows(report.summary(res), ids, evidence, targets=sm.params.targets)
@@ -30,6 +32,8 @@ with stage_log(sm.log[0], "report", run=run):
     prov = report.provenance_summary(sm.params.parameters)
     figs = [(f, f"figures/{f}.png") for f in sm.params.figures]
     sections = report.detail_sections(res, nl, t1, sens)[:-1] + [""] + cost.render_markdown(cost_rows, cost_shared)
+    if cc:
+        sections += [""] + cc_report.markdown_section(cc)
     if ident is not None:
         sections = id_render.markdown(ident, vnl, list(sm.params.id_runs)) + [""] + sections
         found += id_render.findings(ident, vnl)
@@ -50,6 +54,7 @@ with stage_log(sm.log[0], "report", run=run):
     atomic_write_text(tex["comparison"], comparison.tex(rows, with_identified=bool(ids)))
     atomic_write_text(tex["identification"], id_render.tex(ident, vnl, list(sm.params.id_runs)) if ident
                       else id_render.tex_none())
+    atomic_write_text(tex["crosscheck"], cc_report.article_tex(cc))
     atomic_write_text(tex["parameters"], article.parameters_tex(sm.params.parameters, sm.params.case_params))
     atomic_write_text(tex["nonlinear"], article.nonlinear_tex(nl))
     atomic_write_text(tex["table1"], article.table1_tex(t1))
