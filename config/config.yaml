@@ -92,6 +92,7 @@ model:                       # model variants (docs/model.md, "Model variants"):
   lateral_arms: consistent   # primary lateral elements at one point on both bodies; `printed`: the arms of (A.6)
 
 variants:                    # target `variants` (not part of `all`): each switch alone and all together
+  report: false              # true: report.md includes the variants table (and `all` runs the target)
   runs:
     roll_shift: {label: "roll shift (A.34)", model: {roll_shift: true}}
     preload: {label: "preload stiffness", model: {preload_stiffness: true}}

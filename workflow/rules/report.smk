@@ -28,6 +28,8 @@ def _report_inputs(wc):
             d[f"idsummary_{n}"] = f"results/{n}/summary.json"
     for c, k in _crosscheck_combos(wc):
         d[f"crosscheck_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/crosscheck.json"
+    if config["variants"]["report"] and wc.run == RUN:
+        d["variants"] = f"results/{wc.run}/variants/variants.json"
     return d
 
 
@@ -54,7 +56,7 @@ rule report:
     input:
         unpack(_report_inputs),
         lib=lib("report.py", "cost.py", "article.py", "comparison.py", "runsummary.py", "published.py", "captions.py",
-                "identify/render.py", "crosscheck/report.py", "orbits/table.py", "stagelog.py", "io.py"),
+                "identify/render.py", "crosscheck/report.py", "variants_table.py", "orbits/table.py", "stagelog.py", "io.py"),
     output:
         md=report("results/{run}/report.md", category="Report"),
         tex=expand("results/{{run}}/paper/{name}.tex", name=rh_article.SOURCES),

@@ -696,6 +696,10 @@ properties:
     required: [runs, high_conicity]
     description: model variants table (target `variants`, not part of `all`)
     properties:
+      report:
+        type: boolean
+        default: false
+        description: the run's report includes the variants table (then `all` runs the variants target)
       runs:
         type: object
         minProperties: 1

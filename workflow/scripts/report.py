@@ -1,7 +1,7 @@
 """Stage `report`: report.md with every published number beside ours, and the article's generated TeX."""
 from pathlib import Path
 
-from railhunt import article, comparison, cost, published, report
+from railhunt import article, comparison, cost, published, report, variants_table
 from railhunt.crosscheck import report as cc_report
 from railhunt.identify import render as id_render
 from railhunt.io import atomic_write_text, read_json
@@ -34,6 +34,8 @@ with stage_log(sm.log[0], "report", run=run):
     sections = report.detail_sections(res, nl, t1, sens)[:-1] + [""] + cost.render_markdown(cost_rows, cost_shared)
     if cc:
         sections += [""] + cc_report.markdown_section(cc)
+    if "variants" in files:
+        sections += [""] + variants_table.render_markdown(read_json(files["variants"]))
     if ident is not None:
         sections = id_render.markdown(ident, vnl, list(sm.params.id_runs)) + [""] + sections
         found += id_render.findings(ident, vnl)
