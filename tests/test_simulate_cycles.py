@@ -35,6 +35,16 @@ def test_cycle_periods_and_amplitudes():
     assert da < 1e-5 and dT < 1e-8
 
 
+def test_one_cycle_has_no_relative_change():
+    """A tail with one complete cycle (a hold that ends on its first cycle) has no change to report, and too few
+    cycles for the window give inf: neither raises."""
+    t, y, dy = _sine(T=0.7, n_cycles=2)
+    cyc = find_cycles(t, y, dy)
+    assert cyc.n == 1
+    assert all(np.isnan(cyc.rel_changes(0)))
+    assert cyc.rel_changes(1) == (np.inf, np.inf)
+
+
 def test_hysteresis_ignores_ripple_at_the_crossing():
     """A fast ripple near the crossing would give spurious crossings without the trigger's hysteresis."""
     t, y, dy = _sine(T=0.7, A=0.01, dt=1e-4)

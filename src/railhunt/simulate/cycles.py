@@ -33,9 +33,14 @@ class Cycles:
         return int(self.period.size)
 
     def rel_changes(self, k: int) -> tuple[float, float]:
-        """Largest relative change of amplitude and of period between successive cycles among the last ``k + 1``."""
+        """Largest relative change of amplitude and of period between successive cycles among the last ``k + 1``.
+
+        ``inf`` when there are fewer than ``k + 1`` cycles; ``nan`` for ``k = 0`` (one cycle has no change).
+        """
         if self.n < k + 1:
             return np.inf, np.inf
+        if k < 1:
+            return np.nan, np.nan
         a, T = self.amplitude[-(k + 1):], self.period[-(k + 1):]
         da = np.max(np.abs(np.diff(a)) / a[1:])
         dT = np.max(np.abs(np.diff(T)) / T[1:])
