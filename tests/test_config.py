@@ -130,7 +130,7 @@ BAD = [
     (_set(["orbits", "simulation", "offset_kmh"], 150.0), "orbits.simulation.offset_kmh = 150.0: must lie inside "
                                                           "orbits.speed_window_kmh"),
     (_set(["orbits", "hopf_amplitude_m"], 1e-4), "orbits.hopf_amplitude_m = 0.0001: must lie between orbits.amplitude_min_m"),
-    (_set(["orbits", "continuation", "ds"], 5.0), "orbits.continuation.ds = 5.0: must lie in [ds_min, ds_max]"),
+    (_set(["orbits", "continuation", "ds"], 5.0), "orbits.continuation.ds = 5.0: must lie in [orbits.continuation.ds_min, orbits.continuation.ds_max]"),
     (_set(["branches", "v_range_kmh"], [750.0, 250.0]), "branches.v_range_kmh = [750.0, 250.0]: must be increasing"),
     (_set(["branches", "orders"], [1, 2, 2]), "branches.orders = [1, 2, 2]: must not repeat an item"),
     (_set(["branches", "orders"], [2, 3]), "branches.orders = [2, 3]: must include 1 and 2"),

@@ -29,7 +29,8 @@ def fresh() -> dict:
 
 #: a concrete name for the entries of maps (cases, runs, state offsets)
 INSTANCE = {("cases",): "II", ("simulate", "runs"): "v525", ("simulate", "runs", "v525", "initial"): "y_w11",
-            ("variants", "runs"): "arms_printed_Lw", ("variants", "runs", "arms_printed_Lw", "parameters"): "L_w"}
+            ("variants", "runs"): "arms_printed_Lw", ("variants", "runs", "arms_printed_Lw", "parameters"): "L_w",
+            ("identify", "free"): "K_py", ("identify", "sensitivity", "extra"): "K_ry"}
 #: the bad values tried per leaf, and the outcomes (filled by the tests, printed by conftest's terminal summary)
 EXERCISED: dict = collections.defaultdict(collections.Counter)
 EXAMPLES_PER_LEAF = 3
@@ -194,7 +195,7 @@ def check(cfg: dict, path: tuple | None) -> str:
 
 @pytest.mark.parametrize("path, sch", LEAVES, ids=LEAF_IDS)
 def test_every_schema_leaf_refuses_bad_values_by_name(path, sch):
-    @settings(max_examples=EXAMPLES_PER_LEAF, deadline=None, database=None,
+    @settings(max_examples=EXAMPLES_PER_LEAF, deadline=None, database=None, derandomize=True,
               suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
     @given(bad_values(sch))
     def run(op):

@@ -604,8 +604,11 @@ def _check_steps(cfg: dict) -> None:
     """Step sizes and amplitude bounds that must be ordered."""
     for key in ("orbits.continuation", "branches"):
         d = _get(cfg, key)
+        if not d["ds_min"] <= d["ds_max"]:
+            raise _err(f"{key}.ds_max", d["ds_max"], f"must be >= {key}.ds_min = {d['ds_min']!r}")
         if not d["ds_min"] <= d["ds"] <= d["ds_max"]:
-            raise _err(f"{key}.ds", d["ds"], f"must lie in [ds_min, ds_max] = [{d['ds_min']!r}, {d['ds_max']!r}]")
+            raise _err(f"{key}.ds", d["ds"], f"must lie in [{key}.ds_min, {key}.ds_max] = [{d['ds_min']!r}, "
+                                              f"{d['ds_max']!r}]")
     o = cfg["orbits"]
     if not o["amplitude_min_m"] < o["hopf_amplitude_m"] < o["amplitude_max_m"]:
         raise _err("orbits.hopf_amplitude_m", o["hopf_amplitude_m"],

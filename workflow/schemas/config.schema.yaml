@@ -1464,7 +1464,7 @@ properties:
       order: {type: integer, minimum: 1, maximum: 3, default: 2, description: approximation whose steady states are checked (1)}
       check_s: {type: number, exclusiveMinimum: 0, maximum: 3600, default: 30.0, description: simulated time of each stability check (s)}
       stay_tol_rel: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.15, description: largest relative change of the wheelset amplitudes that counts as staying (1)}
-      sample_step_kmh: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 25.0, description: spacing of the checked speeds on every branch (km/h)}
+      sample_step_kmh: {type: number, minimum: 0.1, maximum: 1000, default: 25.0, description: spacing of the checked speeds on every branch (km/h)}
       newton_tol: {type: number, exclusiveMinimum: 0, maximum: 1.0e-2, default: 1.0e-7, description: Newton tolerance of the refined steady states (1/s)}
       examples: {type: integer, minimum: 0, maximum: 10, default: 3, description: stable and unstable states shown in Figs. 5 and 6 (1)}
       table1:
