@@ -227,7 +227,8 @@ def test_every_published_number_gets_a_row_with_a_cause():
 
 
 def test_no_tracked_file_refers_outside_the_repository():
-    """A user's clone has nothing beside it: no tracked file may point at ../shared or an absolute work path."""
+    """A user's clone has nothing beside it: no tracked file may point at the shared inputs next to the
+    development clone or at an absolute work path."""
     import subprocess
 
     out = subprocess.run(["git", "grep", "-n", "-I", "-E", r"\.\./shared|/work/(shared|main|wt)", "--", "."],

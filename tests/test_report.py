@@ -43,11 +43,11 @@ def test_comparison_rows_pair_published_and_computed(tmp_path):
     tex = report.render_tex(res, list(rows.values()))
     assert "\\newcommand{\\rhvcrIlinear}{377.00}" in tex
     assert "\\newcommand{\\rhvcrIIlinear}{n/a}" in tex
-    md = report.render_markdown(res, list(rows.values()), [("Root locus", "figures/rootlocus_I_linear.png")],
+    md = report.render_markdown(res, list(rows.values()), [("rootlocus_I_linear", "figures/rootlocus_I_linear.png")],
                                 {"counts": {"paper": 2}, "not_from_paper": {"K_px": (1e7, "zhai")}})
     assert "| linear critical (hunting) speed, Case I, linear creep (km/h) |" in md
     assert "withheld" not in md
-    assert "![Root locus](figures/rootlocus_I_linear.png)" in md and "| `K_px` | 10000000.0 | zhai |" in md
+    assert "![Root locus, Case I, linear creep](figures/rootlocus_I_linear.png)" in md and "| `K_px` | 10000000.0 | zhai |" in md
 
 
 def test_macro_names_are_letters_only():
@@ -72,6 +72,11 @@ def test_result_files_are_ordinary_readable_files(tmp_path):
     assert mode == 0o666 & ~mask
 
 
+def _declared(run):
+    """The report rule's input names of every per-case result file written under ``run``."""
+    return {f"{p.stem}_{p.parent.parent.name}_{p.parent.name}": p for p in run.glob("*/*/*.json")}
+
+
 def test_stage_outcomes_explain_every_missing_number(tmp_path):
     run = tmp_path / "soft"
     for c in ("I", "II"):
@@ -81,7 +86,7 @@ def test_stage_outcomes_explain_every_missing_number(tmp_path):
     _write(run, "II", "linear", "orbits", {"status": "budget_exhausted", "v_nl_kmh": None,
                                            "reason": "wall-clock budget of 600 s (budget_s.orbits) reached at: ..."})
     _write(run, "II", "linear", "validation", {"stability": {"status": "no_points", "reason": "no branch point"}})
-    res = report.collect(run, cases=("I", "II"), creeps=("linear",))
+    res = report.collect(_declared(run), "soft", cases=("I", "II"), creeps=("linear",))
     L = report.render_outcomes(res)
     assert L[0] == "## Stage outcomes"
     assert "| case | creep | ramp | orbits | validation |" in L
@@ -94,5 +99,5 @@ def test_stage_outcomes_explain_every_missing_number(tmp_path):
     assert any("| - |" in ln for ln in report.render_nonlinear(nl))
     _write(run, "II", "linear", "orbits", {"status": "found", "v_nl_kmh": 644.3})
     _write(run, "II", "linear", "validation", {"stability": {"status": "complete"}})
-    assert report.render_outcomes(report.collect(run, ("I", "II"), ("linear",)))[-1] == \
+    assert report.render_outcomes(report.collect(_declared(run), "soft", ("I", "II"), ("linear",)))[-1] == \
         "Every stage found what it looked for."

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import published, runsummary
+from .article import tex_escape
 
 #: what "-" means in the ours/identified columns
 MISSING = "-"
@@ -277,8 +278,7 @@ def markdown(rs: list[Row], with_identified: bool) -> list[str]:
 
 
 def _tex(s: str) -> str:
-    return (s.replace("\\", "\\textbackslash{}").replace("%", "\\%").replace("_", "\\_").replace("&", "\\&")
-            .replace("#", "\\#").replace("~", "\\~{}").replace("+/-", "$\\pm$"))
+    return tex_escape(s).replace("+/-", "$\\pm$")
 
 
 def tex(rs: list[Row], with_identified: bool) -> str:

@@ -16,6 +16,7 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from . import __version__, captions, comparison, published, runsummary
+from .article import tex_escape
 
 PAPER_TABLE1 = published.TABLE1_CASE  # the case and creep law of the paper's Table 1
 CASE_RESULTS = ("linear", "ramp", "orbits", "validation", "expansion", "approx_errors")  # <name>.json per case
@@ -128,7 +129,7 @@ def _tex_value(v, unit: str) -> str:
         return "n/a"
     if unit == "m" and is_finite_number(v):
         return f"{v * 1e3:.3f}"
-    return _tex_escape(comparison._fmt(v, unit))
+    return tex_escape(comparison._fmt(v, unit))
 
 
 def render_tex(results: dict, rows: list[comparison.Row], extra: dict | None = None) -> str:

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 
+from .article import tex_escape
+
 BASELINE = "baseline"
 
 
@@ -117,8 +119,7 @@ def _hc_md(r: dict) -> str:
     return f"{r['max_re_per_s']:+.3f} ({r['freq_hz']:.0f} Hz, {r['v_kmh']:.0f} km/h){tail}"
 
 
-def _tex(s: str) -> str:
-    return s.replace("_", "\\_").replace("%", "\\%").replace("&", "\\&").replace("#", "\\#")
+_tex = tex_escape
 
 
 def render_tex(table: dict) -> str:

@@ -95,7 +95,7 @@ def _variants_table_inputs(wc):
 rule variants_table:
     input:
         unpack(_variants_table_inputs),
-        lib=lib("variants.py", "variants_table.py", "io.py"),
+        lib=lib("variants.py", "variants_table.py", "article.py", "io.py"),
     output:
         json="results/{run}/variants/variants.json",
         md="results/{run}/variants/variants.md",

@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 
+from ..article import tex_escape
+
 
 def _g(x, fmt="{:.4g}"):
     return "-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else fmt.format(x)
@@ -98,8 +100,7 @@ def markdown(ident: Mapping, vnl: Mapping[str, Mapping], runs: list[str]) -> lis
     return L
 
 
-def _tex(s: str) -> str:
-    return s.replace("%", "\\%").replace("_", "\\_").replace("&", "\\&").replace("#", "\\#")
+_tex = tex_escape
 
 
 def tex(ident: Mapping, vnl: Mapping[str, Mapping], runs: list[str]) -> str:
