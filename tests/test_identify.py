@@ -237,3 +237,19 @@ def test_no_tracked_file_refers_outside_the_repository():
         pytest.skip("not a git checkout")
     assert out.stdout == "", f"tracked files refer outside the repository:\n{out.stdout}"
 
+
+
+def test_one_solution_claims_nothing_about_identifiability():
+    from railhunt.identify import render
+
+    ident = {"n_distinct_verified": 1, "free": [{"name": "K_py"}, {"name": "conicity"}],
+             "targets": {"v_cr/I/linear": 377.0, "v_cr/II/linear": 644.0}, "tol_kmh": 0.01,
+             "identifiability": [{"parameter": "K_py", "span": 0.0}, {"parameter": "conicity", "span": 0.0}],
+             "predictions": {}}
+    first = render.findings(ident, {})[0]
+    assert "one solution says nothing about identifiability" in first and "do not identify" not in first
+    ident.update(n_distinct_verified=3, identifiability=[{"parameter": "K_py", "span": 0.9},
+                                                         {"parameter": "conicity", "span": 0.2}])
+    first = render.findings(ident, {})[0]
+    assert "1 of the 2 free parameters span more than half their range over them (K_py)" in first
+    assert first.endswith("two critical speeds do not identify the vehicle.")

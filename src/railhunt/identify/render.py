@@ -49,12 +49,18 @@ def findings(ident: Mapping, vnl: Mapping[str, Mapping]) -> list[str]:
     out = []
     n = ident["n_distinct_verified"]
     free = ident["free"]
-    if n:
+    fitted = f"({', '.join(f'{k} = {v:g}' for k, v in ident['targets'].items())} km/h)"
+    if n == 1:
+        out.append(f"1 vehicle inside the physical ranges reproduces both fitted speeds {fitted} to "
+                   f"{ident.get('tol_kmh', 0.01):g} km/h; one solution says nothing about identifiability (more "
+                   "starts, identify.n_starts, would show the spread).")
+    elif n:
         wide = [d["parameter"] for d in ident["identifiability"] if d["span"] > 0.5]
-        out.append(f"{n} distinct vehicles inside the physical ranges reproduce both fitted speeds "
-                   f"({', '.join(f'{k} = {v:g}' for k, v in ident['targets'].items())} km/h) to "
+        verdict = ("two critical speeds do not identify the vehicle" if wide else
+                   "every free parameter is pinned to within half its range")
+        out.append(f"{n} distinct vehicles inside the physical ranges reproduce both fitted speeds {fitted} to "
                    f"{ident.get('tol_kmh', 0.01):g} km/h; {len(wide)} of the {len(free)} free parameters span more than "
-                   f"half their range over them ({', '.join(wide)}): two critical speeds do not identify the vehicle.")
+                   f"half their range over them ({', '.join(wide) or 'none'}): {verdict}.")
     for k, p in ident["predictions"].items():
         if p["n"]:
             out.append(f"Predicted, not fitted: {k} = {p['median']:.1f} km/h (median; {p['min']:.1f} to {p['max']:.1f} "
@@ -76,8 +82,9 @@ def markdown(ident: Mapping, vnl: Mapping[str, Mapping], runs: list[str]) -> lis
          f"least squares (scipy's dogbox) from {ident['n_starts']} starts (the baseline and a scrambled Sobol' sequence): "
          f"{ident['n_converged']} converged, {ident['n_distinct_verified']} distinct solutions confirmed by the linear "
          f"stage itself (`{ident.get('status')}`{': ' + ident['reason'] if ident.get('reason') else ''}). "
-         f"The runs {', '.join(runs)} are the solution nearest the textbook baseline, then the most different ones; "
-         "each went through the whole pipeline (`config/identified/<run>.yaml`).", ""]
+         + (f"The runs {', '.join(runs)} are the solution nearest the textbook baseline, then the most different "
+            "ones; each went through the whole pipeline (`config/identified/<run>.yaml`)." if runs else
+            "No frozen solution is run through the pipeline here (`identify.runs` is empty)."), ""]
     L += [f"- {s}" for s in findings(ident, vnl)] + [""]
     head, rows = solutions_table(ident, runs)
     L += ["Span: how much of its range a parameter covers over all solutions (100 %: anything goes); sensitivity: "
