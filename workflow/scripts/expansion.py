@@ -34,27 +34,40 @@ with stage_log(sm.log[0], "expansion", case=case, creep=creep, param_hash=ph, se
     interp = modes.check(mid[:: max(1, mid.size // 12)])
     log.info("mode interpolation check: %s", interp)
     skipped = []
-    if watch.over():  # the checks are diagnostics: skipped (and said so) once the budget is spent
-        conv = growth = None
-        skipped += ["convergence", "growth_rate_check"]
+    if not sm.params.diagnostics:
+        # an identified vehicle's run needs only the tracked modes (its branches); the diagnostics and the
+        # Fig. 3 series belong to the configured run (for some identified vehicles the series alone takes > 20 min)
+        write_npz(sm.output.approx, status=np.array("skipped"), param_hash=ph)
+        write_json(sm.output.summary, {
+            "case": case, "creep": creep, "v_cr_kmh": v_cr, "n_speeds": int(grid.size), "status": "tracking_only",
+            "reason": "identified vehicle's run: the principal modes are tracked for its branches; the convergence "
+                      "study, the growth-rate check and the Fig. 3 series are the configured run's only",
+            "v_range_kmh": [float(grid[0]), float(grid[-1])], "mac_min": float(table["mac"].min()),
+            "interpolation_check": interp, "linear_v_cr_kmh": read_json(sm.input.linear)["v_cr_kmh"]},
+            param_hash=ph)
+        clock.write(sm.output.cpu)
     else:
-        watch.note(f"convergence study of the expansion at {v_cr:.2f} km/h (phase grids, flange widths, steps)")
-        conv = stage.convergence_study(model, p, modes, v_cr, st.get("convergence", {}), st)
-        log.info("convergence study done (%d states)", len(conv["states"]))
-        growth = [stage.growth_rate_check(systems, v) for v in (v_cr, min(v_cr + 20.0, hi), max(v_cr - 20.0, lo))]
-    f3 = st["fig3"]
-    watch.note(f"Fig. 3 series: modulation equations of orders 1-3 over {f3['t_end_s']:g} s at {v_cr:.2f} km/h")
-    watch.check()  # Fig. 3 needs the series: beyond the budget the stage stops here, naming it
-    ser = stage.approximation_series(systems, v_cr, f3["a1_m"], f3["t_end_s"], f3["dt_s"], f3["n_phase"],
-                                     dt_slow=f3["dt_slow_s"])
-    write_npz(sm.output.approx, **{k: np.asarray(v) for k, v in ser.items()}, param_hash=ph)
-    summary = {"case": case, "creep": creep, "v_cr_kmh": v_cr, "n_speeds": int(grid.size),
-               "status": "budget_exhausted" if skipped else "complete",
-               "reason": f"{watch.reason()}: skipped {', '.join(skipped)}" if skipped else "every check done",
-               "v_range_kmh": [float(grid[0]), float(grid[-1])], "mac_min": float(table["mac"].min()),
-               "interpolation_check": interp, "growth_rate_check": growth, "convergence": conv,
-               "fig3": {"v_kmh": v_cr, "a1_m": f3["a1_m"], "max_abs_y_m": {
-                   f"order{k}": float(np.abs(ser[f"y_order{k}"]).max()) for k in (1, 2, 3)}},
-               "linear_v_cr_kmh": read_json(sm.input.linear)["v_cr_kmh"]}
-    write_json(sm.output.summary, summary, param_hash=ph)
-    clock.write(sm.output.cpu)
+        if watch.over():  # the checks are diagnostics: skipped (and said so) once the budget is spent
+            conv = growth = None
+            skipped += ["convergence", "growth_rate_check"]
+        else:
+            watch.note(f"convergence study of the expansion at {v_cr:.2f} km/h (phase grids, flange widths, steps)")
+            conv = stage.convergence_study(model, p, modes, v_cr, st.get("convergence", {}), st)
+            log.info("convergence study done (%d states)", len(conv["states"]))
+            growth = [stage.growth_rate_check(systems, v) for v in (v_cr, min(v_cr + 20.0, hi), max(v_cr - 20.0, lo))]
+        f3 = st["fig3"]
+        watch.note(f"Fig. 3 series: modulation equations of orders 1-3 over {f3['t_end_s']:g} s at {v_cr:.2f} km/h")
+        watch.check()  # Fig. 3 needs the series: beyond the budget the stage stops here, naming it
+        ser = stage.approximation_series(systems, v_cr, f3["a1_m"], f3["t_end_s"], f3["dt_s"], f3["n_phase"],
+                                         dt_slow=f3["dt_slow_s"])
+        write_npz(sm.output.approx, **{k: np.asarray(v) for k, v in ser.items()}, param_hash=ph)
+        summary = {"case": case, "creep": creep, "v_cr_kmh": v_cr, "n_speeds": int(grid.size),
+                   "status": "budget_exhausted" if skipped else "complete",
+                   "reason": f"{watch.reason()}: skipped {', '.join(skipped)}" if skipped else "every check done",
+                   "v_range_kmh": [float(grid[0]), float(grid[-1])], "mac_min": float(table["mac"].min()),
+                   "interpolation_check": interp, "growth_rate_check": growth, "convergence": conv,
+                   "fig3": {"v_kmh": v_cr, "a1_m": f3["a1_m"], "max_abs_y_m": {
+                       f"order{k}": float(np.abs(ser[f"y_order{k}"]).max()) for k in (1, 2, 3)}},
+                   "linear_v_cr_kmh": read_json(sm.input.linear)["v_cr_kmh"]}
+        write_json(sm.output.summary, summary, param_hash=ph)
+        clock.write(sm.output.cpu)
