@@ -15,7 +15,7 @@ from railhunt.simulate.runs import resolve_speed, simulate_run, write_outputs
 def written(model_linear, p_I, tmp_path_factory):
     d = tmp_path_factory.mktemp("sim")
     spec = {"speed_kmh": "hopf", "offset_kmh": 23.0, "initial": {"kind": "perturb", "y_w11": 0.01}}
-    res, info = simulate_run(model_linear, p_I, spec, Settings(t_max_s=6.0, chunk_s=3.0, n_out_cycles=3),
+    res, info = simulate_run(model_linear, p_I, spec, Settings(t_max_s=30.0, chunk_s=3.0, n_out_cycles=3),
                              v_cr_kmh=377.0)
     paths = {k: d / f"run.{k}" for k in ("npz", "rrd", "json")}
     write_outputs(res, info, npz=paths["npz"], rrd=paths["rrd"], summary=paths["json"],
@@ -43,14 +43,14 @@ def test_rrd_content_matches_the_simulation(written):
         strip = ents[f"{plane}/trajectory"]
         assert strip["static"] and np.allclose(strip["LineStrips2D:strips"][0], phase, rtol=1e-6, atol=1e-6)
         # mirrored so that positive velocity is drawn up; the stored values are (y, dy/dt)
-        assert ents[plane]["Transform3D:scale"][0] == [1.0, -1.0, 1.0]
+        assert np.ravel(ents[plane]["Transform3D:scale"][0]).tolist() == [1.0, -1.0, 1.0]
         labels = ents[f"{plane}/ticks"]["Points2D:labels"][0]
         assert labels[:2] == [f"y_{body} (mm)", f"dy_{body}/dt (cm/s)"] and len(labels) > 4
     cyc = ents["/phase/w11/plane/limit_cycle"]["LineStrips2D:strips"][0]
     # the last cycle closes on itself and lies in flange contact (mm)
     assert np.abs(cyc[:, 0]).max() > 9.1
     assert np.allclose(cyc[0], cyc[-1], atol=0.05 * np.abs(cyc).max())
-    text = ents["/simulation"]["TextDocument:text"][0]
+    text = np.ravel(ents["/simulation"]["TextDocument:text"][0])[0]
     assert "status: cycle" in text and "limit cycle found" in text
 
 
@@ -68,9 +68,10 @@ def test_rrd_blueprint_shows_every_phase_plane_with_units(written):
         for k, rng in ((0, bx["x_range"]), (1, bx["y_range"])):
             half = np.abs(xy[:, k]).max()
             assert rng[0] < -half and rng[1] > half and rng[1] < 2 * half
-        # sensible aspect ratio: the cycle is about as tall as wide (hunting at 1-2 Hz in mm and cm/s)
+        # sensible aspect ratio: hunting at 1-2 Hz is about as tall as wide in mm and cm/s; the flange
+        # impacts add velocity spikes (up to ~4x the smooth cycle's rate on the leading wheelset)
         ratio = (bx["y_range"][1] - bx["y_range"][0]) / (bx["x_range"][1] - bx["x_range"][0])
-        assert 0.3 < ratio < 3, (origin, ratio)
+        assert 0.25 < ratio < 5, (origin, ratio)
     assert ("TimeSeries", "/lateral", "lateral displacements (mm)") in rr["views"]
 
 
@@ -84,7 +85,7 @@ def test_a_run_that_decays_logs_no_limit_cycle(model_linear, p_I, tmp_path):
     ents = read_rrd(paths["rrd"])["entities"]
     assert not [e for e in ents if e.endswith("limit_cycle")]
     assert "/phase/w11/plane/trajectory" in ents
-    assert "no limit cycle: the motion decays to rest" in ents["/simulation"]["TextDocument:text"][0]
+    assert "no limit cycle: the motion decays to rest" in np.ravel(ents["/simulation"]["TextDocument:text"][0])[0]
 
 
 def test_outputs_are_atomic_and_complete(written):

@@ -49,7 +49,7 @@ rule identify_summary:
     input:
         chunks=expand("results/{{run}}/identify/fit_{k}.json", k=range(IDENT["chunks"])),
         manifests=lambda wc: [manifest(k)(wc) for k in ("linear", "heuristic")],
-        frozen=[f"config/identified/{n}.yaml" for n in ID_RUNS],
+        frozen=[str(REPO / "config" / "identified" / f"{n}.yaml") for n in ID_RUNS],
         lib=IDENT_LIB + MODEL_LIB,
     output:
         json="results/{run}/identify/identify.json",

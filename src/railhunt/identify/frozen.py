@@ -17,11 +17,10 @@ from ..params import ConfigError
 def read_overlay(directory: Path | str, name: str) -> dict:
     """The overlay of run ``name``, checked for its form; ``ConfigError`` names the file and what is wrong."""
     path = Path(directory) / f"{name}.yaml"
-    try:
-        overlay = rh_config.read_yaml(path)
-    except FileNotFoundError:
-        raise ConfigError(f"identify.runs: {name!r} has no overlay {path} (`snakemake identify_fit` writes "
-                          "candidates to results/<run>/identify/overlays/)") from None
+    if not path.is_file():
+        raise ConfigError(f"config error: identify.runs: {name!r} has no overlay {path} (`snakemake identify_fit` "
+                          "writes candidates to results/<run>/identify/overlays/)")
+    overlay = rh_config.read_yaml(path)
     if overlay.get("run") != name or set(overlay) - {"run", "parameters"}:
         raise ConfigError(f"{path}: an identified overlay holds `run: {name}` and `parameters` only, "
                           f"got keys {sorted(overlay)}")
