@@ -61,4 +61,5 @@ identify:                    # the fit from two starts over the shipped ranges, 
   runs: []
   sensitivity:
     only: [K_py, conicity, delta]
+    combinations: [[II, linear]]   # one pair keeps the CI smoke run short
     ramp_rate_kmh_per_s: 2.0   # as the smoke ramp

@@ -661,6 +661,16 @@ def _check_crosscheck(cfg: dict) -> None:
         raise _err("crosscheck.speed_window_kmh", [lo, hi], "must contain 0 (the Hopf point)")
 
 
+def _check_identify(cfg: dict) -> None:
+    combos = cfg.get("identify", {}).get("sensitivity", {}).get("combinations", [])
+    an = cfg.get("analysis", {})
+    for i, (case, creep) in enumerate(combos):
+        if case not in an.get("cases", []) or creep not in an.get("creep_laws", []):
+            raise _err(f"identify.sensitivity.combinations[{i}]", [case, creep],
+                       f"case among analysis.cases = {an.get('cases')!r}, creep among analysis.creep_laws = "
+                       f"{an.get('creep_laws')!r}")
+
+
 def semantic_checks(cfg: dict, check_files: bool = True) -> None:
     """Cross-key checks a JSON schema cannot express (``cfg`` has passed the schema, defaults filled)."""
     for key in ("linear.rootlocus_kmh", "expansion.modes_kmh"):
@@ -673,5 +683,6 @@ def semantic_checks(cfg: dict, check_files: bool = True) -> None:
     _check_speeds(cfg)
     _check_steps(cfg)
     _check_initial(cfg, check_files)
-    _check_variants(cfg)
     _check_crosscheck(cfg)
+    _check_identify(cfg)
+    _check_variants(cfg)  # last: it validates each variant's config, which repeats the checks above

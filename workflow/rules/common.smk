@@ -36,6 +36,8 @@ except ConfigError as _e:
     sys.stderr.write(f"{_e}\n")
     raise SystemExit(1)
 IDENT = config["identify"]
+#: the (case, creep law) pairs of the v_nl sensitivity (default: every analysed pair)
+VNL_COMBOS = [tuple(x) for x in IDENT["sensitivity"].get("combinations", [[c, k] for c in CASES for k in CREEPS])]
 ID_RUNS = list(ID_PARAMETERS)
 #: the parameter section of every run this workflow can make: the configured run and the identified vehicles
 RUN_PARAMETERS = {RUN: config["parameters"], **ID_PARAMETERS}

@@ -17,7 +17,7 @@ rule identify:
     """Target: the fit, its solutions and the pipeline's predictions for every identified vehicle."""
     input:
         f"results/{RUN}/identify/identify.json",
-        expand("results/{run}/identify/vnl_sensitivity_{case}_{creep}.json", run=RUN, case=CASES, creep=CREEPS),
+        [f"results/{RUN}/identify/vnl_sensitivity_{c}_{k}.json" for c, k in VNL_COMBOS],
         expand("results/{id}/summary.json", id=ID_RUNS),
 
 

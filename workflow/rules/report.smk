@@ -21,9 +21,8 @@ def _report_inputs(wc):
     d.update(_cost_inputs(wc))
     if IDENT["report"] and wc.run == RUN:
         d["identify"] = f"results/{wc.run}/identify/identify.json"
-        for c in CASES:
-            for k in CREEPS:
-                d[f"vnlsens_{c}_{k}"] = f"results/{wc.run}/identify/vnl_sensitivity_{c}_{k}.json"
+        for c, k in VNL_COMBOS:
+            d[f"vnlsens_{c}_{k}"] = f"results/{wc.run}/identify/vnl_sensitivity_{c}_{k}.json"
         for n in ID_RUNS:
             d[f"idsummary_{n}"] = f"results/{n}/summary.json"
     for c, k in _crosscheck_combos(wc):

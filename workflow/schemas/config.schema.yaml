@@ -1613,6 +1613,16 @@ properties:
             uniqueItems: true
             items: {type: string}
             description: the groups studied (default every group of free and extra)
+          combinations:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items:
+              type: array
+              minItems: 2
+              maxItems: 2
+              prefixItems: [{type: string}, {enum: [linear, heuristic]}]
+            description: '[case, creep law] pairs of the sensitivity (default every analysed pair)' 
           ramp_rate_kmh_per_s:
             type: number
             exclusiveMinimum: 0
