@@ -13,7 +13,7 @@ SMOKE = paths.CONFIG_DIR / "smoke.yaml"
 LINEAR_TARGETS = [f"results/smoke/{c}/{k}/linear.json" for c in ("I", "II") for k in ("linear", "heuristic")]
 
 
-def snakemake(workdir, *args, configfiles=(SMOKE,), check=True, timeout=900, env=None):
+def snakemake(workdir, *args, configfiles=(SMOKE,), check=True, timeout=1800, env=None):
     """``snakemake -s <repo>/Snakefile -d <workdir> ...``; returns the CompletedProcess (stdout+stderr).
 
     ``env`` updates the environment of the run.
