@@ -253,3 +253,15 @@ def test_one_solution_claims_nothing_about_identifiability():
     first = render.findings(ident, {})[0]
     assert "1 of the 2 free parameters span more than half their range over them (K_py)" in first
     assert first.endswith("two critical speeds do not identify the vehicle.")
+
+
+def test_run_summary_of_a_table_with_nan_cells_is_valid_json(tmp_path):
+    """table1.csv writes nan where a cycle has no amplitude; the run summary holds no number there (None)."""
+    import json
+
+    from railhunt import runsummary
+
+    rows = [{"speed": "paper 525.5", "v_kmh": "525.5", "cycle": "1", "y_max_sim_m": "nan", "err_first_pct": ""}]
+    out = runsummary.from_parsed({}, rows)
+    assert out["table1"][0]["y_max_sim_m"] is None and out["table1"][0]["v_kmh"] == 525.5
+    json.dumps(out, allow_nan=False)

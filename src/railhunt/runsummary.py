@@ -81,12 +81,14 @@ def from_parsed(per_case: Mapping, table1: list[dict] | None) -> dict:
 
 
 def _number(v):
+    """A CSV cell as a number; None for an empty cell and for nan/inf (no number: JSON cannot hold them)."""
     if v in (None, ""):
         return None
     try:
-        return float(v)
+        x = float(v)
     except ValueError:
         return v
+    return x if math.isfinite(x) else None
 
 
 # --------------------------------------------------------------------------- Table 1
