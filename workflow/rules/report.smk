@@ -34,8 +34,7 @@ def _report_inputs(wc):
 
 def _crosscheck_combos(wc):
     """The cross-check results the report includes (config crosscheck.report; the run's own only)."""
-    cc = config["crosscheck"]
-    return [tuple(x) for x in cc["combinations"]] if cc["report"] and wc.run == RUN else []
+    return CC_COMBOS if CC["report"] and wc.run == RUN else []  # rules/crosscheck.smk
 
 
 def _cost_inputs(wc):
