@@ -233,3 +233,20 @@ def test_unloaded_wheel_gives_non_finite_values_not_an_exception(model_heuristic
     x = np.zeros(dofs.N_STATES)
     out = model_heuristic.f(x, p_I, 50.0)
     assert out.shape == (dofs.N_STATES,)
+
+
+def test_install_copies_the_cached_model_and_its_warm_numba_cache(model_linear, tmp_path):
+    """A run directory's model comes from the cache: same files, and numba loads the copy without compiling."""
+    import os
+    import subprocess
+    import sys
+
+    from railhunt.model import compiled
+
+    compiled.install("linear", tmp_path / "run")
+    for name in (compiled.MODULE_FILE, compiled.MANIFEST_FILE):
+        assert (tmp_path / "run" / name).read_bytes() == (model_linear.path / name).read_bytes()
+    code = f"from railhunt.model import compiled; compiled.load('linear', {str(tmp_path / 'run')!r}).warm_up()"
+    env = {**os.environ, "NUMBA_DEBUG_CACHE": "1"}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
+    assert "data loaded from" in out and "data saved to" not in out, out[-2000:]

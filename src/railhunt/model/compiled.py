@@ -2,9 +2,9 @@
 
 Generated modules are cached by the model hash (:func:`codegen.model_hash`): a
 change of the model source regenerates them; a parameter edit does not. The
-cache directory is ``$RAILHUNT_CACHE`` or ``~/.cache/railhunt``; the pipeline's
-``model`` stage writes into ``results/<run>/model/<creep>/`` instead and later
-stages load from there. A model variant (:class:`.options.ModelOptions`) is
+cache directory is ``$RAILHUNT_CACHE`` or ``~/.cache/railhunt``. The pipeline's
+``model`` stage installs a copy into ``results/<run>/model/<creep>/`` (:func:`install`: from the cache,
+with its warm numba cache, when the cache holds the model hash) and later stages load from there. A model variant (:class:`.options.ModelOptions`) is
 recorded in the manifest, so a stage loads whatever variant its model stage built.
 """
 
@@ -13,6 +13,7 @@ from __future__ import annotations
 import importlib.util
 import json
 import os
+import shutil
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,7 +22,7 @@ from types import ModuleType
 import numpy as np
 
 from .. import __version__
-from ..io import atomic_write_text
+from ..io import atomic_path, atomic_write_text
 from . import codegen
 from .options import ModelOptions, as_options
 
@@ -107,6 +108,33 @@ def generate(creep: str, directory: Path | str, options: ModelOptions | dict | N
         "module": MODULE_FILE,
     }
     atomic_write_text(directory / MANIFEST_FILE, json.dumps(manifest, indent=2) + "\n")
+    return directory / MODULE_FILE
+
+
+def install(creep: str, directory: Path | str, options: ModelOptions | dict | None = None, *, say=None) -> Path:
+    """Put the compiled model of ``creep`` (and a variant) into ``directory``, taking it from the cache.
+
+    The cache (:func:`default_cache_dir`) is keyed by the model hash, which covers the model source, so
+    the symbolic derivation and the numba compilation run once per hash on a machine, not once per run
+    directory. The module's numba cache files are copied beside it: numba (0.68) checks its cache index
+    against a hash of the source file's content, so the copy loads without compiling.
+    Every file is written through a temporary name; the manifest, which marks the directory complete,
+    comes last. Returns the module's path.
+    """
+    options = as_options(options)
+    cached = load(creep, options=options, say=say)  # generates and compiles into the cache on a miss
+    directory = Path(directory)
+    pycache = directory / "__pycache__"
+    pycache.mkdir(parents=True, exist_ok=True)
+    stem = Path(cached.module.__file__).stem
+    for f in sorted((cached.path / "__pycache__").glob(f"{stem}.*")):
+        if f.suffix in (".nbi", ".nbc"):
+            with atomic_path(pycache / f.name) as tmp:
+                shutil.copy2(f, tmp)
+    with atomic_path(directory / MODULE_FILE) as tmp:
+        shutil.copy2(cached.path / MODULE_FILE, tmp)
+    with atomic_path(directory / MANIFEST_FILE) as tmp:
+        shutil.copy2(cached.path / MANIFEST_FILE, tmp)
     return directory / MODULE_FILE
 
 
