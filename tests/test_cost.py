@@ -56,7 +56,7 @@ def test_method_rows_against_the_exact_orbits():
                                   {"v_kmh": 299.0, "survives": False, "unresolved": False, "y_w11_amp_m": 0.0}]},
     }
     got = {r["method"]: r for r in cost.method_rows("I", "linear", cpu, results, rows, [1, 2])}
-    assert list(got) == ["order 1", "order 2", "ramp", "bisection", "exact orbits"]  # no AUTO without its file
+    assert list(got) == ["order 1", "order 2", "ramp", "bisection", "exact orbits"]  # no AUTO without a cross-check
     o2 = got["order 2"]
     assert o2["cpu_s"] == 54.0 and o2["dv_nl_kmh"] == -10.0
     assert (o2["y_err_median"], o2["y_err_max"], o2["y_err_n"]) == (0.02, 0.05, 7)
@@ -70,11 +70,21 @@ def test_method_rows_against_the_exact_orbits():
     assert b["cpu_s"] == 20.0 and b["dv_nl_kmh"] == pytest.approx(0.5) and b["y_err_n"] == 1
     ex = got["exact orbits"]
     assert ex["reference"] and ex["cpu_s"] == 12.0 and ex["dv_nl_kmh"] == 0.0
-    # the AUTO row appears once its CPU file is there
-    cpu[cost.AUTO_STAGE] = {"process": 7.0}
-    results[cost.AUTO_STAGE] = {"v_nl_kmh": 300.1}
+    # the AUTO row appears when the run includes the cross-check: one width gives the fold at that width ...
+    conv = [{"width_m": 1e-4, "auto_fold_kmh": 300.6}]
+    results["crosscheck"] = {"compare_width_m": 1e-4, "timing": {"auto_cpu_s": 7.0},
+                             "convergence": {"rows": conv, "auto_fit": None}}
+    results["auto_rows"] = [{"width_m": 1e-4, "v_kmh": 340.0, "y_max_m": 0.0095 * 1.02, "stable": True},
+                            {"width_m": 1e-4, "v_kmh": 320.0, "y_max_m": 0.006, "stable": False},
+                            {"width_m": 3e-5, "v_kmh": 340.0, "y_max_m": 0.02, "stable": True}]
     auto = cost.method_rows("I", "linear", cpu, results, rows, [2])[-1]
-    assert auto["method"] == "AUTO-07p" and auto["cpu_s"] == 7.0 and auto["dv_nl_kmh"] == pytest.approx(0.1)
+    assert auto["method"] == "AUTO-07p (w = 1e-04 m)" and auto["cpu_s"] == 7.0
+    assert auto["dv_nl_kmh"] == pytest.approx(0.6)
+    assert auto["y_err_n"] == 1 and auto["y_err_max"] == pytest.approx(0.02)  # stable points at that width only
+    # ... the limit of the widths when there is one
+    results["crosscheck"]["convergence"]["auto_fit"] = {"limit_kmh": 300.05}
+    auto = cost.method_rows("I", "linear", cpu, results, rows, [2])[-1]
+    assert auto["method"] == "AUTO-07p (w -> 0)" and auto["dv_nl_kmh"] == pytest.approx(0.05)
 
 
 def test_table_and_finding_state_the_numbers():
@@ -93,3 +103,13 @@ def test_table_and_finding_state_the_numbers():
     assert "12-30 s" in f and "54-80 s" in f and "up to 10.0 km/h" in f and "20 %" in f
     assert "the exact answer is also the cheaper one" in f
     assert cost.finding(rows[:1]) is None  # no exact orbits: nothing to say
+
+
+def test_the_auto_row_is_explained_under_the_table():
+    row = {"case": "I", "creep": "linear", "method": "AUTO-07p (w -> 0)", "cpu_s": 7.0, "v_nl_kmh": 300.1,
+           "dv_nl_kmh": 0.1, "y_err_median": 0.01, "y_err_max": 0.02, "y_err_n": 3}
+    md = "\n".join(cost.render_markdown([row], {}))
+    assert "| I | linear | AUTO-07p (w -> 0) | 7.0 | 300.10 | +0.10 | 1.0% | 2.0% | 3 |" in md and cost.AUTO_NOTE in md
+    tex = cost.render_tex([row])
+    assert "AUTO-07p ($w \\to 0$)" in tex and "not the same branch as the orbits" in tex
+    assert cost.AUTO_NOTE not in "\n".join(cost.render_markdown([{**row, "method": "order 2"}], {}))

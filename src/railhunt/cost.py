@@ -17,7 +17,10 @@ order k        the tracked modes of the expansion stage (its ``modes`` phase; th
 ramp           the ramp stage without its bisection (start cycle, ramps at the rate and at half of it)
 bisection      the whole ramp stage (its bracket comes from the slower ramp)
 exact orbits   the orbits stage (shooting, Floquet multipliers, continuation)
-AUTO-07p       the cross-check stage, when its CPU file is present (:data:`AUTO_STAGE`)
+AUTO-07p       when the run includes the cross-check: AUTO's CPU time for its cycle branch at the compared
+               smoothing width (``crosscheck.json``, measured in the same job as railhunt's branch of the
+               same smoothed model), its fold extrapolated to zero width (or, with one width, its fold at
+               that width), and its stable cycles at that width against the exact ones
 =============  ==========================================================================================
 
 Accuracy is measured against the exact periodic orbits: the difference of v_nl, and the relative error of
@@ -35,8 +38,6 @@ from pathlib import Path
 from .stagelog import PROCESS
 
 CPU_DIR = "cpu"
-#: the cross-check stage's CPU file (cpu/<AUTO_STAGE>.tsv), read when it exists
-AUTO_STAGE = "crosscheck_auto"
 
 
 def cpu_file(case_dir: Path | str, stage: str) -> Path:
@@ -101,10 +102,11 @@ def method_rows(case: str, creep: str, cpu: dict, results: dict, orbit_rows: lis
     ----------
     cpu : dict
         ``stage -> {phase: cpu_s}`` (:func:`read_cpu`) for ``linear``, ``expansion``, ``branches_order<k>``,
-        ``ramp``, ``orbits`` and, when present, :data:`AUTO_STAGE`; a missing stage gives no CPU time.
+        ``ramp`` and ``orbits``; a missing stage gives no CPU time.
     results : dict
         ``name -> parsed JSON``: ``ramp``, ``orbits``, ``approx_errors``, ``bifurcation_order<k>`` and, when
-        present, :data:`AUTO_STAGE` (its ``v_nl_kmh``).
+        the run includes the cross-check, ``crosscheck`` (crosscheck.json) with ``auto_rows`` (auto/branch.csv
+        rows: ``width_m``, ``v_kmh``, ``y_max_m``, ``stable``).
     orbit_rows : list of dict
         The exact orbits (orbits.csv rows: ``v_kmh``, ``y_max_m``, ``stable``, ``branch``).
 
@@ -150,10 +152,28 @@ def method_rows(case: str, creep: str, cpu: dict, results: dict, orbit_rows: lis
     ex = row("exact orbits", proc("orbits"), v_exact)
     ex.update(dv_nl_kmh=0.0 if v_exact is not None else None, reference=True)
     out.append(ex)
-    if AUTO_STAGE in cpu or AUTO_STAGE in results:
-        # the AUTO-07p cross-check: its CPU file and its v_nl (cpu/<AUTO_STAGE>.tsv, <AUTO_STAGE>.json)
-        out.append(row("AUTO-07p", proc(AUTO_STAGE), (results.get(AUTO_STAGE) or {}).get("v_nl_kmh")))
+    cc = results.get("crosscheck")
+    if cc is not None:
+        out.append(auto_row(cc, results.get("auto_rows") or [], orbit_rows, row))
     return out
+
+
+def auto_row(cc: dict, auto_rows: list[dict], orbit_rows: list[dict], row) -> dict:
+    """The AUTO-07p row from a cross-check (crosscheck.json and AUTO's points, auto/branch.csv).
+
+    v_nl is AUTO's lowest fold extrapolated to zero smoothing width when the cross-check has the three
+    widths the limit needs, else its lowest fold at the compared width (the method name says which); the
+    y_max errors are those of AUTO's stable cycles at the compared width.
+    """
+    w = float(cc["compare_width_m"])
+    fit = (cc.get("convergence") or {}).get("auto_fit")
+    if fit:
+        name, v_nl = "AUTO-07p (w -> 0)", fit.get("limit_kmh")
+    else:
+        at = [r for r in (cc.get("convergence") or {}).get("rows", []) if r["width_m"] == w]
+        name, v_nl = f"AUTO-07p (w = {w:.0e} m)", at[0].get("auto_fold_kmh") if at else None
+    pts = [(r["v_kmh"], r["y_max_m"]) for r in auto_rows if r["width_m"] == w and r["stable"]]
+    return row(name, (cc.get("timing") or {}).get("auto_cpu_s"), v_nl, relative_errors(pts, orbit_rows))
 
 
 def shared_cpu(cpu: dict) -> float | None:
@@ -162,15 +182,16 @@ def shared_cpu(cpu: dict) -> float | None:
 
 
 def stages(orders) -> list[str]:
-    """The stages whose CPU files the table reads (the AUTO cross-check's is optional)."""
+    """The stages whose CPU files the table reads."""
     return ["linear", "expansion", *(f"branches_order{k}" for k in orders), "ramp", "orbits"]
 
 
-def collect(run_dir, cases, creeps, orders) -> tuple[list[dict], dict]:
+def collect(run_dir, cases, creeps, orders, crosscheck=()) -> tuple[list[dict], dict]:
     """The table's rows for every case and creep law of a run, and the shared linear-stage CPU times.
 
     Reads ``<case>/<creep>/cpu/*.tsv``, ``orbits.csv`` and the JSON results named in :func:`method_rows`
-    from ``run_dir`` (the report stage declares them as inputs).
+    from ``run_dir``, and for the ``(case, creep)`` pairs in ``crosscheck`` the cross-check's
+    ``crosscheck.json`` and ``auto/branch.csv`` (the report stage declares them all as inputs).
     """
     import json
 
@@ -180,12 +201,18 @@ def collect(run_dir, cases, creeps, orders) -> tuple[list[dict], dict]:
     for case in cases:
         for creep in creeps:
             d = Path(run_dir) / case / creep
-            cpu = {st: c for st in stages(orders) + [AUTO_STAGE] if (c := read_cpu(cpu_file(d, st))) is not None}
+            cpu = {st: c for st in stages(orders) if (c := read_cpu(cpu_file(d, st))) is not None}
             res = {}
-            for name in ["ramp", "orbits", "approx_errors", AUTO_STAGE, *(f"bifurcation_order{k}" for k in orders)]:
+            for name in ["ramp", "orbits", "approx_errors", *(f"bifurcation_order{k}" for k in orders)]:
                 f = d / f"{name}.json"
                 if f.exists():
                     res[name] = json.loads(f.read_text())
+            if (case, creep) in {tuple(x) for x in crosscheck}:
+                res["crosscheck"] = json.loads((d / "crosscheck.json").read_text())
+                au = read_csv(d / "auto" / "branch.csv")
+                au.pop("meta", None)
+                res["auto_rows"] = [{"width_m": float(w), "v_kmh": float(v), "y_max_m": float(y), "stable": bool(st)}
+                                    for w, v, y, st in zip(au["width_m"], au["v_kmh"], au["y_max_m"], au["stable"])]
             orb = read_csv(d / "orbits.csv") if (d / "orbits.csv").exists() else {}
             orb.pop("meta", None)
             orbit_rows = [{"v_kmh": float(v), "y_max_m": float(y), "stable": bool(s), "branch": str(b)}
@@ -194,6 +221,13 @@ def collect(run_dir, cases, creeps, orders) -> tuple[list[dict], dict]:
             rows += method_rows(case, creep, cpu, res, orbit_rows, orders)
             shared[(case, creep)] = shared_cpu(cpu)
     return rows, shared
+
+
+#: what the AUTO-07p row measures (the report and the article say it under the table)
+AUTO_NOTE = ("AUTO-07p: the CPU time of its cycle branch in the cross-check (the flange smoothed over the compared "
+             "width, from the Hopf point down through the folds and back up: not the same branch as the orbits "
+             "stage's), its lowest fold extrapolated to zero width (w -> 0) or at the compared width, and its "
+             "stable cycles at that width against the exact ones.")
 
 
 def _fmt(v, f: str, missing: str = "-") -> str:
@@ -216,6 +250,8 @@ def render_markdown(rows: list[dict], shared: dict) -> list[str]:
                  f"{_fmt(r['v_nl_kmh'], '{:.2f}')} | {'reference' if ref else _fmt(r['dv_nl_kmh'], '{:+.2f}')} | "
                  f"{'reference' if ref else _fmt(r['y_err_median'], '{:.1%}')} | "
                  f"{'' if ref else _fmt(r['y_err_max'], '{:.1%}')} | {'' if ref else _fmt(r['y_err_n'], '{:d}')} |")
+    if any(r["method"].startswith("AUTO") for r in rows):
+        L += ["", AUTO_NOTE]
     if shared:
         L += ["", "Shared by every method: linear stage " + ", ".join(
             f"{c}/{k} {_fmt(v, '{:.1f}')} s" for (c, k), v in sorted(shared.items())) + "."]
@@ -248,12 +284,16 @@ def render_tex(rows: list[dict]) -> str:
         first = key != prev
         prev = key
         ref = r.get("reference")
-        L.append(f"{r['case'] if first else ''} & {r['creep'] if first else ''} & {r['method']} & "
+        method = r["method"].replace("w -> 0", "$w \\to 0$")
+        L.append(f"{r['case'] if first else ''} & {r['creep'] if first else ''} & {method} & "
                  f"{_fmt(r['cpu_s'], '{:.1f}', '--')} & {_fmt(r['v_nl_kmh'], '{:.2f}', '--')} & "
                  + ("\\multicolumn{3}{c}{reference}" if ref else
                     f"{_fmt(r['dv_nl_kmh'], '{:+.2f}', '--')} & {_tex_pct(r['y_err_median'])} & "
                     f"{_tex_pct(r['y_err_max'])}") + "\\\\")
-    L += ["\\bottomrule\\end{tabular}", "\\end{table}"]
+    L += ["\\bottomrule\\end{tabular}"]
+    if any(r["method"].startswith("AUTO") for r in rows):
+        L += ["\\par\\smallskip\\parbox{\\linewidth}{\\footnotesize " + AUTO_NOTE.replace("w -> 0", "$w \\to 0$") + "}"]
+    L += ["\\end{table}"]
     return "\n".join(L) + "\n"
 
 

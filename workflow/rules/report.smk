@@ -25,8 +25,6 @@ def _report_inputs(wc):
             d[f"vnlsens_{c}_{k}"] = f"results/{wc.run}/identify/vnl_sensitivity_{c}_{k}.json"
         for n in ID_RUNS:
             d[f"idsummary_{n}"] = f"results/{n}/summary.json"
-    for c, k in _crosscheck_combos(wc):
-        d[f"crosscheck_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/crosscheck.json"
     if config["variants"]["report"] and wc.run == RUN:
         d["variants"] = f"results/{wc.run}/variants/variants.json"
     return d
@@ -45,8 +43,9 @@ def _cost_inputs(wc):
             d[f"orbits_csv_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/orbits.csv"
             for st in rh_cost.stages(config["branches"]["orders"]):
                 d[f"cpu_{st}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/cpu/{st}.tsv"
-            # the AUTO-07p cross-check's CPU file and result go here when its stage writes them:
-            # cpu/{rh_cost.AUTO_STAGE}.tsv and {rh_cost.AUTO_STAGE}.json (read by railhunt.cost when present)
+    for c, k in _crosscheck_combos(wc):  # the AUTO-07p row: its cost and its stable cycles
+        d[f"crosscheck_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/crosscheck.json"
+        d[f"auto_csv_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/auto/branch.csv"
     return d
 
 
