@@ -8,6 +8,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[2]
 CONFIG_DIR = REPO / "config"
 DEFAULT_CONFIG = CONFIG_DIR / "config.yaml"
+SRC = REPO / "src"
 SCHEMA = REPO / "workflow" / "schemas" / "config.schema.yaml"
 RESULTS = REPO / "results"
 

@@ -21,11 +21,7 @@ rule branches:
         manifest=manifest(),
         linear="results/{run}/{case}/{creep}/linear.json",
         modes="results/{run}/{case}/{creep}/modes.npz",
-        lib=MULTISCALE_LIB + MODEL_LIB + lib("branches.py", "continuation/__init__.py", "continuation/problem.py",
-                                             "continuation/newton.py", "continuation/follow.py",
-                                             "continuation/detect.py", "continuation/multi.py",
-                                             "continuation/branch.py", "continuation/analysis.py",
-                                             "continuation/geometry.py"),
+        code=code_inputs("branches.py"),
     output:
         csv="results/{run}/{case}/{creep}/branches_order{order}.csv",
         json="results/{run}/{case}/{creep}/bifurcation_order{order}.json",
@@ -48,15 +44,12 @@ def _bif(case, creep):
             f"{creep}_json": f"results/{{run}}/{case}/{creep}/bifurcation_order{k}.json"}
 
 
-FIG_LIB = lib("figures/__init__.py", "figures/bifurcation.py", "branches.py")
-
-
 rule fig07:
     """Fig. 7: steady a1, a2 and theta-hat over speed (Case I, both creep laws)."""
     input:
         **_bif("I", "linear"),
         **_bif("I", "heuristic"),
-        lib=FIG_LIB,
+        code=code_inputs("fig07_steady.py"),
     output:
         pdf=report("results/{run}/figures/fig07.pdf", category="Bifurcation"),
         png="results/{run}/figures/fig07.png",
@@ -71,7 +64,7 @@ rule fig08_09:
     input:
         **_bif("I", "linear"),
         **_bif("I", "heuristic"),
-        lib=FIG_LIB,
+        code=code_inputs("fig08_09_bifurcation.py"),
     output:
         pdf8=report("results/{run}/figures/fig08.pdf", category="Bifurcation"),
         png8="results/{run}/figures/fig08.png",
@@ -88,7 +81,7 @@ rule fig10:
     input:
         **_bif("II", "linear"),
         **_bif("II", "heuristic"),
-        lib=FIG_LIB,
+        code=code_inputs("fig10_bifurcation.py"),
     output:
         pdf=report("results/{run}/figures/fig10.pdf", category="Bifurcation"),
         png="results/{run}/figures/fig10.png",

@@ -1,4 +1,5 @@
 # Helpers shared by all rules: validated config, wildcards, parameter slices, library inputs.
+from railhunt import codeinputs as rh_codeinputs
 from railhunt import config as rh_config
 from railhunt import params as rh_params
 from railhunt import variants as rh_variants
@@ -49,16 +50,16 @@ wildcard_constraints:
     creep="linear|heuristic",
 
 
-def lib(*modules):
-    """Source files of railhunt modules a script imports, so a code change reruns that stage."""
-    out = []
-    for m in modules:
-        p = SRC / "railhunt" / m
-        out.append(str(p) if p.suffix == ".py" else str(p.with_suffix(".py")))
-    return out
+def code_inputs(script):
+    """The code inputs of a rule: every railhunt source file its script (in workflow/scripts) imports,
+    directly or through other modules (railhunt.codeinputs), so editing any of them reruns the rule."""
+    return [str(p) for p in rh_codeinputs.closure(REPO / "workflow" / "scripts" / script, SRC)]
 
 
-MODEL_LIB = lib("model/symbolic.py", "model/codegen.py", "model/compiled.py", "model/options.py", "dofs.py", "params.py")
+def module_code_inputs(module):
+    """The code inputs of a rule that runs a railhunt module (``python -m``): the module and its closure."""
+    path = SRC / "railhunt" / module
+    return [str(path)] + [str(p) for p in rh_codeinputs.closure(path, SRC) if p != path]
 
 
 def model_run(run: str) -> str:

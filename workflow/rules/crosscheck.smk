@@ -6,10 +6,6 @@ CC = config["crosscheck"]
 CC_COMBOS = [tuple(x) for x in CC["combinations"]]
 CC_WIDTHS = {f"{w:g}": float(w) for w in CC["widths_m"]}
 CC_CASES = list(dict.fromkeys(c for c, _ in CC_COMBOS))
-CROSSCHECK_LIB = lib(
-    "crosscheck/__init__.py", "crosscheck/auto.py", "crosscheck/driver.py", "crosscheck/problem.py",
-    "crosscheck/stage.py", "model/ccode.py",
-)
 # the parts of the config a width job uses (editing the widths list or the tolerances reruns no job)
 CC_JOB_KEYS = ("hopf_window_kmh", "speed_window_kmh", "amplitude_max_m", "max_restarts", "restart_ahead_points", "auto")
 CC_ORBIT_KEYS = ("dt_max_s", "contact_substeps", "scales", "continuation", "neutral_tol", "hopf_amplitude_m",
@@ -34,7 +30,7 @@ rule crosscheck_width:
     input:
         manifest=manifest(),
         modes="results/{run}/{case}/{creep}/linear_modes.npz",
-        lib=CROSSCHECK_LIB + ORBITS_LIB + MODEL_LIB,
+        code=code_inputs("crosscheck_width.py"),
     output:
         json="results/{run}/{case}/{creep}/auto/w{width}/job.json",
     params:
@@ -55,7 +51,7 @@ rule crosscheck_case:
         jobs=lambda wc: [f"results/{wc.run}/{wc.case}/{wc.creep}/auto/w{w}/job.json" for w in CC_WIDTHS],
         linear="results/{run}/{case}/{creep}/linear.json",
         orbits="results/{run}/{case}/{creep}/orbits.json",
-        lib=lib("crosscheck/compare.py", "orbits/table.py", "io.py"),
+        code=code_inputs("crosscheck_case.py"),
     output:
         auto_csv="results/{run}/{case}/{creep}/auto/branch.csv",
         railhunt_csv="results/{run}/{case}/{creep}/auto/railhunt.csv",
@@ -75,7 +71,7 @@ rule crosscheck_figure:
         auto_csv=lambda wc: [f"results/{wc.run}/{wc.case}/{k}/auto/branch.csv" for c, k in CC_COMBOS if c == wc.case],
         railhunt_csv=lambda wc: [f"results/{wc.run}/{wc.case}/{k}/auto/railhunt.csv" for c, k in CC_COMBOS
                                  if c == wc.case],
-        lib=lib("figures/__init__.py", "figures/crosscheck.py", "figures/orbits.py", "orbits/table.py"),
+        code=code_inputs("crosscheck_figure.py"),
     output:
         pdf=report("results/{run}/figures/crosscheck_{case}.pdf", category="Cross-check"),
         png="results/{run}/figures/crosscheck_{case}.png",
@@ -91,7 +87,7 @@ rule crosscheck_summary:
     """results/<run>/crosscheck.md (the report section as a document) and crosscheck.tex (the table)."""
     input:
         json=[f"results/{{run}}/{c}/{k}/crosscheck.json" for c, k in CC_COMBOS],
-        lib=lib("crosscheck/report.py"),
+        code=code_inputs("crosscheck_summary.py"),
     output:
         md=report("results/{run}/crosscheck.md", category="Cross-check"),
         tex="results/{run}/crosscheck.tex",

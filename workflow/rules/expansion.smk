@@ -1,17 +1,12 @@
 # Stage `expansion`: principal modes tracked in speed, numerical checks, Fig. 3 series (docs/multiscale.md).
 
-MULTISCALE_LIB = lib("multiscale/__init__.py", "multiscale/symbolic.py", "multiscale/fourier.py",
-                     "multiscale/system.py", "multiscale/expansion.py", "multiscale/steady.py",
-                     "multiscale/integrate.py", "multiscale/vehicle.py", "multiscale/stage.py",
-                     "linear.py", "io.py", "stagelog.py")
-
 
 rule expansion:
     input:
         manifest=manifest(),
         linear="results/{run}/{case}/{creep}/linear.json",
         linear_modes="results/{run}/{case}/{creep}/linear_modes.npz",
-        lib=MULTISCALE_LIB + MODEL_LIB,
+        code=code_inputs("expansion.py"),
     output:
         modes="results/{run}/{case}/{creep}/modes.npz",
         summary="results/{run}/{case}/{creep}/expansion.json",
@@ -42,7 +37,7 @@ rule fig03:
         **({"direct_linear": "results/{run}/I/linear/sim/hopf.npz",
             "direct_heuristic": "results/{run}/I/heuristic/sim/hopf.npz"}
            if "hopf" in config["simulate"]["runs"] else {}),
-        lib=lib("figures/__init__.py", "figures/spectra.py"),
+        code=code_inputs("fig03_spectra.py"),
     output:
         pdf=report("results/{run}/figures/fig03.pdf", category="Multiple scales"),
         png="results/{run}/figures/fig03.png",

@@ -4,10 +4,6 @@
 # of the nonlinear critical speed to every unprinted parameter.
 from railhunt.identify.frozen import read_overlay
 
-IDENT_LIB = lib("identify/__init__.py", "identify/frozen.py", "identify/space.py", "identify/speeds.py", "identify/vehicle.py",
-                "identify/fit.py", "identify/stage.py", "published.py", "linear.py", "io.py", "stagelog.py")
-SUMMARY_LIB = lib("runsummary.py", "published.py", "io.py")
-
 
 def _identify_cfg(wc):
     return {"parameters": RUN_PARAMETERS[wc.run], **{k: config[k] for k in ("cases", "linear", "identify")}}
@@ -31,7 +27,7 @@ rule identify_chunk:
     """One share of the start points of the multi-start fit."""
     input:
         manifest=manifest("linear"),
-        lib=IDENT_LIB + MODEL_LIB,
+        code=code_inputs("identify_chunk.py"),
     output:
         "results/{run}/identify/fit_{chunk}.json",
     wildcard_constraints:
@@ -50,7 +46,7 @@ rule identify_summary:
         chunks=expand("results/{{run}}/identify/fit_{k}.json", k=range(IDENT["chunks"])),
         manifests=lambda wc: [manifest(k)(wc) for k in ("linear", "heuristic")],
         frozen=[str(REPO / "config" / "identified" / f"{n}.yaml") for n in ID_RUNS],
-        lib=IDENT_LIB + MODEL_LIB,
+        code=code_inputs("identify_summary.py"),
     output:
         json="results/{run}/identify/identify.json",
         csv="results/{run}/identify/solutions.csv",
@@ -69,8 +65,7 @@ rule vnl_sensitivity:
     """Which unprinted parameter moves the nonlinear critical speed most (bisection of direct integration)."""
     input:
         manifest=manifest(),
-        lib=IDENT_LIB + lib("identify/sensitivity.py", "study.py", "simulate/ramp.py", "simulate/limitcycle.py",
-                            "simulate/integrate.py") + MODEL_LIB,
+        code=code_inputs("vnl_sensitivity.py"),
     output:
         "results/{run}/identify/vnl_sensitivity_{case}_{creep}.json",
     params:
@@ -103,7 +98,7 @@ rule run_summary:
     """The numbers of one run that the comparison with the paper needs, in one file."""
     input:
         unpack(_summary_inputs),
-        lib=SUMMARY_LIB,
+        code=code_inputs("run_summary.py"),
     output:
         "results/{run}/summary.json",
     params:

@@ -4,7 +4,7 @@
 rule linear:
     input:
         manifest=manifest(),
-        lib=lib("linear.py", "io.py", "stagelog.py") + MODEL_LIB,
+        code=code_inputs("linear.py"),
     output:
         summary="results/{run}/{case}/{creep}/linear.json",
         rootlocus="results/{run}/{case}/{creep}/rootlocus.npz",
@@ -24,7 +24,7 @@ rule rootlocus_figure:
     input:
         rootlocus="results/{run}/{case}/{creep}/rootlocus.npz",
         summary="results/{run}/{case}/{creep}/linear.json",
-        lib=lib("figures/__init__.py", "figures/rootlocus.py"),
+        code=code_inputs("rootlocus_figure.py"),
     output:
         pdf=report("results/{run}/figures/rootlocus_{case}_{creep}.pdf", category="Linear stability"),
         png="results/{run}/figures/rootlocus_{case}_{creep}.png",
@@ -44,7 +44,7 @@ rule calibration:
     """The creep factor that puts the calibration case at the target speed."""
     input:
         manifest=manifest(config['calibration']['creep']),
-        lib=lib("calibrate.py", "linear.py") + MODEL_LIB,
+        code=code_inputs("calibrate.py"),
     output:
         "results/{run}/calibration.json",
     params:

@@ -4,7 +4,7 @@
 
 rule model:
     input:
-        MODEL_LIB,
+        code=code_inputs("model.py"),
     output:
         code="results/{run}/model/{creep}/generated_model.py",
         manifest="results/{run}/model/{creep}/manifest.json",
@@ -19,7 +19,7 @@ rule model:
 rule model_variant:
     """The generated model of a variant (config `variants`, `study.model`), keyed by its switches."""
     input:
-        MODEL_LIB,
+        code=code_inputs("model.py"),
     output:
         code="results/{run}/variants/model/{mkey}/{creep}/generated_model.py",
         manifest="results/{run}/variants/model/{mkey}/{creep}/manifest.json",

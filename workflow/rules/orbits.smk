@@ -1,16 +1,11 @@
 # Stage `orbits`: exact periodic orbits of the full 62-state model (shooting + pseudo-arclength continuation).
 
-ORBITS_LIB = lib(
-    "orbits/__init__.py", "orbits/_kernels.py", "orbits/integrator.py", "orbits/system.py", "orbits/shooting.py",
-    "orbits/branch.py", "orbits/start.py", "orbits/run.py", "orbits/table.py", "linear.py", "io.py", "stagelog.py",
-)
-
 
 rule orbits:
     input:
         manifest=manifest(),
         modes="results/{run}/{case}/{creep}/linear_modes.npz",
-        lib=ORBITS_LIB + MODEL_LIB,
+        code=code_inputs("orbits.py"),
     output:
         csv="results/{run}/{case}/{creep}/orbits.csv",
         json="results/{run}/{case}/{creep}/orbits.json",
@@ -30,7 +25,7 @@ rule orbits_figure:
     input:
         csv="results/{run}/{case}/{creep}/orbits.csv",
         json="results/{run}/{case}/{creep}/orbits.json",
-        lib=lib("figures/__init__.py", "figures/orbits.py", "orbits/table.py"),
+        code=code_inputs("orbits_figure.py"),
     output:
         pdf=report("results/{run}/figures/orbits_{case}_{creep}.pdf", category="Periodic orbits"),
         png="results/{run}/figures/orbits_{case}_{creep}.png",
@@ -46,7 +41,7 @@ rule compare:
         orbits="results/{run}/{case}/{creep}/orbits.csv",
         ramp="results/{run}/{case}/{creep}/ramp.json",
         branches=expand("results/{{run}}/{{case}}/{{creep}}/branches_order{k}.csv", k=config["branches"]["orders"]),
-        lib=lib("compare.py", "validate.py", "figures/compare.py", "figures/orbits.py", "figures/__init__.py"),
+        code=code_inputs("compare.py"),
     output:
         csv="results/{run}/{case}/{creep}/approx_errors.csv",
         json="results/{run}/{case}/{creep}/approx_errors.json",

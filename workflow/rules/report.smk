@@ -52,8 +52,7 @@ def _cost_inputs(wc):
 rule report:
     input:
         unpack(_report_inputs),
-        lib=lib("report.py", "cost.py", "article.py", "comparison.py", "runsummary.py", "published.py", "captions.py",
-                "identify/render.py", "crosscheck/report.py", "variants_table.py", "orbits/table.py", "stagelog.py", "io.py"),
+        code=code_inputs("report.py"),
     output:
         md=report("results/{run}/report.md", category="Report"),
         tex=expand("results/{{run}}/paper/{name}.tex", name=rh_article.SOURCES),
@@ -102,7 +101,7 @@ rule paper:
         bib=str(REPO / "paper" / "references.bib"),
         generated=expand("paper/generated/{run}/{name}.tex", run=RUN, name=rh_article.SOURCES)
                   + expand("paper/generated/{run}/figures/{f}.pdf", run=RUN, f=PAPER_FIGS),
-        lib=lib("texlog.py"),
+        code=module_code_inputs("texlog.py"),
     output:
         pdf=f"paper/build/{RUN}/ms.pdf",
     params:

@@ -2,11 +2,6 @@
 from railhunt.simulate import runs as rh_runs
 
 SIM_RUNS = list(config["simulate"]["runs"])
-SIM_LIB = lib(
-    "simulate/__init__.py", "simulate/integrate.py", "simulate/cycles.py", "simulate/spectrum.py",
-    "simulate/limitcycle.py", "simulate/ramp.py", "linear.py", "io.py", "stagelog.py",
-) + MODEL_LIB
-RUNS_LIB = lib("simulate/runs.py", "initial_state.py", "rrlog.py")  # the named runs and their recordings (simulate stage only)
 FIG04 = config["simulate"].get("figure04", {"run": SIM_RUNS[0], "case": CASES[0]})  # names checked in railhunt.config
 
 
@@ -35,7 +30,7 @@ rule simulate:
         manifest=manifest(),
         linear=sim_linear_input,
         initial=sim_file_input,
-        lib=SIM_LIB + RUNS_LIB,
+        code=code_inputs("simulate.py"),
     output:
         npz="results/{run}/{case}/{creep}/sim/{name}.npz",
         rrd="results/{run}/{case}/{creep}/sim/{name}.rrd",
@@ -54,7 +49,7 @@ rule ramp:
     input:
         manifest=manifest(),
         linear="results/{run}/{case}/{creep}/linear.json",
-        lib=SIM_LIB,
+        code=code_inputs("ramp.py"),
     output:
         "results/{run}/{case}/{creep}/ramp.json",
         cpu="results/{run}/{case}/{creep}/cpu/ramp.tsv",
@@ -77,7 +72,7 @@ rule fig04:
         summary=expand("results/{{run}}/{case}/{creep}/sim/{name}.json", case=FIG04["case"], creep=CREEPS,
                        name=FIG04["run"]),
         approx=expand("results/{{run}}/{case}/{creep}/validation_traj.npz", case=FIG04["case"], creep=CREEPS),
-        lib=lib("figures/__init__.py", "figures/phase.py", "simulate/runs.py"),
+        code=code_inputs("simulate_fig04.py"),
     output:
         pdf=report("results/{run}/figures/fig04.pdf", category="Simulation"),
         png="results/{run}/figures/fig04.png",

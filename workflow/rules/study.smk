@@ -20,9 +20,7 @@ rule study:
 rule study_point:
     input:
         manifest=lambda wc: model_manifest(wc.run, STUDY_OPTIONS, STUDY["creep"]),
-        lib=lib("study.py", "linear.py", "simulate/ramp.py", "simulate/limitcycle.py", "simulate/integrate.py",
-                "stagelog.py")
-        + MODEL_LIB,
+        code=code_inputs("study_point.py"),
     output:
         "results/{run}/study/" + STUDY_TAG + "/point_{i}_{j}.json",
     wildcard_constraints:
@@ -48,7 +46,7 @@ rule study_gather:
     input:
         points=expand("results/{{run}}/study/" + STUDY_TAG + "/point_{i}_{j}.json", i=range(STUDY_NX),
                       j=range(STUDY_NY)),
-        lib=lib("study.py", "figures/study.py", "figures/__init__.py"),
+        code=code_inputs("study_gather.py"),
     output:
         table="results/{run}/study/" + STUDY_TAG + "/study.csv",
         pdf=report("results/{run}/figures/study_" + STUDY_TAG + ".pdf", category="Parameter study"),

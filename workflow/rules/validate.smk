@@ -2,9 +2,6 @@
 # stability of branch points, Table 1, Figs. 5 and 6, v_nl of the approximations against the ramp.
 VAL = config["validate"]
 T1 = VAL["table1"]
-VAL_LIB = lib("validate.py", "branches.py", "multiscale/__init__.py", "multiscale/steady.py",
-              "multiscale/expansion.py", "multiscale/vehicle.py", "multiscale/stage.py", "multiscale/system.py",
-              "multiscale/fourier.py", "continuation/newton.py") + SIM_LIB
 
 
 def _val_inputs(wc):
@@ -26,7 +23,7 @@ def _val_inputs(wc):
 rule validate:
     input:
         unpack(_val_inputs),
-        lib=VAL_LIB,
+        code=code_inputs("validate.py"),
     output:
         json="results/{run}/{case}/{creep}/validation.json",
         traj="results/{run}/{case}/{creep}/validation_traj.npz",
@@ -52,7 +49,7 @@ rule table1:
         csv1=f"results/{{run}}/{T1['case']}/{T1['creep']}/branches_order1.csv",
         csv2=f"results/{{run}}/{T1['case']}/{T1['creep']}/branches_order2.csv",
         bif2=f"results/{{run}}/{T1['case']}/{T1['creep']}/bifurcation_order2.json",
-        lib=VAL_LIB,
+        code=code_inputs("table1.py"),
     output:
         report(f"results/{{run}}/{T1['case']}/{T1['creep']}/table1.csv", category="Validation"),
     params:
@@ -72,7 +69,7 @@ rule fig05_06:
     input:
         json=f"results/{{run}}/{T1['case']}/{T1['creep']}/validation.json",
         traj=f"results/{{run}}/{T1['case']}/{T1['creep']}/validation_traj.npz",
-        lib=lib("figures/__init__.py", "figures/validation.py"),
+        code=code_inputs("fig05_06.py"),
     output:
         pdf5=report("results/{run}/figures/fig05.pdf", category="Validation"),
         png5="results/{run}/figures/fig05.png",
@@ -92,7 +89,7 @@ rule sensitivity:
     input:
         manifest=manifest("linear"),
         heuristic=manifest("heuristic"),
-        lib=lib("sensitivity.py", "linear.py") + MODEL_LIB,
+        code=code_inputs("sensitivity.py"),
     output:
         "results/{run}/sensitivity.json",
     params:

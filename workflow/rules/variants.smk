@@ -22,7 +22,7 @@ rule variants:
 rule variant_linear:
     input:
         manifest=lambda wc: variant_manifest(wc.run, wc.variant, wc.creep),
-        lib=lib("linear.py", "io.py") + MODEL_LIB,
+        code=code_inputs("linear.py"),
     output:
         summary="results/{run}/variants/{variant}/{case}/{creep}/linear.json",
         rootlocus="results/{run}/variants/{variant}/{case}/{creep}/rootlocus.npz",
@@ -43,7 +43,7 @@ rule variant_orbits:
     input:
         manifest=lambda wc: variant_manifest(wc.run, wc.variant, wc.creep),
         modes="results/{run}/variants/{variant}/{case}/{creep}/linear_modes.npz",
-        lib=ORBITS_LIB + MODEL_LIB,
+        code=code_inputs("orbits.py"),
     output:
         csv="results/{run}/variants/{variant}/{case}/{creep}/orbits.csv",
         json="results/{run}/variants/{variant}/{case}/{creep}/orbits.json",
@@ -62,7 +62,7 @@ rule variant_orbits:
 rule variant_high_conicity:
     input:
         manifest=lambda wc: variant_manifest(wc.run, wc.variant, wc.creep),
-        lib=lib("variants.py", "linear.py", "io.py") + MODEL_LIB,
+        code=code_inputs("variant_high_conicity.py"),
     output:
         "results/{run}/variants/{variant}/{case}/{creep}/high_conicity.json",
     wildcard_constraints:
@@ -95,7 +95,7 @@ def _variants_table_inputs(wc):
 rule variants_table:
     input:
         unpack(_variants_table_inputs),
-        lib=lib("variants.py", "variants_table.py", "article.py", "io.py"),
+        code=code_inputs("variants_table.py"),
     output:
         json="results/{run}/variants/variants.json",
         md="results/{run}/variants/variants.md",

@@ -22,6 +22,9 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
+#: the template :func:`kernels` reads as source (a code input of every rule that uses this module)
+__code_files__ = ("_kernels.py",)
+
 NO_EVENTS = (np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0, dtype=np.int64), np.zeros(0))
 _LOADED: dict = {}
 
