@@ -11,7 +11,7 @@ sm = snakemake  # noqa: F821
 run = sm.wildcards.run
 run_dir = Path(sm.output.md).parent
 tex = dict(zip(article.SOURCES, sm.output.tex))
-files = {k: v for k, v in sm.input.items() if k != "lib"}
+files = {k: v for k, v in sm.input.items() if k != "code"}
 with stage_log(sm.log[0], "report", run=run):
     res = report.collect(files, run, sm.params.cases, sm.params.creeps)
     sens = read_json(sm.input.sensitivity)

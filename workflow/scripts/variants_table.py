@@ -6,7 +6,7 @@ from railhunt.stagelog import stage_log
 sm = snakemake  # noqa: F821
 with stage_log(sm.log[0], "variants_table") as log:
     # input names are <variant>__<case>__<creep>__<stage>
-    results = {k.replace("__", "/"): read_json(v) for k, v in sm.input.items() if k != "lib"}
+    results = {k.replace("__", "/"): read_json(v) for k, v in sm.input.items() if k != "code"}
     table = variants_table.gather(results, sm.params.names, sm.params.high_conicity, sm.params.cases,
                                   sm.params.creeps, sm.params.labels, sm.params.options)
     write_json(sm.output.json, table)
