@@ -17,6 +17,7 @@ def fig_order():
 
 
 rule branches:
+    """Steady states of the order-k modulation equations followed in speed: stability, folds, Hopf points, v_nl."""
     input:
         manifest=manifest(),
         linear="results/{run}/{case}/{creep}/linear.json",

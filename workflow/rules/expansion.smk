@@ -2,6 +2,7 @@
 
 
 rule expansion:
+    """Principal modes tracked in speed, the expansion's convergence checks and the Fig. 3 series."""
     input:
         manifest=manifest(),
         linear="results/{run}/{case}/{creep}/linear.json",

@@ -2,6 +2,7 @@
 
 
 rule linear:
+    """Equilibrium, root locus, hunting speed v_cr, Hopf frequency, dominant and shadow eigenpairs."""
     input:
         manifest=manifest(),
         code=code_inputs("linear.py"),
@@ -21,6 +22,7 @@ rule linear:
 
 
 rule rootlocus_figure:
+    """Root locus of one case and creep law: eigenvalues against speed, the critical pair marked."""
     input:
         rootlocus="results/{run}/{case}/{creep}/rootlocus.npz",
         summary="results/{run}/{case}/{creep}/linear.json",

@@ -3,6 +3,7 @@
 
 
 rule model:
+    """The generated and compiled numba right-hand side and Jacobian of one creep law (from the model cache)."""
     input:
         code=code_inputs("model.py"),
     output:

@@ -2,6 +2,7 @@
 
 
 rule orbits:
+    """Exact periodic orbits of the full model: shooting, Floquet multipliers, continuation, folds, v_nl."""
     input:
         manifest=manifest(),
         modes="results/{run}/{case}/{creep}/linear_modes.npz",
@@ -22,6 +23,7 @@ rule orbits:
 
 
 rule orbits_figure:
+    """The exact orbit branches of one case and creep law: amplitude against speed, stability."""
     input:
         csv="results/{run}/{case}/{creep}/orbits.csv",
         json="results/{run}/{case}/{creep}/orbits.json",

@@ -50,6 +50,7 @@ def _cost_inputs(wc):
 
 
 rule report:
+    """report.md, every published number beside ours, and the article's generated TeX (numbers, tables)."""
     input:
         unpack(_report_inputs),
         code=code_inputs("report.py"),

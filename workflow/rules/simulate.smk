@@ -26,6 +26,7 @@ def sim_file_input(wc):
 
 
 rule simulate:
+    """One named direct-integration run to its limit cycle or to rest, with its rerun recording."""
     input:
         manifest=manifest(),
         linear=sim_linear_input,
@@ -46,6 +47,7 @@ rule simulate:
 
 
 rule ramp:
+    """Nonlinear critical speed by slow speed ramps and constant-speed bisection of direct integration."""
     input:
         manifest=manifest(),
         linear="results/{run}/{case}/{creep}/linear.json",

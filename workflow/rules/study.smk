@@ -12,12 +12,14 @@ STUDY_TAG = f"{STUDY['case']}_{STUDY['creep']}" + ("" if STUDY_OPTIONS == rh_var
 
 
 rule study:
+    """Target: the parameter study's table and map (config `study`)."""
     input:
         f"results/{RUN}/study/{STUDY_TAG}/study.csv",
         f"results/{RUN}/figures/study_{STUDY_TAG}.pdf",
 
 
 rule study_point:
+    """Linear and nonlinear critical speeds at one grid point of the parameter study."""
     input:
         manifest=lambda wc: model_manifest(wc.run, STUDY_OPTIONS, STUDY["creep"]),
         code=code_inputs("study_point.py"),
@@ -43,6 +45,7 @@ rule study_point:
 
 
 rule study_gather:
+    """The parameter study's points gathered into one table and the map figure."""
     input:
         points=expand("results/{{run}}/study/" + STUDY_TAG + "/point_{i}_{j}.json", i=range(STUDY_NX),
                       j=range(STUDY_NY)),

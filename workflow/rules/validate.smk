@@ -21,6 +21,7 @@ def _val_inputs(wc):
 
 
 rule validate:
+    """Branch points integrated from their reconstruction: does the predicted stability hold?"""
     input:
         unpack(_val_inputs),
         code=code_inputs("validate.py"),

@@ -13,6 +13,7 @@ def variant_manifest(run, name, creep):
 
 
 rule variants:
+    """Target: the model-variants table (config `variants`)."""
     input:
         f"results/{RUN}/variants/variants.json",
         f"results/{RUN}/variants/variants.md",
@@ -20,6 +21,7 @@ rule variants:
 
 
 rule variant_linear:
+    """The linear stage of one model variant, case and creep law."""
     input:
         manifest=lambda wc: variant_manifest(wc.run, wc.variant, wc.creep),
         code=code_inputs("linear.py"),
@@ -40,6 +42,7 @@ rule variant_linear:
 
 
 rule variant_orbits:
+    """The exact periodic orbits (v_nl) of one model variant, case and creep law."""
     input:
         manifest=lambda wc: variant_manifest(wc.run, wc.variant, wc.creep),
         modes="results/{run}/variants/{variant}/{case}/{creep}/linear_modes.npz",
@@ -60,6 +63,7 @@ rule variant_orbits:
 
 
 rule variant_high_conicity:
+    """The largest real part of the contact modes' eigenvalues at high conicity, for one variant."""
     input:
         manifest=lambda wc: variant_manifest(wc.run, wc.variant, wc.creep),
         code=code_inputs("variant_high_conicity.py"),
@@ -93,6 +97,7 @@ def _variants_table_inputs(wc):
 
 
 rule variants_table:
+    """The model-variants table (markdown, TeX, JSON) from every variant's results."""
     input:
         unpack(_variants_table_inputs),
         code=code_inputs("variants_table.py"),
