@@ -45,7 +45,8 @@ def stage_log(path, stage: str, **context):
         logger.error("failed after %.2f s: %s: %s", time.perf_counter() - t0, type(e).__name__, e)
         raise
     else:
-        logger.info("done in %.2f s", time.perf_counter() - t0)
+        # the process's CPU time from interpreter start (imports, numba loading): read by benchmarks/bench_pipeline.py
+        logger.info("done in %.2f s (process CPU %.2f s)", time.perf_counter() - t0, time.process_time())
     finally:
         for h in handlers:
             h.close()
