@@ -250,7 +250,7 @@ validate:                    # the asymptotic branches against direct integratio
 
 crosscheck:                  # AUTO-07p against railhunt on the same smoothed model (target `crosscheck`; docs/crosscheck.md)
   combinations: [[I, linear], [I, heuristic], [II, linear], [II, heuristic]]
-  widths_m: [1.0e-4, 3.0e-5, 1.0e-5, 3.0e-6]   # flange smoothing widths: the fold against the width, and its limit
+  widths_m: [1.0e-4, 3.0e-5, 1.0e-5]   # flange smoothing widths: the fold against the width, and its limit (three: v0 + a w^q)
   compare_width_m: 1.0e-4    # the width of the figure and of the reported cost
   hopf_window_kmh: [-50.0, 50.0]      # AUTO's equilibrium continuation (Hopf points), relative to v_cr
   speed_window_kmh: [-200.0, 10.0]    # both tools' cycle branches, relative to v_cr: from the Hopf point down
