@@ -131,7 +131,7 @@ def table(base: dict, new: dict) -> list[str]:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(description=(__doc__ or "").split("\n\n")[0])
     ap.add_argument("rev", help="the git revision to compare with (e.g. HEAD, origin/main, a commit)")
     ap.add_argument("--smoke", action="store_true", help="the smoke overlay (config/smoke.yaml) on both sides")
     ap.add_argument("--target", nargs="*", default=["all"], help="Snakemake targets (default: all)")

@@ -90,7 +90,7 @@ def compare(root_a: Path, root_b: Path, rtol: float = 0.0, atol: float = 0.0, ig
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=(__doc__ or "").split("\n")[0])  # no docstring under -OO
     ap.add_argument("a", type=Path)
     ap.add_argument("b", type=Path)
     ap.add_argument("--rtol", type=float, default=0.0)

@@ -151,16 +151,22 @@ def amplitudes_of(pt: dict) -> np.ndarray:
     return np.array([0.5 * pt["a1"] * np.exp(1j * pt["theta"]), 0.5 * pt["a2"]])
 
 
+#: how a branch point is judged (:func:`check`); validation.json carries this text
+CRITERION = (
+    "The motion's final first-harmonic modal amplitudes are compared (up to a common phase) with those of every "
+    "predicted steady state at this speed (``neighbours``, the start among them) and with the equilibrium: it "
+    "**stays** when the start is the nearest. Comparing modal amplitudes rather than y_max separates the "
+    "approximation's error in amplitude (up to ~17 % on flange-contact branches) from a move to another "
+    "attractor. An unstable start whose nearest other state is a stable one within 5 % cannot be told apart "
+    "from it: \"indistinguishable\", excluded from the fractions."
+)
+
+
 def check(model, p, pt: dict, x0: np.ndarray, amps0: dict, sim: Settings, vs: ValidateSettings, c=None,
           neighbours: list[dict] = (), sysm=None) -> dict:
     """Integrate the full model from ``x0`` at the point's speed and classify: stays, leaves, indistinguishable.
 
-    The motion's final first-harmonic modal amplitudes are compared (up to a common phase) with those of
-    every predicted steady state at this speed (``neighbours``, the start among them) and with the
-    equilibrium: it **stays** when the start is the nearest. Comparing modal amplitudes rather than y_max
-    separates the approximation's error in amplitude (up to ~17 % on flange-contact branches) from a move to
-    another attractor. An unstable start whose nearest other state is a stable one within 5 % cannot be told
-    apart from it: "indistinguishable", excluded from the fractions.
+    The criterion is :data:`CRITERION` (also written into validation.json).
     """
     try:
         r = run_to_cycle(model, p, pt["v_kmh"], x0, sim, c=c, t_max_s=vs.check_s,
@@ -257,7 +263,7 @@ def stability_check(model, p, rows, problems, sim: Settings, vs: ValidateSetting
         "n_stable": len(st), "n_unstable": len(un),
         "fraction_held_amplitude_criterion": (sum(q["held_amplitude"] for q in points if "held_amplitude" in q)
                                               / len(points)) if points else None,
-        "criterion": check.__doc__.split("\n\n")[1].strip().replace("\n   ", ""),
+        "criterion": CRITERION,
     }
 
 
