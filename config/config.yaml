@@ -246,7 +246,7 @@ validate:                    # the asymptotic branches against direct integratio
     case: II
     creep: heuristic
     speeds_kmh: [525.5, 550.0]        # the speeds of the paper's Table 1
-    paper_range_kmh: [480.0, 641.0]   # the paper's nonlinear and linear critical speeds around them (issue 5)
+    paper_range_kmh: [480.0, 641.0]   # the paper's nonlinear and linear critical speeds around them
 
 crosscheck:                  # AUTO-07p against railhunt on the same smoothed model (target `crosscheck`; docs/crosscheck.md)
   combinations: [[I, linear], [I, heuristic], [II, linear], [II, heuristic]]
