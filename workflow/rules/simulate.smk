@@ -1,5 +1,6 @@
 # Stages `simulate` (named runs of the full nonlinear model), `ramp` (nonlinear critical speed) and Fig. 4.
 from railhunt.simulate import runs as rh_runs
+from railhunt.simulate.limitcycle import integration_section as rh_integration_section
 
 SIM_RUNS = list(config["simulate"]["runs"])
 FIG04 = config["simulate"].get("figure04", {"run": SIM_RUNS[0], "case": CASES[0]})  # names checked in railhunt.config
@@ -11,7 +12,7 @@ wildcard_constraints:
 
 def sim_settings(wc=None):
     """The integration settings (everything in `simulate` but the runs and the figure choice)."""
-    return {k: v for k, v in config["simulate"].items() if k not in ("runs", "figure04")}
+    return rh_integration_section(config["simulate"])
 
 
 def sim_linear_input(wc):

@@ -2,5 +2,6 @@
 
 from .cycles import Cycles, find_cycles, upward_crossings  # noqa: F401
 from .integrate import SimulationError, Trajectory, adaptive, rk4, y_limit_m  # noqa: F401
-from .limitcycle import CycleLost, CycleResult, Settings, perturbed_state, run_to_cycle, start_on_cycle  # noqa: F401
+from .limitcycle import (CycleLost, CycleResult, Settings, integration_section, perturbed_state,  # noqa: F401
+                         run_to_cycle, start_on_cycle)
 from .spectrum import Spectrum, spectrum_db  # noqa: F401

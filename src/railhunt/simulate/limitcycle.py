@@ -33,6 +33,17 @@ LATERAL_BODIES = dofs.WHEELSETS + dofs.BOGIES + ("c",)
 _ALL = np.arange(dofs.N_STATES, dtype=np.int64)
 
 
+
+#: keys of the config's ``simulate`` section that name runs and figures, not integration settings
+NOT_SETTINGS = ("runs", "figure04")
+
+
+def integration_section(simulate: dict) -> dict:
+    """The integration settings of the config's ``simulate`` section (all but the named runs and the
+    Fig. 4 choice): what the simulate and ramp stages pass to :meth:`Settings.from_config`."""
+    return {k: v for k, v in simulate.items() if k not in NOT_SETTINGS}
+
+
 @dataclass(frozen=True)
 class Settings:
     """Integration and convergence settings (config section ``simulate``; units in the names).
