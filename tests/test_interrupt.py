@@ -32,13 +32,19 @@ def _complete(path):
         return False
 
 
+#: what the interrupted run asks for: every linear stage, and the orbits and ramp of one case (model, linear,
+#: shooting, direct integration: each kind of stage and of result file), not the whole smoke DAG, which the
+#: fixture has run already
+TARGETS = LINEAR_TARGETS + ["results/smoke/II/linear/orbits.json", "results/smoke/II/linear/ramp.json"]
+
+
 def test_kill_9_mid_stage_then_rerun_completes_identically(tmp_path, smoke_dir):
-    """kill -9 of the whole smoke DAG mid-stage; the same command completes it with the same numbers.
+    """kill -9 of a smoke run mid-stage; the same command completes it with the same numbers.
 
     The comparison with the uninterrupted run of the fixture is also the determinism test of the pipeline.
     """
     cmd = [sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "-d", str(tmp_path), "--cores", "2",
-           "--configfile", str(SMOKE)]
+           *TARGETS, "--configfile", str(SMOKE)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     # wait until the model stage is done and later stages are under way, then kill the process group
     deadline = time.time() + 240
@@ -52,13 +58,13 @@ def test_kill_9_mid_stage_then_rerun_completes_identically(tmp_path, smoke_dir):
     results = tmp_path / "results"
     finished = [f for f in results.rglob("*") if f.is_file() and not f.name.startswith(".")] if results.exists() else []
     assert all(_complete(f) for f in finished), [f for f in finished if not _complete(f)]
-    assert not (tmp_path / "results/smoke/report.md").exists()  # it really was interrupted
+    assert not all((tmp_path / t).exists() for t in TARGETS)  # it really was interrupted
     # the same command completes the work (the workflow profile sets rerun-incomplete and nolock)
-    snakemake(tmp_path)
-    assert all((tmp_path / t).exists() for t in LINEAR_TARGETS)
-    # and gives the same numbers as an uninterrupted run: results are deterministic
+    snakemake(tmp_path, *TARGETS)
+    assert all((tmp_path / t).exists() for t in TARGETS)
+    # and gives the same numbers as the uninterrupted run of the whole DAG: results are deterministic
     got = result_numbers(tmp_path)
-    ref = {k: v for k, v in result_numbers(smoke_dir).items() if not k.startswith("smoke/study/")}
-    assert set(got) == set(ref)
-    for k in ref:
+    ref = result_numbers(smoke_dir)
+    assert {t.removeprefix("results/") for t in TARGETS} <= set(got) <= set(ref)
+    for k in got:
         assert got[k] == ref[k], f"{k} differs between two runs"
