@@ -9,7 +9,7 @@ CORES  ?= 2
 export OPENBLAS_NUM_THREADS ?= 1
 export OMP_NUM_THREADS ?= 1
 
-.PHONY: setup reproduce test smoke calibrate paper equations clean-results
+.PHONY: setup reproduce test test-fast smoke calibrate paper equations clean-results
 
 setup: $(VENV)/.installed
 
@@ -36,6 +36,9 @@ equations: setup   # docs/equations.md from the symbolic model
 
 test: setup
 	$(BIN)/python -m pytest -q
+
+test-fast: setup   # no Snakemake runs and nothing slower than about a second: under a minute with a warm model cache
+	$(BIN)/python -m pytest -q -m "not workflow and not slow"
 
 clean-results:
 	rm -rf results .snakemake

@@ -29,6 +29,7 @@ def test_parameters_apply_changes_through_the_schema(cfg):
         api.parameters(cfg, "III")
 
 
+@pytest.mark.slow
 def test_linear_is_the_linear_stage(cfg, model_linear):
     """The API's linear stage gives the baseline's hunting speed (Case II, linear creep: 352.57 km/h)."""
     lin = api.linear(api.model("linear", cfg), api.parameters(cfg, "II"), cfg)

@@ -35,6 +35,7 @@ def bautin_run():
     return branches.run(bautin, modes, 1, SETTINGS, flange=0.5, v_cr=0.0, monitor_index=0)
 
 
+@pytest.mark.slow
 def test_bautin_hopf_and_fold(bautin_run):
     rows, s = bautin_run
     assert s["n_branches"] == 1
@@ -51,6 +52,7 @@ def test_bautin_hopf_and_fold(bautin_run):
     assert seeds.get("new") == 1 and sum(seeds.values()) == 3  # Hopf seed + 2 grid seeds, none lost
 
 
+@pytest.mark.slow
 def test_bautin_stability_by_lyapunov(bautin_run):
     rows, _ = bautin_run
     checked = 0
@@ -66,6 +68,7 @@ def test_bautin_stability_by_lyapunov(bautin_run):
     assert checked > 10
 
 
+@pytest.mark.slow
 def test_branch_table_roundtrip(bautin_run, tmp_path):
     rows, s = bautin_run
     path = tmp_path / "branches_order1.csv"
@@ -81,6 +84,7 @@ def test_branch_table_roundtrip(bautin_run, tmp_path):
     json.dumps(s, default=lambda o: o.tolist() if hasattr(o, "tolist") else str(o))  # serialisable
 
 
+@pytest.mark.slow
 def test_continuation_passes_fold_and_returns_when_reversed():
     sp = steady.SteadyProblem(bautin, 1, 16, 0, a_scale=0.1, a_min=1e-3, monitor_index=0, lam_scale=0.1)
     pr = sp.problem(1)
@@ -104,6 +108,7 @@ def test_continuation_passes_fold_and_returns_when_reversed():
     assert back.u[-1, 0] ** 2 > 0.5  # back on the upper, stable branch
 
 
+@pytest.mark.slow
 def test_vehicle_fold_passed_and_reversed(model_linear, p_I):
     """Case I, linear creep, first order: the fold of the large cycle near 281 km/h (flange contact)."""
     from railhunt import linear
@@ -134,6 +139,7 @@ def test_vehicle_fold_passed_and_reversed(model_linear, p_I):
     assert back.stable[-1]
 
 
+@pytest.mark.slow
 def test_outcome_of_v_nl_is_stated(bautin_run):
     """v_nl is a number with status found, or null with status not_found and the reason (never a bare null)."""
     _, s = bautin_run

@@ -16,6 +16,8 @@ from railhunt.params import P_INDEX
 
 from .test_model import random_states
 
+pytestmark = pytest.mark.slow  # excluded from `make test-fast`
+
 CC = shutil.which("gcc") or shutil.which("cc")
 IFW = P_INDEX["flange_width"]
 WIDTH = 1e-4

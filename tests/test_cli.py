@@ -14,6 +14,7 @@ from railhunt import paths
 from railhunt.cli import main
 
 
+@pytest.mark.slow
 def test_linear_prints_hunting_speed_and_frequency(capsys):
     assert main(["linear", "--case", "I", "--creep", "linear"]) == 0
     out = capsys.readouterr().out
@@ -22,6 +23,7 @@ def test_linear_prints_hunting_speed_and_frequency(capsys):
     assert 0.5 < float(m.group(2)) < 5.0
 
 
+@pytest.mark.slow
 def test_linear_json_and_parameter_override(capsys):
     assert main(["linear", "--case", "I", "--creep", "linear", "--json", "--set", "C_sx=100e3"]) == 0
     d = json.loads(capsys.readouterr().out)
@@ -69,6 +71,7 @@ def test_model_switches_change_the_variant_and_its_hash(capsys):
     assert "model variant: lateral_arms=printed" in out
 
 
+@pytest.mark.slow
 def test_linear_of_a_model_variant(capsys):
     """The roll shift moves the Case I hunting speed up by a fraction of a km/h (compiles the variant once)."""
     assert main(["linear", "--case", "I", "--creep", "linear", "--json", "--model", "roll_shift=true"]) == 0
@@ -89,6 +92,7 @@ def test_bad_model_switches_exit_2_with_one_line(capsys, argv, message):
     assert message in err and "\n" not in err
 
 
+@pytest.mark.slow
 def test_console_script_entry_point():
     exe = Path(sys.executable).parent / "railhunt"
     assert exe.exists(), "the railhunt console script is installed beside the interpreter"

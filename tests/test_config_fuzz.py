@@ -19,6 +19,8 @@ from hypothesis import strategies as st
 from railhunt import config, params
 from railhunt.params import ConfigError
 
+pytestmark = pytest.mark.slow  # excluded from `make test-fast`
+
 BASE = config.read_yaml(config.paths.DEFAULT_CONFIG)
 _BASE_JSON = json.dumps(BASE)
 

@@ -216,6 +216,7 @@ def isola_problem():
     return Problem(G, names=("x", "y"))
 
 
+@pytest.mark.slow
 def test_find_branches_isola_and_main_branch():
     P = isola_problem()
     seeds = seed_grid([np.linspace(-1.5, 5.5, 15), [0.0]], (-0.6, 0.0, 0.6))
@@ -250,6 +251,7 @@ def phase_problem(periodic: bool) -> Problem:
     return Problem(G, names=("a", "theta"), periodic=(1,) if periodic else ())
 
 
+@pytest.mark.slow
 def test_periodic_components_deduplicated_mod_2pi():
     seeds = [(np.array([1 + lam**2, lam + k * np.pi + 0.1]), lam)
              for lam in (-3.0, 0.0, 2.5) for k in (-2, -1, 0, 1, 2, 3)]
@@ -395,6 +397,7 @@ def two_mode_problem() -> Problem:
                    valid=lambda u, mu: u[0] > 1e-3 and u[1] > 1e-3)
 
 
+@pytest.mark.slow
 def test_branches_agree_with_independent_root_counts():
     """Every steady state found by Newton from random starts lies on a found branch, and the
     counts (total and stable) of coexisting_counts equal the independent counts."""

@@ -76,6 +76,7 @@ SETTINGS = driver.AutoSettings(ntst=20, ncol=4, epsl=1e-10, epsu=1e-10, epss=1e-
                                nmx=300)
 
 
+@pytest.mark.slow
 def test_bautin_hopf_point_and_fold_of_cycles(tmp_path):
     with ax.Session(tmp_path) as s:
         s.write("bt.c", BAUTIN_C)
@@ -104,6 +105,7 @@ def test_bautin_hopf_point_and_fold_of_cycles(tmp_path):
     assert br.end == "UZ" and br.cpu_s > 0
 
 
+@pytest.mark.slow
 def test_known_period_along_the_branch(tmp_path):
     with ax.Session(tmp_path) as s:
         s.write("per.c", PERIOD_C)
@@ -121,6 +123,7 @@ def test_known_period_along_the_branch(tmp_path):
     assert br.end == "EP"
 
 
+@pytest.mark.slow
 def test_dat_start_from_a_tabulated_orbit(tmp_path):
     """An orbit given as a table (with an unequal time grid) restarts the branch: the vehicle's route past a corner."""
     mu0 = 0.3

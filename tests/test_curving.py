@@ -88,6 +88,7 @@ def test_cant_deficiency_is_carried_by_the_rails(model_linear, vals):
     assert total == pytest.approx(-mass * unbalanced, rel=1e-9)
 
 
+@pytest.mark.slow
 def test_generated_code_equals_symbolic_model_on_a_curve(model_linear, vals):
     v = dict(vals, curv=1 / 2500.0, phi_se=0.06)
     p = params.vector(v)

@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import pytest
+
 from railhunt.model import equations
+
+pytestmark = pytest.mark.slow  # excluded from `make test-fast`
 
 
 def test_equations_page_is_current():

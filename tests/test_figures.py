@@ -68,6 +68,7 @@ def _branch_rows():
     return rows, summary
 
 
+@pytest.mark.slow
 def test_bifurcation_diagram_legend_zoom_and_labels():
     rows, summary = _branch_rows()
     fig = bifurcation_figure([(rows, summary, "Case II, linear creep")], zoom=True)
@@ -162,6 +163,7 @@ def test_phase_portraits_in_mm_without_offset():
     assert "(mm)" in ax.get_xlabel() and np.abs(ax.lines[0].get_xdata()).max() == pytest.approx(10.2, rel=1e-3)
 
 
+@pytest.mark.slow
 def test_other_figures_have_units():
     from railhunt.figures.rootlocus import root_locus_figure
     from railhunt.figures.spectra import spectra_figure

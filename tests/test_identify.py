@@ -119,6 +119,7 @@ def test_settings_refuse_an_unpublished_target(cfg):
 
 # --------------------------------------------------------------------------- the vehicle
 @pytest.mark.parametrize("case", ["I", "II"])
+@pytest.mark.slow
 def test_fast_critical_speed_equals_the_linear_stage(model, cfg, case):
     p = params.case_vector(cfg, case)
     ref = linear.run_linear(model, p, params.speed_grid(cfg["linear"]["rootlocus_kmh"]), cfg["linear"])
@@ -151,6 +152,7 @@ def test_speed_gradient_matches_differences(model_linear, cfg):
 
 
 @pytest.mark.parametrize("name", ["id1", "id2", "id3", "id4"])
+@pytest.mark.slow
 def test_frozen_identified_vehicles_reproduce_the_two_fitted_speeds(model_linear, cfg, name):
     """config/identified/<name>.yaml: the fit's solutions, frozen; the linear stage gives 377 and 644 km/h."""
     overlay = rh_config.read_yaml(REPO / "config" / "identified" / f"{name}.yaml")

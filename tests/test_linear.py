@@ -115,6 +115,7 @@ def test_equilibrium_non_convergence_is_reported(model_linear, p_I):
         linear.equilibrium(model_linear, p_I, 100.0, max_iter=1, tol=1e-30)
 
 
+@pytest.mark.slow
 def test_calibration_recovers_the_shipped_factor(model_linear, cfg):
     cal = calibrate.calibrate(model_linear, cfg, grid_kmh=np.arange(300.0, 460.0, 20.0))
     assert cal.v_cr_kmh == pytest.approx(377.0, abs=0.01)
@@ -122,6 +123,7 @@ def test_calibration_recovers_the_shipped_factor(model_linear, cfg):
     assert 0.5 < cal.k_creep < 1.0  # docs/parameters.md: a value far outside would say the model differs
 
 
+@pytest.mark.slow
 def test_heuristic_creep_lowers_the_hunting_speed_through_equilibrium_saturation(model_heuristic, p_I):
     """The spin creepage at equilibrium (f_12 delta_0 / r_0 per wheel) gives beta > 0, alpha < 1."""
     h = linear.run_linear(model_heuristic, p_I, GRID, {})["summary"]

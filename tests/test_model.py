@@ -49,6 +49,7 @@ def random_states(n, flange=False, saturate=False):
 
 
 @pytest.mark.parametrize("kind", ["plain", "flange", "saturated"])
+@pytest.mark.slow
 def test_generated_code_equals_symbolic_model(model, lambdified, p_I, kind):
     f = lambdified(model.creep)
     for x in random_states(4, flange=kind == "flange", saturate=kind == "saturated"):
@@ -103,6 +104,7 @@ def _suspension_matrices(p):
     return np.array(K.subs(sub), dtype=float), np.array(C.subs(sub), dtype=float)
 
 
+@pytest.mark.slow
 def test_suspension_front_rear_symmetry_and_reciprocity(p_I):
     """The suspension is the same seen from the rear (x -> -x), and K, C are symmetric (Maxwell-Betti)."""
     K, C = _suspension_matrices(p_I)
@@ -147,6 +149,7 @@ def test_tangent_track_linearisation_decouples_vertical_from_lateral(model, p_I)
     assert np.abs(A[np.ix_(lat, lat)]).max() > 1.0 and np.abs(A[np.ix_(ver, ver)]).max() > 1.0
 
 
+@pytest.mark.slow
 def test_newtons_third_law_of_the_suspension(p_I):
     """Internal forces: resultant lateral and vertical force, and yaw and roll moments about a common
     point, vanish over all bodies for random deflections and deflection rates."""
@@ -167,6 +170,7 @@ def test_newtons_third_law_of_the_suspension(p_I):
             assert abs(total) < 1e-9 * scale
 
 
+@pytest.mark.slow
 def test_every_suspension_element_joins_two_bodies():
     for el in S.suspension_elements():
         assert el.body_a != el.body_b
@@ -235,6 +239,7 @@ def test_unloaded_wheel_gives_non_finite_values_not_an_exception(model_heuristic
     assert out.shape == (dofs.N_STATES,)
 
 
+@pytest.mark.slow
 def test_install_copies_the_cached_model_and_its_warm_numba_cache(model_linear, tmp_path):
     """A run directory's model comes from the cache: same files, and numba loads the copy without compiling."""
     import os

@@ -13,6 +13,8 @@ from railhunt.params import ConfigError
 
 from .test_model import random_states
 
+pytestmark = pytest.mark.slow  # excluded from `make test-fast`
+
 ROLL = ModelOptions(roll_shift=True)
 PRELOAD = ModelOptions(preload_stiffness=True)
 PRINTED = ModelOptions(lateral_arms="printed")

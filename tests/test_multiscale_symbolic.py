@@ -1,6 +1,7 @@
 """The sympy derivation of the multiple-scales expansion against the paper's printed equations."""
 
 import numpy as np
+import pytest
 import sympy as sp
 
 from railhunt.multiscale import symbolic as S
@@ -52,6 +53,7 @@ def test_scalar_surrogate_matches_multivariate_taylor_expansion():
     assert sp.simplify(series.coeff(eps, 2) - F3) == 0
 
 
+@pytest.mark.slow
 def test_harmonics_are_26_and_30_and_solvability_24_29_31():
     hb = S.harmonic_balance(3)
     m, b, w = S.M, S.B, S.OMEGA
@@ -81,6 +83,7 @@ def test_modulation_equations_are_34():
         assert abs(Dth - ref.imag / av) < 1e-12  # Eq. (34d)
 
 
+@pytest.mark.slow
 def test_plan_with_zero_constants():
     p = S.plan(3)
     assert p.X_needs[1] == (("P", 1),)

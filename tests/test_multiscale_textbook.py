@@ -56,6 +56,7 @@ def test_van_der_pol_amplitude_and_frequency():
     assert 12 < err2[1] / err2[0] < 20  # error ratio 16: the O(mu^4) scaling
 
 
+@pytest.mark.slow
 def test_van_der_pol_against_direct_integration():
     mu = 0.1
     sol = solve_ivp(lambda t, x: [x[1], mu * (1 - x[0] ** 2) * x[1] - x[0]], [0, 300], [2.0, 0.0],
@@ -149,6 +150,7 @@ def test_windowed_product_and_crossing_sum_exact():
     assert abs(cs[0] - ref) < 1e-5
 
 
+@pytest.mark.slow
 def test_dead_band_oscillator_orders_converge():
     """Frequency-amplitude law of the piecewise-linear oscillator: error O(K^2), O(K^3), O(K^4) by order."""
     errs = {}
@@ -203,6 +205,7 @@ def test_kappa_scaling_of_close_pairs():
     assert abs(s.omega + dth[1] - lam3.imag) < 1e-12 and abs(dth[0]) < 1e-12
 
 
+@pytest.mark.slow
 def test_coupled_oscillators_modulation_against_direct_integration():
     """Order-k reconstruction vs RK4 of the (here exact) 4-mode system over t = 1/mu: errors fall by order."""
     mu = 0.05

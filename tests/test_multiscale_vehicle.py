@@ -44,6 +44,7 @@ def test_flange_enters_linearly_on_each_wheelset(case_I_heuristic):
         assert db.delta == c["p"][P_INDEX["delta"]] and db.K == c["p"][P_INDEX["K_ry"]]
 
 
+@pytest.mark.slow
 def test_first_order_growth_rate_is_re_lambda1(case_I_heuristic):
     c = case_I_heuristic
     for v in (c["hopf"].v_cr_kmh - 15.0, c["hopf"].v_cr_kmh + 15.0):
@@ -52,6 +53,7 @@ def test_first_order_growth_rate_is_re_lambda1(case_I_heuristic):
         assert np.sign(g["rate"]) == np.sign(v - c["hopf"].v_cr_kmh)
 
 
+@pytest.mark.slow
 def test_fd_jacobian_products_match_compiled_jacobian(case_I_heuristic):
     c = case_I_heuristic
     exact = vehicle.VehicleSystems(c["model"], c["p"], c["modes"], exact_jacobian=True, flange_width=1e-4)
@@ -73,6 +75,7 @@ def test_expansion_converged_in_the_phase_grid(case_I_heuristic):
     assert max(st["jvp_step"][1e-3]) < 1e-5 and max(st["fd_step"][1e-2]) < 1e-4
 
 
+@pytest.mark.slow
 def test_modulation_equations_match_reduced_system_below_flange_contact(case_I_heuristic):
     """Heuristic creep just above v_cr, amplitudes inside the flange clearance (the weakly nonlinear regime)."""
     c = case_I_heuristic

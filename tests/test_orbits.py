@@ -49,6 +49,7 @@ def test_inside_the_clearance_the_linear_creep_cycles_form_a_neutral_vertical_fa
         assert pt.contact < vsys.contact_gap
 
 
+@pytest.mark.slow
 def test_the_trivial_multiplier_is_present_to_1e_6_in_flange_contact(through_fold):
     pts = [q for q in through_fold.points if q.kind in ("regular", "start", "end")]
     assert len(pts) > 20
@@ -59,6 +60,7 @@ def test_the_trivial_multiplier_is_present_to_1e_6_in_flange_contact(through_fol
         assert q.cycle.residual <= 1e-9
 
 
+@pytest.mark.slow
 def test_continuation_passes_the_fold_of_cycles_with_the_exchange_of_stability(through_fold, hopf):
     folds = [q for q in through_fold.points if q.kind == "fold"]
     assert len(folds) == 1
@@ -73,6 +75,7 @@ def test_continuation_passes_the_fold_of_cycles_with_the_exchange_of_stability(t
     assert through_fold.points[-2].stability(1e-6) == "stable"
 
 
+@pytest.mark.slow
 def test_a_stable_cycle_found_by_shooting_is_the_one_the_simulation_settles_to(vsys, hopf, through_fold):
     q = min((q for q in through_fold.points if q.kind == "regular"), key=lambda q: abs(q.v_kmh - hopf.v_cr_kmh - 20))
     assert q.stability(1e-6) == "stable" and q.v_kmh > hopf.v_cr_kmh  # the equilibrium is unstable there
@@ -86,6 +89,7 @@ def test_a_stable_cycle_found_by_shooting_is_the_one_the_simulation_settles_to(v
     assert np.max(np.abs(again.u - q.u)) < 1e-6
 
 
+@pytest.mark.slow
 def test_a_shooting_cycle_integrates_to_itself_over_one_period(vsys, hopf, model_linear, p_I, through_fold):
     from scipy.integrate import solve_ivp
 
@@ -116,6 +120,7 @@ def test_a_shooting_cycle_integrates_to_itself_over_one_period(vsys, hopf, model
     assert shooting.amplitude(fine, c) == pytest.approx(q.y_max, abs=1e-9)
 
 
+@pytest.mark.slow
 def test_floquet_multipliers_agree_with_direct_simulation(vsys, hopf, through_fold):
     stable = min((q for q in through_fold.points if q.kind == "regular"),
                  key=lambda q: abs(q.v_kmh - hopf.v_cr_kmh - 20))
@@ -130,6 +135,7 @@ def test_floquet_multipliers_agree_with_direct_simulation(vsys, hopf, through_fo
     assert chk["distance_scaled"][-1] < 1e-2 * 1e-6  # the stable one attracts
 
 
+@pytest.mark.slow
 def test_newton_converges_through_flange_contact_onset(vsys, hopf):
     pt = _amplitude_start(vsys, hopf, 8.9e-3)
     st = branch.Settings(ds=0.05, ds_max=0.5, v_min_kmh=300.0, v_max_kmh=400.0, max_points=25)

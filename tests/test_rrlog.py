@@ -23,6 +23,7 @@ def written(model_linear, p_I, tmp_path_factory):
     return res, paths, d
 
 
+@pytest.mark.slow
 def test_rrd_content_matches_the_simulation(written):
     res, paths, _ = written
     rr = read_rrd(paths["rrd"])
@@ -75,6 +76,7 @@ def test_rrd_blueprint_shows_every_phase_plane_with_units(written):
     assert ("TimeSeries", "/lateral", "lateral displacements (mm)") in rr["views"]
 
 
+@pytest.mark.slow
 def test_a_run_that_decays_logs_no_limit_cycle(model_linear, p_I, tmp_path):
     spec = {"speed_kmh": 200.0, "initial": {"kind": "perturb", "y_w11": 1e-3}}
     res, info = simulate_run(model_linear, p_I, spec, Settings(t_max_s=30.0, chunk_s=3.0, n_out_cycles=3))

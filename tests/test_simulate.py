@@ -54,6 +54,7 @@ def test_rk4_agrees_with_adaptive_solver(rk4_study):
     assert np.max(np.abs(ends[1e-3][: dofs.N_DOF] - ref[: dofs.N_DOF])) < 1e-9
 
 
+@pytest.mark.slow
 def test_rk4_agrees_with_radau_in_flange_contact(model_linear, p_I):
     """Through flange impacts (a kink in the force) RK4 at dt = 1e-3 still matches an implicit solver."""
     V, T = kmh_to_ms(400.0), 0.5
@@ -121,6 +122,7 @@ def test_limit_cycle_period_matches_fft_peak(cycle_400):
     assert set(r.amp_m) == {"w11", "w12", "w21", "w22", "t1", "t2", "c"}
 
 
+@pytest.mark.slow
 def test_small_start_settles_where_the_large_cycle_coexists(model_linear, p_I):
     """Case I, linear creep, 340 km/h (between the fold near 312 km/h and v_cr = 377 km/h): bistable."""
     v = 340.0
@@ -170,6 +172,7 @@ def test_speed_schedule_inside_the_loop(model_linear, p_I):
     assert np.allclose(t2.x_final, tr.x_final, rtol=0, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_start_on_cycle_reports_a_lost_cycle(model_linear, p_I):
     """Stepping down by 9.77 km/h from 427 km/h: the first speed below the fold (~312 km/h) loses the cycle."""
     with pytest.raises(CycleLost, match=r"cycle was lost at 309\.77 km/h .* from 427\.00 km/h to 300\.00 km/h"):

@@ -22,6 +22,7 @@ def ramps(model_linear, p_I, on_cycle):
     return [speed_ramp(model_linear, p_I, on_cycle.x_final, V_START, r, Settings()) for r in (0.05, 0.025)]
 
 
+@pytest.mark.slow
 def test_ramp_is_quasi_static(ramps):
     r1, r2 = ramps
     # halving the rate moves the collapse speed by less than 1 km/h, and the slower ramp lags less
@@ -29,6 +30,7 @@ def test_ramp_is_quasi_static(ramps):
     assert r1.v_nl_kmh < r2.v_nl_kmh < V_START
 
 
+@pytest.mark.slow
 def test_ramp_trace(ramps):
     r = ramps[0]
     k = np.nonzero(r.amp_m < 1e-3)[0][0]
@@ -44,6 +46,7 @@ def test_ramp_trace(ramps):
     assert all(a.size == r.amp_m.size for a in r.amp_all_m.values())
 
 
+@pytest.mark.slow
 def test_bisection_brackets_the_fold_above_the_ramp(model_linear, p_I, ramps):
     r2 = ramps[1]
     v_hi, x_hi = r2.state_above(r2.v_nl_kmh + 6.0)
@@ -58,6 +61,7 @@ def test_bisection_brackets_the_fold_above_the_ramp(model_linear, p_I, ramps):
     assert not any(t["unresolved"] for t in b.tests)
 
 
+@pytest.mark.slow
 def test_run_ramp_output(model_linear, p_I, tmp_path):
     """The stage function at coarse settings: keys, units, JSON-able without NaN."""
     rs = RampSettings(start_above_kmh=20.0, rate_kmh_per_s=2.0, bisect_tol_kmh=2.0, hold_s=60.0)

@@ -32,6 +32,7 @@ def log():
     lg.removeHandler(h)
 
 
+@pytest.mark.slow
 def test_a_quiet_stage_reports_where_it_is(log):
     """Busy in one long call for 1 s with every_s = 0.2: the heartbeat logs the latest note ~every 0.2 s."""
     h = log.lines
