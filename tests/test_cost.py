@@ -113,3 +113,35 @@ def test_the_auto_row_is_explained_under_the_table():
     tex = cost.render_tex([row])
     assert "AUTO-07p ($w \\to 0$)" in tex and "not the same branch as the orbits" in tex
     assert cost.AUTO_NOTE not in "\n".join(cost.render_markdown([{**row, "method": "order 2"}], {}))
+
+
+def test_collect_reads_the_declared_inputs_only(tmp_path):
+    """The table comes from the report's input mapping: a stale file at the conventional place (an order-3
+    result of an earlier run, another orbits table) is never read."""
+    import json
+
+    from railhunt.stagelog import StageClock
+    from railhunt.tables import write_csv
+
+    declared, stale = tmp_path / "declared", tmp_path / "results" / "I" / "linear"
+    declared.mkdir()
+    stale.mkdir(parents=True)
+    files = {}
+    for st in cost.stages([2]):
+        files[f"cpu_{st}_I_linear"] = declared / f"{st}.tsv"
+        StageClock().write(files[f"cpu_{st}_I_linear"])
+    for name, data in (("ramp", {"v_nl_kmh": 296.0}), ("orbits", {"v_nl_kmh": 300.0}),
+                       ("approx_errors", {"summary": {}}), ("bif2", {"v_nl_kmh": 290.0})):
+        files[f"{name}_I_linear"] = declared / f"{name}.json"
+        files[f"{name}_I_linear"].write_text(json.dumps(data))
+    files["orbits_csv_I_linear"] = declared / "orbits.csv"
+    write_csv(files["orbits_csv_I_linear"], _orbit_rows(), ("v_kmh", "y_max_m", "stable", "branch"))
+    (stale / "bifurcation_order3.json").write_text(json.dumps({"v_nl_kmh": 1.0}))
+    (stale / "orbits.json").write_text(json.dumps({"v_nl_kmh": 1.0}))
+    rows, shared = cost.collect(files, ["I"], ["linear"], [2])
+    got = {r["method"]: r for r in rows}
+    assert list(got) == ["order 2", "ramp", "bisection", "exact orbits"]
+    assert got["exact orbits"]["v_nl_kmh"] == 300.0 and got["order 2"]["dv_nl_kmh"] == -10.0
+    assert shared[("I", "linear")] is not None
+    with pytest.raises(KeyError):  # a missing declaration is an error, not a silent gap
+        cost.collect({k: v for k, v in files.items() if k != "bif2_I_linear"}, ["I"], ["linear"], [2])

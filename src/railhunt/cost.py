@@ -186,34 +186,35 @@ def stages(orders) -> list[str]:
     return ["linear", "expansion", *(f"branches_order{k}" for k in orders), "ramp", "orbits"]
 
 
-def collect(run_dir, cases, creeps, orders, crosscheck=()) -> tuple[list[dict], dict]:
+def collect(files, cases, creeps, orders, crosscheck=()) -> tuple[list[dict], dict]:
     """The table's rows for every case and creep law of a run, and the shared linear-stage CPU times.
 
-    Reads ``<case>/<creep>/cpu/*.tsv``, ``orbits.csv`` and the JSON results named in :func:`method_rows`
-    from ``run_dir``, and for the ``(case, creep)`` pairs in ``crosscheck`` the cross-check's
-    ``crosscheck.json`` and ``auto/branch.csv`` (the report stage declares them all as inputs).
+    ``files`` is the report stage's input mapping (its keys are made in workflow/rules/report.smk):
+    ``cpu_<stage>_<case>_<creep>`` (:func:`stages`), ``orbits_csv_*``, ``ramp_*``, ``orbits_*``,
+    ``approx_errors_*``, ``bif<k>_*`` and, for the ``(case, creep)`` pairs in ``crosscheck``,
+    ``crosscheck_*`` and ``auto_csv_*``. Nothing else is read.
     """
     import json
 
     from .orbits.table import read_csv
 
+    def _json(key):
+        return json.loads(Path(files[key]).read_text())
+
     rows, shared = [], {}
     for case in cases:
         for creep in creeps:
-            d = Path(run_dir) / case / creep
-            cpu = {st: c for st in stages(orders) if (c := read_cpu(cpu_file(d, st))) is not None}
-            res = {}
-            for name in ["ramp", "orbits", "approx_errors", *(f"bifurcation_order{k}" for k in orders)]:
-                f = d / f"{name}.json"
-                if f.exists():
-                    res[name] = json.loads(f.read_text())
+            tag = f"{case}_{creep}"
+            cpu = {st: c for st in stages(orders) if (c := read_cpu(files[f"cpu_{st}_{tag}"])) is not None}
+            res = {name: _json(f"{name}_{tag}") for name in ("ramp", "orbits", "approx_errors")}
+            res.update({f"bifurcation_order{k}": _json(f"bif{k}_{tag}") for k in orders})
             if (case, creep) in {tuple(x) for x in crosscheck}:
-                res["crosscheck"] = json.loads((d / "crosscheck.json").read_text())
-                au = read_csv(d / "auto" / "branch.csv")
+                res["crosscheck"] = _json(f"crosscheck_{tag}")
+                au = read_csv(files[f"auto_csv_{tag}"])
                 au.pop("meta", None)
                 res["auto_rows"] = [{"width_m": float(w), "v_kmh": float(v), "y_max_m": float(y), "stable": bool(st)}
                                     for w, v, y, st in zip(au["width_m"], au["v_kmh"], au["y_max_m"], au["stable"])]
-            orb = read_csv(d / "orbits.csv") if (d / "orbits.csv").exists() else {}
+            orb = read_csv(files[f"orbits_csv_{tag}"])
             orb.pop("meta", None)
             orbit_rows = [{"v_kmh": float(v), "y_max_m": float(y), "stable": bool(s), "branch": str(b)}
                           for v, y, s, b in zip(orb.get("v_kmh", []), orb.get("y_max_m", []),

@@ -1,5 +1,4 @@
 """Stage `report`: report.md with every published number beside ours, and the article's generated TeX."""
-from pathlib import Path
 
 from railhunt import article, comparison, cost, published, report, variants_table
 from railhunt.crosscheck import report as cc_report
@@ -9,7 +8,6 @@ from railhunt.stagelog import stage_log
 
 sm = snakemake  # noqa: F821
 run = sm.wildcards.run
-run_dir = Path(sm.output.md).parent
 tex = dict(zip(article.SOURCES, sm.output.tex))
 files = {k: v for k, v in sm.input.items() if k != "code"}
 with stage_log(sm.log[0], "report", run=run):
@@ -26,7 +24,7 @@ with stage_log(sm.log[0], "report", run=run):
     t1 = res["per_case"].get(report.PAPER_TABLE1, {}).get("table1")
     nl = report.nonlinear_speeds(res)
     found = report.findings(res, sens, sm.params.parameters, nl=nl)
-    cost_rows, cost_shared = cost.collect(run_dir, sm.params.cases, sm.params.creeps, sm.params.orders,
+    cost_rows, cost_shared = cost.collect(files, sm.params.cases, sm.params.creeps, sm.params.orders,
                                             sm.params.crosscheck)
     cost_found = cost.finding(cost_rows)
     found += [cost_found] if cost_found else []
