@@ -67,6 +67,10 @@ def test_a_period_error_or_a_stability_flip_is_caught():
     res = compare.compare_points(flip, rh, TOL["period_rel"])
     assert not res["pass"] and len(res["stability_disagreements"]) == 1
     assert res["stability_disagreements"][0]["v_kmh"] == pytest.approx(flip["v_kmh"][25])
+    # ... but not at one of AUTO's bifurcation points, where a multiplier is on the unit circle
+    flip["point_type"][25] = "torus"
+    res = compare.compare_points(flip, rh, TOL["period_rel"])
+    assert res["pass"] and not res["stability_disagreements"]
 
 
 def test_folds_are_paired_and_an_extra_fold_is_explained_or_fails():
@@ -116,24 +120,32 @@ def test_summary_and_report_of_a_synthetic_case():
     widths = [1e-4, 3e-5, 1e-5]
     jobs = [_job(w, 5e5 * w**1.5) for w in widths]
     linear = {"v_cr_kmh": 350.0, "f_hopf_hz": 2.0}
-    cc = compare.summarize("II", "linear", linear, {"v_nl_kmh": V_FOLD}, jobs,
-                           {"compare_width_m": 1e-4, "tolerances": TOL})
+    # the exact orbits: the fold of the Hopf branch, and a lower one (v_nl) on a branch from a simulation start
+    orbits = {"v_nl_kmh": V_FOLD - 3.0,
+              "special_points": [{"kind": "fold", "branch": "hopf", "v_kmh": V_FOLD},
+                                 {"kind": "torus", "branch": "hopf", "v_kmh": V_FOLD - 10.0},
+                                 {"kind": "fold", "branch": "simulation", "v_kmh": V_FOLD - 3.0}]}
+    cc = compare.summarize("II", "linear", linear, orbits, jobs, {"compare_width_m": 1e-4, "tolerances": TOL})
     assert cc["passed"], [c for c in cc["checks"] if not c["pass"]]
     assert cc["hopf"]["diff_kmh"] == pytest.approx(1e-5)
     assert cc["convergence"]["auto_fit"]["limit_kmh"] == pytest.approx(V_FOLD, abs=1e-6)
+    # the limit is compared with the exact fold of the branch it continues, v_nl is reported beside it
+    assert cc["convergence"]["exact_fold_kmh"] == V_FOLD
     assert cc["convergence"]["auto_limit_minus_exact_kmh"] == pytest.approx(0.0, abs=1e-6)
+    assert (cc["convergence"]["exact_v_nl_kmh"], cc["convergence"]["exact_v_nl_branch"]) == (V_FOLD - 3.0, "simulation")
     assert [r["width_m"] for r in cc["convergence"]["rows"]] == widths
     md = report.markdown_section({("II", "linear"): cc})
     text = "\n".join(md)
     assert "## Cross-check against AUTO-07p" in text and "All checks within tolerance." in text
     assert "| II | linear | 350.00001 | 350.00000 | +1.0e-05 |" in text
     assert f"| {V_FOLD:.3f} (1.50) |" in text  # the limit and the exponent
+    assert f"| {V_FOLD - 3.0:.2f} (simulation branch) |" in text
     tex = report.tex_table({("II", "linear"): cc})
     assert tex.startswith(r"\begin{tabular}") and tex.count(r"\\") == 3  # two header rows, one case
     doc = report.summary_markdown({("II", "linear"): cc}, "smoke")
     assert doc.startswith("# railhunt against AUTO-07p (run `smoke`)") and "### Hopf point" not in doc
     assert "## Hopf point" in doc
-    bad = compare.summarize("II", "linear", dict(linear, v_cr_kmh=350.1), {"v_nl_kmh": V_FOLD}, jobs,
+    bad = compare.summarize("II", "linear", dict(linear, v_cr_kmh=350.1), orbits, jobs,
                             {"compare_width_m": 1e-4, "tolerances": TOL})
     assert not bad["passed"]
     assert "Checks outside tolerance" in "\n".join(report.markdown_section({("II", "linear"): bad}))

@@ -228,7 +228,8 @@ def collect(files, cases, creeps, orders, crosscheck=()) -> tuple[list[dict], di
 AUTO_NOTE = ("AUTO-07p: the CPU time of its cycle branch in the cross-check (the flange smoothed over the compared "
              "width, from the Hopf point down through the folds and back up: not the same branch as the orbits "
              "stage's), its lowest fold extrapolated to zero width (w -> 0) or at the compared width, and its "
-             "stable cycles at that width against the exact ones.")
+             "stable cycles at that width against the exact ones. It follows only the branch from the critical "
+             "Hopf point: where the exact v_nl lies on another branch, its v_nl error is that branch's offset.")
 
 
 def _fmt(v, f: str, missing: str = "-") -> str:

@@ -168,9 +168,18 @@ def piece_plan(n_rows: int, splits, rh: dict, first: int, shifts) -> list[dict]:
     return plan
 
 
+#: AUTO's bifurcation points: a multiplier sits on the unit circle there, so they have no stability to compare
+#: (railhunt's own neutral cycles are excluded the same way)
+BIFURCATION_KINDS = ("fold", "hopf", "torus", "period_doubling", "branch_point")
+
+
 def compare_points(auto_rows: dict, rh: dict, tol_rel: float, plan: list[dict] | None = None, exact: dict | None = None,
-                   skip_kinds=("fold", "hopf")) -> dict:
+                   skip_kinds=BIFURCATION_KINDS) -> dict:
     """Every AUTO point against railhunt at the same speed on the same piece of branch: period and stability.
+
+    AUTO's bifurcation points (``skip_kinds``) are left out: at a torus point, say, AUTO's verdict is that of a
+    multiplier of modulus 1 to its tolerance, and railhunt puts the same bifurcation a few thousandths of a km/h
+    away, so the two verdicts there measure that offset, not the stability of the branch.
 
     ``plan`` (:func:`piece_plan`; default: one piece each, no folds) says which railhunt steps each AUTO
     row meets, so that the speed is monotone on the piece. railhunt's period and stability there are
@@ -274,6 +283,18 @@ def lowest_fold(folds: list[dict]) -> dict | None:
 
 
 # --------------------------------------------------------------------------- one case
+def exact_hopf_fold(orbits: dict) -> tuple[float | None, dict]:
+    """The reference of the limit w -> 0: the lowest fold of the exact orbits' branch from the critical Hopf
+    point (branch ``hopf`` of orbits.json), which is the branch the cross-check follows; and where the exact
+    v_nl lies (its speed and branch). They differ when the lowest fold of all is on another branch (one found
+    from a simulation start, for example, that ends at a second Hopf point)."""
+    folds = [sp for sp in orbits.get("special_points", []) if sp.get("kind") == "fold"]
+    hopf = [sp["v_kmh"] for sp in folds if sp.get("branch") == "hopf"]
+    low = min(folds, key=lambda sp: sp["v_kmh"]) if folds else None
+    v_nl = {"v_kmh": orbits.get("v_nl_kmh"), "branch": low["branch"] if low else None}
+    return (min(hopf) if hopf else None), v_nl
+
+
 def summarize(case: str, creep: str, linear: dict, orbits: dict, jobs: list[dict], cfg: dict) -> dict:
     """crosscheck.json of one case and creep law from its per-width jobs (see docs/crosscheck.md)."""
     tol = cfg["tolerances"]
@@ -309,12 +330,15 @@ def summarize(case: str, creep: str, linear: dict, orbits: dict, jobs: list[dict
                           "railhunt_end": rh["end"], "auto_settings": au["settings"],
                           "hopf": hopf_comparison(au["hopf_points"], linear, tol["hopf_kmh"], tol["hopf_hz"])})
     cmp_job = min(per_width, key=lambda x: abs(x["width_m"] - w_cmp))
-    exact = orbits.get("v_nl_kmh")
+    exact, v_nl = exact_hopf_fold(orbits)
     # the limit from the three smallest widths: the larger ones are not yet in the asymptotic regime
     small = sorted(conv, key=lambda c: c["width_m"])[:3]
     fit = fit_limit([c["width_m"] for c in small], [c["auto_fold_kmh"] for c in small])
     fit_rh = fit_limit([c["width_m"] for c in small], [c["railhunt_fold_kmh"] for c in small])
-    convergence = {"exact_fold_kmh": exact, "exact_source": "railhunt orbits stage (flange_width = 0), lowest fold",
+    convergence = {"exact_fold_kmh": exact,
+                   "exact_source": "railhunt orbits stage (flange_width = 0): the lowest fold of the branch from the "
+                                   "critical Hopf point, the branch both tools follow here",
+                   "exact_v_nl_kmh": v_nl["v_kmh"], "exact_v_nl_branch": v_nl["branch"],
                    "rows": conv, "auto_fit": fit, "railhunt_fit": fit_rh,
                    "auto_limit_minus_exact_kmh": (fit["limit_kmh"] - exact) if (fit and exact is not None) else None}
     checks = [

@@ -87,17 +87,21 @@ def markdown_section(results: dict, level: int = 2) -> list[str]:
     ws = sorted({w for cc in results.values() for w in _widths(cc)}, reverse=True)
     L += ["", f"{h}# The fold as the smoothing vanishes", "",
           "AUTO's lowest fold at each width, the limit w -> 0 of the fit v(w) = v0 + a w^q through them, and "
-          "railhunt's fold of the exact (unsmoothed) dead band from the `orbits` stage.", "",
-          "| case | creep | " + " | ".join(f"w = {w:.0e} m" for w in ws) + " | limit (exponent q) | exact (railhunt) | "
-          "limit - exact (km/h) |", "|---|---|" + "---|" * len(ws) + "---|---|---|"]
+          "railhunt's fold of the exact (unsmoothed) dead band from the `orbits` stage on the same branch (the one "
+          "from the critical Hopf point); the last column is the exact v_nl, the lowest fold of every branch, "
+          "with its branch where that is another one.", "",
+          "| case | creep | " + " | ".join(f"w = {w:.0e} m" for w in ws) + " | limit (exponent q) | exact, same branch | "
+          "limit - exact (km/h) | exact v_nl |", "|---|---|" + "---|" * len(ws) + "---|---|---|---|"]
     for (c, k), cc in results.items():
         cv = cc["convergence"]
         byw = {r["width_m"]: r for r in cv["rows"]}
         cells = [_f(byw.get(w, {}).get("auto_fold_kmh"), "{:.3f}") for w in ws]
         fit = cv.get("auto_fit")
         lim = f"{fit['limit_kmh']:.3f} ({fit['exponent']:.2f})" if fit else "- (needs 3 widths)"
+        other = cv.get("exact_v_nl_branch") not in (None, "hopf")
+        vnl = _f(cv.get("exact_v_nl_kmh")) + (f" ({cv['exact_v_nl_branch']} branch)" if other else "")
         L.append(f"| {c} | {k} | " + " | ".join(cells) + f" | {lim} | {_f(cv['exact_fold_kmh'])} | "
-                 f"{_f(cv.get('auto_limit_minus_exact_kmh'), '{:+.3f}')} |")
+                 f"{_f(cv.get('auto_limit_minus_exact_kmh'), '{:+.3f}')} | {vnl} |")
     L += ["", f"{h}# Cost", "",
           "Both tools on the same branch (Hopf point to the stop speed, at the compared width), one after the other "
           "in one job: ratio AUTO / railhunt of the wall time and of the CPU time (the CPU ratio does not depend on "
@@ -142,7 +146,9 @@ def article_tex(results: dict) -> str:
     return head + ("\\begin{table}[htbp]\\centering\\small\n" + tex_table(results)
                    + "\\caption{railhunt against AUTO-07p on the same smoothed model: Hopf speed (AUTO minus the linear "
                    "stage), the lowest fold of cycles of both tools at the compared smoothing width $w$, AUTO's fold "
-                   "extrapolated to $w \\to 0$ and railhunt's exact fold ($w = 0$).}\\label{tab:crosscheck}\n"
+                   "extrapolated to $w \\to 0$ and railhunt's exact fold ($w = 0$) on the same branch, the one from "
+                   "the critical Hopf point (the exact $v_{nl}$ can lie on another branch: report.md).}"
+                   "\\label{tab:crosscheck}\n"
                    "\\end{table}\n")
 
 
