@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from railhunt import config as rh_config
 from railhunt.crosscheck import auto as ax
 
 from .workflow_utils import scheduled_jobs, snakemake
@@ -28,7 +29,11 @@ def test_crosscheck_dag_is_not_part_of_all_and_has_one_job_per_width(tmp_path):
     r = snakemake(tmp_path, "-n", "crosscheck", configfiles=())
     jobs = scheduled_jobs(r.output)
     widths = {(w["case"], w["creep"], w["width"]) for rule, w in jobs if rule == "crosscheck_width"}
-    assert len(widths) == 16 and {w for _, _, w in widths} == {"0.0001", "3e-05", "1e-05", "3e-06"}
+    # every combination at every width of the shipped config (four combinations, three widths)
+    cfg = rh_config.load()
+    want = {f"{w:g}" for w in cfg["crosscheck"]["widths_m"]}
+    assert want == {"0.0001", "3e-05", "1e-05"}
+    assert widths == {(c, k, w) for c, k in cfg["crosscheck"]["combinations"] for w in want} and len(widths) == 12
     assert sum(rule == "crosscheck_case" for rule, _ in jobs) == 4
     assert sorted(w["case"] for rule, w in jobs if rule == "crosscheck_figure") == ["I", "II"]
     # the smoke overlay: one case and creep law, one width
