@@ -112,6 +112,7 @@ def test_the_auto_row_is_explained_under_the_table():
     assert "| I | linear | AUTO-07p (w -> 0) | 7.0 | 300.10 | +0.10 | 1.0% | 2.0% | 3 |" in md and cost.AUTO_NOTE in md
     tex = cost.render_tex([row])
     assert "AUTO-07p ($w \\to 0$)" in tex and "not the same branch as the orbits" in tex
+    assert "v_nl" not in tex.replace("$v_{nl}$", "")  # no bare underscore in TeX text
     assert cost.AUTO_NOTE not in "\n".join(cost.render_markdown([{**row, "method": "order 2"}], {}))
 
 

@@ -294,7 +294,7 @@ def render_tex(rows: list[dict]) -> str:
                     f"{_tex_pct(r['y_err_max'])}") + "\\\\")
     L += ["\\bottomrule\\end{tabular}"]
     if any(r["method"].startswith("AUTO") for r in rows):
-        L += ["\\par\\smallskip\\parbox{\\linewidth}{\\footnotesize " + AUTO_NOTE.replace("w -> 0", "$w \\to 0$") + "}"]
+        L += ["\\par\\smallskip\\parbox{\\linewidth}{\\footnotesize " + AUTO_NOTE.replace("w -> 0", "$w \\to 0$").replace("v_nl", "$v_{nl}$") + "}"]
     L += ["\\end{table}"]
     return "\n".join(L) + "\n"
 
