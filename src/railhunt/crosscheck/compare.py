@@ -351,9 +351,18 @@ def summarize(case: str, creep: str, linear: dict, orbits: dict, jobs: list[dict
     ]
     for w in per_width:
         pairs = w["folds"]["pairs"]
-        checks.append({"item": f"folds, same width {w['width_m']:.0e} m (AUTO - railhunt)", "unit": "km/h",
+        # the fold's speed and its period apart: at a flat-bottomed fold the period locates the fold along the
+        # curve, which the speed hardly does (docs/crosscheck.md, findings)
+        speeds_ok = bool(pairs) and all(
+            p["auto"] is not None and abs(p["diff_kmh"]) <= tol["fold_kmh"] and p["auto"]["turn"] == p["railhunt"]["turn"]
+            for p in pairs) and all(e["on_neutral_family"] for e in w["folds"]["auto_only"])
+        checks.append({"item": f"fold speeds, same width {w['width_m']:.0e} m (AUTO - railhunt)", "unit": "km/h",
                        "value": max((p.get("diff_kmh") or 0.0 for p in pairs), key=abs, default=None),
-                       "tolerance": tol["fold_kmh"], "pass": w["folds"]["pass"]})
+                       "tolerance": tol["fold_kmh"], "pass": speeds_ok})
+        dT = [p["period_rel_diff"] for p in pairs if p["auto"] is not None]
+        checks.append({"item": f"periods at the folds, same width {w['width_m']:.0e} m (relative)", "unit": "1",
+                       "value": max(dT, key=abs, default=None), "tolerance": tol["period_rel"],
+                       "pass": bool(dT) and max(abs(d) for d in dT) <= tol["period_rel"]})
         checks.append({"item": f"periods at equal speed, width {w['width_m']:.0e} m (relative)", "unit": "1",
                        "value": w["points"]["max_period_rel_diff"], "tolerance": tol["period_rel"],
                        "pass": bool(w["points"]["n_period_compared"] > 0
