@@ -163,7 +163,8 @@ def auto_row(cc: dict, auto_rows: list[dict], orbit_rows: list[dict], row) -> di
 
     v_nl is AUTO's lowest fold extrapolated to zero smoothing width when the cross-check has the three
     widths the limit needs, else its lowest fold at the compared width (the method name says which); the
-    y_max errors are those of AUTO's stable cycles at the compared width.
+    y_max errors are those of AUTO's stable cycles at the compared width, without those whose largest
+    non-trivial multiplier is within :data:`AUTO_NEUTRAL` of the unit circle.
     """
     w = float(cc["compare_width_m"])
     fit = (cc.get("convergence") or {}).get("auto_fit")
@@ -172,7 +173,8 @@ def auto_row(cc: dict, auto_rows: list[dict], orbit_rows: list[dict], row) -> di
     else:
         at = [r for r in (cc.get("convergence") or {}).get("rows", []) if r["width_m"] == w]
         name, v_nl = f"AUTO-07p (w = {w:.0e} m)", at[0].get("auto_fold_kmh") if at else None
-    pts = [(r["v_kmh"], r["y_max_m"]) for r in auto_rows if r["width_m"] == w and r["stable"]]
+    pts = [(r["v_kmh"], r["y_max_m"]) for r in auto_rows
+           if r["width_m"] == w and r["stable"] and r["max_abs_multiplier"] <= 1.0 - AUTO_NEUTRAL]
     return row(name, (cc.get("timing") or {}).get("auto_cpu_s"), v_nl, relative_errors(pts, orbit_rows))
 
 
@@ -212,8 +214,10 @@ def collect(files, cases, creeps, orders, crosscheck=()) -> tuple[list[dict], di
                 res["crosscheck"] = _json(f"crosscheck_{tag}")
                 au = read_csv(files[f"auto_csv_{tag}"])
                 au.pop("meta", None)
-                res["auto_rows"] = [{"width_m": float(w), "v_kmh": float(v), "y_max_m": float(y), "stable": bool(st)}
-                                    for w, v, y, st in zip(au["width_m"], au["v_kmh"], au["y_max_m"], au["stable"])]
+                res["auto_rows"] = [{"width_m": float(w), "v_kmh": float(v), "y_max_m": float(y), "stable": bool(st),
+                                     "max_abs_multiplier": float(mu)}
+                                    for w, v, y, st, mu in zip(au["width_m"], au["v_kmh"], au["y_max_m"], au["stable"],
+                                                               au["max_abs_multiplier"])]
             orb = read_csv(files[f"orbits_csv_{tag}"])
             orb.pop("meta", None)
             orbit_rows = [{"v_kmh": float(v), "y_max_m": float(y), "stable": bool(s), "branch": str(b)}
@@ -223,6 +227,10 @@ def collect(files, cases, creeps, orders, crosscheck=()) -> tuple[list[dict], di
             shared[(case, creep)] = shared_cpu(cpu)
     return rows, shared
 
+
+#: AUTO writes its multipliers to about six digits: a stable verdict with the largest non-trivial multiplier
+#: this close to 1 (the smallest cycles at the Hopf point, where it reads 1.0 or 1.00001) is no verdict
+AUTO_NEUTRAL = 1e-4
 
 #: what the AUTO-07p row measures (the report and the article say it under the table)
 AUTO_NOTE = ("AUTO-07p: the CPU time of its cycle branch in the cross-check (the flange smoothed over the compared "
