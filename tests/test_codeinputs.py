@@ -73,3 +73,27 @@ def test_every_script_rule_declares_its_scripts_import_closure(rules):
         assert set(code) == want, f"rule {name}: missing {sorted(want - set(code))}, extra {sorted(set(code) - want)}"
     # the one shell rule that runs railhunt code: the article's TeX log check
     assert str(paths.SRC / "railhunt" / "texlog.py") in rules["paper"].input.get("code")
+
+
+@pytest.mark.workflow
+def test_every_name_a_script_reads_is_declared_by_each_rule_that_runs_it(rules):
+    """A script shared by rules (linear.py by `linear` and `variant_linear`, ...) reads ``snakemake.output.cpu``,
+    ``snakemake.params.budget_s`` ...: every rule that runs it must declare each such name, or its jobs fail at
+    the end of their work (found when the variants target was run)."""
+    import re
+
+    methods = {"get", "items", "keys", "values"}
+    missing = []
+    for name, r in rules.items():
+        script = getattr(r, "script", None)
+        if not script:
+            continue
+        text = (paths.REPO / "workflow" / "rules" / script).resolve().read_text()
+        # outputs and params (input functions and unpack() are only resolved per job)
+        for kind, attr in set(re.findall(r"\bsm\.(output|params)\.(\w+)", text)):
+            if attr in methods:
+                continue
+            declared = {"output": r.output, "params": r.params}[kind].keys()
+            if attr not in declared:
+                missing.append(f"{name}: {kind}.{attr} ({script})")
+    assert not missing, missing

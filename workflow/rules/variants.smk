@@ -29,6 +29,7 @@ rule variant_linear:
         summary="results/{run}/variants/{variant}/{case}/{creep}/linear.json",
         rootlocus="results/{run}/variants/{variant}/{case}/{creep}/rootlocus.npz",
         modes="results/{run}/variants/{variant}/{case}/{creep}/linear_modes.npz",
+        cpu="results/{run}/variants/{variant}/{case}/{creep}/cpu/linear.tsv",
     wildcard_constraints:
         variant="|".join(map(re.escape, VARIANT_NAMES)) or "^$",
     params:
@@ -51,11 +52,13 @@ rule variant_orbits:
         csv="results/{run}/variants/{variant}/{case}/{creep}/orbits.csv",
         json="results/{run}/variants/{variant}/{case}/{creep}/orbits.json",
         npz="results/{run}/variants/{variant}/{case}/{creep}/orbits.npz",
+        cpu="results/{run}/variants/{variant}/{case}/{creep}/cpu/orbits.tsv",
     wildcard_constraints:
         variant="|".join(map(re.escape, VARIANT_NAMES)) or "^$",
     params:
         parameters=lambda wc: rh_variants.case_parameters(config, wc.variant, wc.case),
         settings=lambda wc: config["orbits"],
+        budget_s=config["budget_s"]["orbits"],
     log:
         "logs/{run}/variant_orbits_{variant}_{case}_{creep}.log",
     script:
