@@ -40,6 +40,15 @@ def load_config(path: Path | str | None = None, overlays=()) -> dict:
     return _config.load(path, list(overlays))
 
 
+def set_parameter(cfg: dict, case: str, name: str, value: float) -> None:
+    """Set the value of parameter ``name`` for ``case`` in ``cfg`` (in place, not yet validated): the case's
+    own entry when the case sets it, else the shared one."""
+    where = cfg["cases"][case] if name in cfg["cases"][case] else cfg["parameters"]
+    if name not in where:
+        raise _params.ConfigError(f"{name!r} is not a parameter of the config")
+    where[name]["value"] = float(value)
+
+
 def parameters(cfg: Mapping, case: str, **changes: float) -> np.ndarray:
     """The parameter vector of ``case`` (:data:`railhunt.params.MODEL_PARAMS` order), with ``changes``
     (``name=value``, SI units as in the config) applied through the config schema's range checks."""
@@ -47,10 +56,7 @@ def parameters(cfg: Mapping, case: str, **changes: float) -> np.ndarray:
     if case not in cfg.get("cases", {}):
         raise _params.ConfigError(f"case {case!r}: not a case of the config (cases: {', '.join(cfg['cases'])})")
     for name, value in changes.items():
-        where = cfg["cases"][case] if name in cfg["cases"][case] else cfg["parameters"]
-        if name not in where:
-            raise _params.ConfigError(f"parameter {name!r}: not a parameter of the config")
-        where[name]["value"] = float(value)
+        set_parameter(cfg, case, name, value)
     return _params.case_vector(_config.validate(cfg, check_files=False), case)
 
 

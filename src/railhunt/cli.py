@@ -60,7 +60,7 @@ def _apply_model_switches(cfg: dict, switches) -> dict:
 
 
 def cmd_linear(args) -> int:
-    from . import config, linear, params
+    from . import api, linear, params
 
     cfg = _config(args)
     if args.case not in cfg["cases"]:
@@ -72,10 +72,10 @@ def cmd_linear(args) -> int:
             value = float(val)
         except ValueError:
             raise params.ConfigError(f"--set {kv!r}: value {val!r} is not a number") from None
-        where = cfg["cases"][args.case] if key in cfg["cases"][args.case] else cfg["parameters"]
-        if key not in where:
-            raise params.ConfigError(f"--set {kv!r}: {key!r} is not a parameter of the config")
-        where[key]["value"] = value
+        try:
+            api.set_parameter(cfg, args.case, key, value)
+        except params.ConfigError as e:
+            raise params.ConfigError(f"--set {kv!r}: {e}") from None
     cfg = _apply_model_switches(cfg, args.model)
     p = params.case_vector(cfg, args.case)
     grid = params.speed_grid(cfg["linear"]["rootlocus_kmh"])

@@ -188,20 +188,21 @@ def stages(orders) -> list[str]:
     return ["linear", "expansion", *(f"branches_order{k}" for k in orders), "ramp", "orbits"]
 
 
-def collect(files, cases, creeps, orders, crosscheck=()) -> tuple[list[dict], dict]:
+def collect(files, cases, creeps, orders, crosscheck=None) -> tuple[list[dict], dict]:
     """The table's rows for every case and creep law of a run, and the shared linear-stage CPU times.
 
     ``files`` is the report stage's input mapping (its keys are made in workflow/rules/report.smk):
     ``cpu_<stage>_<case>_<creep>`` (:func:`stages`), ``orbits_csv_*``, ``ramp_*``, ``orbits_*``,
-    ``approx_errors_*``, ``bif<k>_*`` and, for the ``(case, creep)`` pairs in ``crosscheck``,
-    ``crosscheck_*`` and ``auto_csv_*``. Nothing else is read.
+    ``approx_errors_*``, ``bif<k>_*`` and, for each ``(case, creep)`` key of ``crosscheck`` (its parsed
+    crosscheck.json, which the report has read already), ``auto_csv_*``. Nothing else is read.
     """
-    import json
-
+    from .io import read_json
     from .orbits.table import read_csv
 
+    crosscheck = crosscheck or {}
+
     def _json(key):
-        return json.loads(Path(files[key]).read_text())
+        return read_json(files[key])
 
     rows, shared = [], {}
     for case in cases:
@@ -210,8 +211,8 @@ def collect(files, cases, creeps, orders, crosscheck=()) -> tuple[list[dict], di
             cpu = {st: c for st in stages(orders) if (c := read_cpu(files[f"cpu_{st}_{tag}"])) is not None}
             res = {name: _json(f"{name}_{tag}") for name in ("ramp", "orbits", "approx_errors")}
             res.update({f"bifurcation_order{k}": _json(f"bif{k}_{tag}") for k in orders})
-            if (case, creep) in {tuple(x) for x in crosscheck}:
-                res["crosscheck"] = _json(f"crosscheck_{tag}")
+            if (case, creep) in crosscheck:
+                res["crosscheck"] = crosscheck[(case, creep)]
                 au = read_csv(files[f"auto_csv_{tag}"])
                 au.pop("meta", None)
                 res["auto_rows"] = [{"width_m": float(w), "v_kmh": float(v), "y_max_m": float(y), "stable": bool(st),

@@ -24,8 +24,7 @@ with stage_log(sm.log[0], "report", run=run):
     t1 = res["per_case"].get(report.PAPER_TABLE1, {}).get("table1")
     nl = report.nonlinear_speeds(res)
     found = report.findings(res, sens, sm.params.parameters, nl=nl)
-    cost_rows, cost_shared = cost.collect(files, sm.params.cases, sm.params.creeps, sm.params.orders,
-                                            sm.params.crosscheck)
+    cost_rows, cost_shared = cost.collect(files, sm.params.cases, sm.params.creeps, sm.params.orders, cc)
     cost_found = cost.finding(cost_rows)
     found += [cost_found] if cost_found else []
     prov = report.provenance_summary(sm.params.parameters)
