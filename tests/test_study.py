@@ -1,15 +1,19 @@
-"""Parameter study: grid points as separate jobs, gathered; the SLURM profile checked by a dry run."""
+"""Parameter study: grid points as separate jobs, gathered; run through the SLURM profile on a one-node cluster
+where one can be started (tests/slurm_cluster.py), and the profile's resources checked by a dry run."""
 
 from __future__ import annotations
 
 import copy
 import csv
+import os
+import re
 
 import pytest
 
 from railhunt import config, paths, study
 from railhunt.params import ConfigError
 
+from . import slurm_cluster
 from .workflow_utils import scheduled_jobs, snakemake
 
 
@@ -50,9 +54,32 @@ def test_bad_study_configs(smoke_cfg, mutate, message):
         config.validate(bad)
 
 
+#: what a cluster without accounting needs (profiles/slurm/profile.yaml): job status from squeue (sacct sees
+#: no job end there and the run would wait forever) and no account; then short status intervals for the test
+SLURM_NO_ACCOUNTING = ["--slurm-status-command", "squeue", "--slurm-no-account"]
+SLURM_FAST_STATUS = ["--slurm-init-seconds-before-status-checks", "1", "--seconds-between-status-checks", "2"]
+
+
+def _run_study(workdir, scratch):
+    """The smoke study, through SLURM on a one-node cluster where this machine can start one (CI installs
+    slurm-wlm and munge and sets RAILHUNT_REQUIRE_SLURM), else locally; the number of SLURM jobs (None: local)."""
+    why = slurm_cluster.unavailable()
+    if why is None:
+        with slurm_cluster.one_node_cluster(scratch):
+            r = snakemake(workdir, "--profile", str(paths.REPO / "profiles" / "slurm"), "study",
+                          *SLURM_NO_ACCOUNTING, *SLURM_FAST_STATUS)
+        return len(re.findall(r"has been submitted with SLURM jobid", r.output))
+    if os.environ.get("RAILHUNT_REQUIRE_SLURM"):
+        pytest.fail(f"RAILHUNT_REQUIRE_SLURM is set but the test cluster cannot start: {why}")
+    snakemake(workdir, "study")
+    return None
+
+
 @pytest.mark.workflow
-def test_smoke_study_runs_a_2x2_grid(smoke_linear_dir):
-    snakemake(smoke_linear_dir, "study")
+@pytest.mark.slow
+def test_smoke_study_runs_a_2x2_grid(smoke_linear_dir, tmp_path):
+    n_slurm = _run_study(smoke_linear_dir, tmp_path)
+    assert n_slurm in (None, 5)  # through SLURM: four grid points and the gather, each a SLURM job
     table = smoke_linear_dir / "results/smoke/study/I_linear/study.csv"
     rows = list(csv.DictReader(open(table)))
     assert len(rows) == 4 and all(r["status"] == "ok" for r in rows)

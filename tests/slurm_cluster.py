@@ -1,0 +1,136 @@
+"""A one-node SLURM cluster on this machine (Debian's slurm-wlm and munge), for the scheduler test.
+
+The controller and the node daemon run as root with their state, spool, pid and log files in a scratch
+directory and no accounting. The configuration must be ``/etc/slurm/slurm.conf``: Snakemake's job-step
+executor strips every ``SLURM_*`` variable but the job's identity from the environment of its ``srun``, so a
+``SLURM_CONF`` elsewhere reaches ``sbatch`` but not the job step. The file is written only where there is none
+(a machine that has a cluster of its own is left alone) and removed again on exit.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import shutil
+import socket
+import subprocess
+import time
+from pathlib import Path
+
+CONF = Path("/etc/slurm/slurm.conf")
+MUNGE_SOCKET = Path("/run/munge/munge.socket.2")
+MUNGE_PID = Path("/run/munge/munged.pid")
+MARK = "# railhunt one-node test cluster"
+DAEMONS = ("munged", "slurmctld", "slurmd", "sbatch", "squeue", "sinfo", "scontrol")
+
+
+def unavailable() -> str | None:
+    """Why this machine cannot start the test cluster (``None``: it can)."""
+    missing = [d for d in DAEMONS if shutil.which(d) is None and not Path("/usr/sbin", d).exists()]
+    if missing:
+        return f"not installed: {', '.join(missing)} (apt-get install slurm-wlm munge)"
+    if os.geteuid() != 0:
+        return "the daemons of the test cluster run as root"
+    if CONF.exists() and MARK not in CONF.read_text():
+        return f"{CONF} exists: this machine has a SLURM configuration of its own"
+    return None
+
+
+def config(scratch: Path) -> str:
+    """slurm.conf of the one-node cluster: the node line as ``slurmd -C`` reports this machine."""
+    node = subprocess.run(["slurmd", "-C"], capture_output=True, text=True, check=True).stdout.splitlines()[0]
+    host = socket.gethostname()
+    return "\n".join([
+        MARK,
+        "ClusterName=railhunt",
+        f"SlurmctldHost={host}",
+        "SlurmUser=root",
+        "SlurmdUser=root",
+        "AuthType=auth/munge",
+        f"StateSaveLocation={scratch}/state",
+        f"SlurmdSpoolDir={scratch}/spool",
+        f"SlurmctldPidFile={scratch}/slurmctld.pid",
+        f"SlurmdPidFile={scratch}/slurmd.pid",
+        f"SlurmctldLogFile={scratch}/slurmctld.log",
+        f"SlurmdLogFile={scratch}/slurmd.log",
+        "ProctrackType=proctrack/linuxproc",   # no cgroups in a container
+        "TaskPlugin=task/none",
+        "SelectType=select/cons_tres",
+        "SelectTypeParameters=CR_Core",
+        "JobAcctGatherType=jobacct_gather/none",
+        "AccountingStorageType=accounting_storage/none",   # hence squeue, not sacct, for the job status
+        "MpiDefault=none",
+        "ReturnToService=2",
+        f"{node} State=UNKNOWN",
+        "PartitionName=compute Nodes=ALL Default=YES MaxTime=INFINITE State=UP",
+        "",
+    ])
+
+
+def _run(*cmd: str) -> None:
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode:
+        raise RuntimeError(f"{' '.join(cmd)} failed ({r.returncode}): {r.stderr.strip()}")
+
+
+def _wait_idle(timeout_s: float = 60.0) -> None:
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout_s:
+        r = subprocess.run(["sinfo", "-h", "-o", "%t"], capture_output=True, text=True)
+        if r.returncode == 0 and r.stdout.strip() == "idle":
+            return
+        time.sleep(0.5)
+    raise RuntimeError(f"the test cluster's node is not idle after {timeout_s:.0f} s (sinfo: {r.stdout.strip()!r})")
+
+
+@contextlib.contextmanager
+def one_node_cluster(scratch: Path):
+    """Start munged (unless it runs), slurmctld and slurmd; yield the scratch directory; stop what was started."""
+    why = unavailable()
+    if why:
+        raise RuntimeError(why)
+    for d in ("state", "spool"):
+        (scratch / d).mkdir(parents=True, exist_ok=True)
+    started_munge = False
+    CONF.parent.mkdir(parents=True, exist_ok=True)
+    CONF.write_text(config(scratch))
+    try:
+        if not MUNGE_SOCKET.exists():
+            MUNGE_SOCKET.parent.mkdir(parents=True, exist_ok=True)
+            shutil.chown(MUNGE_SOCKET.parent, "munge", "munge")
+            _run("runuser", "-u", "munge", "--", "munged")
+            started_munge = True
+        _run("slurmctld")
+        _run("slurmd")
+        _wait_idle()
+        yield scratch
+    finally:
+        subprocess.run(["scontrol", "shutdown"], capture_output=True)
+        for pidfile in ("slurmd.pid", "slurmctld.pid"):
+            _wait_gone(scratch / pidfile)
+        if started_munge:
+            _wait_gone(MUNGE_PID, signal=15)
+        CONF.unlink(missing_ok=True)
+
+
+def _wait_gone(pidfile: Path, timeout_s: float = 20.0, signal: int | None = None) -> None:
+    """Wait for the daemon of ``pidfile`` to exit (``scontrol shutdown`` returns before it has), after sending it
+    ``signal`` if given; kill it after ``timeout_s``."""
+    if not pidfile.exists():
+        return
+    try:
+        pid = int(pidfile.read_text().strip())
+    except ValueError:
+        return
+    if signal is not None:
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(pid, signal)
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout_s:
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return
+        time.sleep(0.2)
+    with contextlib.suppress(ProcessLookupError):
+        os.kill(pid, 9)
