@@ -180,12 +180,17 @@ def test_start_on_cycle_reports_a_lost_cycle(model_linear, p_I):
 
 
 def test_settings_from_config(cfg):
-    s = Settings.from_config(cfg["simulate"])
+    from railhunt.params import ConfigError
+    from railhunt.simulate.limitcycle import integration_section
+
+    s = Settings.from_config(integration_section(cfg["simulate"]))
     assert (s.dt, s.save_every, s.y_limit_delta) == (cfg["simulate"]["dt_s"], cfg["simulate"]["save_every"],
                                                       cfg["simulate"]["y_limit_delta"])
     assert s.tol_amp_rel == cfg["simulate"]["cycle"]["tol_amp_rel"]
-    with pytest.raises(KeyError, match="simulate.cycle.tol_amp"):
+    with pytest.raises(ConfigError, match="simulate.cycle.tol_amp = 0.001: unknown setting"):
         Settings.from_config({"cycle": {"tol_amp": 1e-3}})
+    with pytest.raises(ConfigError, match="simulate.runs = {}: unknown setting"):  # the runs are not settings
+        Settings.from_config({"runs": {}})
 
 
 def test_initial_state_from_file(model_linear, p_I, tmp_path):

@@ -30,6 +30,7 @@ from . import continuation as ct
 from . import dofs
 from .continuation import Branch, ContinuationError
 from .multiscale import steady
+from .settings import from_section
 
 CSV_COLUMNS = ("v_kmh", "a1", "a2", "theta", "y_max_m", "stable", "branch", "point_type",
                "label", "piece", "chart", "f_hz", "lead_re", "rate1", "rate2", "rate3", "recon1", "recon2")
@@ -69,12 +70,11 @@ class Settings:
     def from_config(cls, d: dict, expansion: dict | None = None) -> "Settings":
         """From the ``branches`` section; the flange width and fine grid of the ``expansion`` section, when
         given, take precedence (the steady problems must regularise the flange as the expansion did)."""
-        known = {f for f in cls.__dataclass_fields__}
-        kw = {k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items() if k in known}
+        s = from_section(cls, d, "branches", skip=("orders",))  # the orders are the workflow's
         for k in ("flange_width_m", "fine_grid"):
             if expansion and k in expansion:
-                kw[k] = expansion[k]
-        return cls(**kw)
+                setattr(s, k, expansion[k])
+        return s
 
     def follow_kw(self) -> dict:
         # branch points (generic only with symmetries) are not located: each location costs

@@ -25,6 +25,7 @@ import numpy as np
 from . import continuation as ct
 from . import dofs
 from .params import sample_speeds
+from .settings import from_section
 from .multiscale import steady
 from .simulate import Settings, SimulationError, run_to_cycle
 
@@ -43,8 +44,8 @@ class ValidateSettings:
 
     @classmethod
     def from_config(cls, d: dict) -> "ValidateSettings":
-        known = set(cls.__dataclass_fields__)
-        return cls(**{k: v for k, v in d.items() if k in known})
+        """From the ``validate`` section (``examples`` and ``table1`` are the figure's and Table 1's)."""
+        return from_section(cls, d, "validate", skip=("examples", "table1"))
 
 
 def problems_by_order(model, p, modes_path, expansion: dict, branch_settings, orders) -> dict:

@@ -18,6 +18,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from ..settings import from_section
 from . import auto as ax
 
 
@@ -41,13 +42,13 @@ class AutoSettings:
     ds: float = 0.05
     dsmin: float = 1e-5
     dsmax: float = 5.0
-    nmx: int = 400
+    nmx: int = 600
     itnw: int = 7
     nwtn: int = 3
 
     @classmethod
     def from_config(cls, d: dict) -> "AutoSettings":
-        return cls(**{k: d[k] for k in asdict(cls()) if k in d})
+        return from_section(cls, d, "crosscheck.auto")
 
     def constants(self) -> dict:
         return {k.upper(): v for k, v in asdict(self).items()}

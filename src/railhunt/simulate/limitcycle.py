@@ -18,12 +18,13 @@ A diverging run raises :class:`~railhunt.simulate.integrate.SimulationError`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from .. import dofs, linear
 from ..params import P_INDEX, kmh_to_ms
+from ..settings import from_section
 from . import cycles as cy
 from .integrate import RECORD_INDEX, RECORD_NAMES, Trajectory, rk4, y_limit_m
 from .spectrum import Spectrum, spectrum_db
@@ -36,6 +37,8 @@ _ALL = np.arange(dofs.N_STATES, dtype=np.int64)
 
 #: keys of the config's ``simulate`` section that name runs and figures, not integration settings
 NOT_SETTINGS = ("runs", "figure04")
+#: integration-section keys of the simulate stage itself (the start of a "cycle" run, the recording stride)
+STAGE_KEYS = ("start_above_kmh", "step_down_kmh", "rrd_every")
 
 
 def integration_section(simulate: dict) -> dict:
@@ -73,19 +76,12 @@ class Settings:
 
     @classmethod
     def from_config(cls, section: dict) -> "Settings":
-        """Settings from the config's ``simulate`` section (keys ``dt_s``, ``save_every``, ... and ``cycle``)."""
-        kw = {
-            "dt": section.get("dt_s", cls.dt),
-            "save_every": section.get("save_every", cls.save_every),
-            "y_limit_delta": section.get("y_limit_delta", cls.y_limit_delta),
-        }
-        cyc = section.get("cycle", {})
-        names = {f.name for f in fields(cls)}
-        for k, v in cyc.items():
-            if k not in names:
-                raise KeyError(f"simulate.cycle.{k}: unknown setting (known: {', '.join(sorted(names))})")
-            kw[k] = v
-        return cls(**kw)
+        """Settings from the integration part of the config's ``simulate`` section (:func:`integration_section`:
+        keys ``dt_s``, ``save_every``, ``y_limit_delta`` and the ``cycle`` subsection)."""
+        top = from_section(cls, {k: v for k, v in section.items() if k != "cycle"}, "simulate",
+                           rename={"dt_s": "dt"}, skip=STAGE_KEYS)
+        cycle = from_section(cls, section.get("cycle", {}), "simulate.cycle")
+        return replace(cycle, dt=top.dt, save_every=top.save_every, y_limit_delta=top.y_limit_delta)
 
     @property
     def record_dt(self) -> float:

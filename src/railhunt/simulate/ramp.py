@@ -33,6 +33,7 @@ from .. import dofs, linear
 from ..params import kmh_to_ms
 from . import cycles as cy
 from .integrate import Trajectory, rk4, y_limit_m
+from ..settings import from_section
 from ..stagelog import BudgetExhausted
 from .limitcycle import CycleLost, Settings, _concat, perturbed_state, run_to_cycle
 
@@ -42,7 +43,7 @@ class RampSettings:
     """Config section ``ramp`` (units in the names)."""
 
     start_above_kmh: float = 50.0
-    rate_kmh_per_s: float = 0.5
+    rate_kmh_per_s: float = 0.05
     collapse_amp_m: float = 1.0e-3
     v_floor_kmh: float = 100.0
     bisect_tol_kmh: float = 0.25
@@ -53,11 +54,7 @@ class RampSettings:
 
     @classmethod
     def from_config(cls, section: dict) -> "RampSettings":
-        known = set(cls.__dataclass_fields__)
-        bad = set(section) - known
-        if bad:
-            raise KeyError(f"ramp: unknown setting(s) {', '.join(sorted(bad))}")
-        return cls(**section)
+        return from_section(cls, section, "ramp")
 
 
 @dataclass
