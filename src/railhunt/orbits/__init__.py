@@ -16,7 +16,22 @@ few simulations; this package computes the limit cycles of the full nonlinear mo
 * :mod:`.bautin`: the Bautin normal form, a test problem with an exact fold of cycles.
 """
 
-from .branch import OrbitBranch, OrbitPoint, Settings, detect, follow, make_point  # noqa: F401
-from .shooting import Cycle, Floquet, ShootingError, correct, evaluate, floquet, residual  # noqa: F401
-from .start import NoCycle, SimulatedCycle, hopf_start, shoot_at_speed, simulate_cycle  # noqa: F401
-from .system import OrbitSystem, vehicle_system  # noqa: F401
+#: the package's public names and the submodule of each, imported on first use: reading an orbits table
+#: (:mod:`.table`) then does not load the compiled integrator (numba), which costs a figure job seconds
+_EXPORTS = {
+    "branch": ("OrbitBranch", "OrbitPoint", "Settings", "detect", "follow", "make_point"),
+    "shooting": ("Cycle", "Floquet", "ShootingError", "correct", "evaluate", "floquet", "residual"),
+    "start": ("NoCycle", "SimulatedCycle", "hopf_start", "shoot_at_speed", "simulate_cycle"),
+    "system": ("OrbitSystem", "vehicle_system"),
+}
+__all__ = sorted(name for names in _EXPORTS.values() for name in names)
+
+
+def __getattr__(name: str):
+    if name not in __all__:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    # plain imports, so that the import closure of a rule's code inputs (railhunt.codeinputs) sees them
+    from . import branch, shooting, start, system
+
+    modules = {"branch": branch, "shooting": shooting, "start": start, "system": system}
+    return next(getattr(modules[m], name) for m, names in _EXPORTS.items() if name in names)
