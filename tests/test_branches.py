@@ -6,7 +6,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from railhunt import branches
+from railhunt import branches, tables
 from railhunt import continuation as ct
 from railhunt.multiscale import steady
 from railhunt.multiscale.system import ModalSystem
@@ -72,8 +72,8 @@ def test_bautin_stability_by_lyapunov(bautin_run):
 def test_branch_table_roundtrip(bautin_run, tmp_path):
     rows, s = bautin_run
     path = tmp_path / "branches_order1.csv"
-    branches.write_csv(path, rows)
-    back = branches.read_csv(path)
+    tables.write_branches(path, rows, param_hash="abc")
+    back = tables.read_branches(path)
     assert list(back[0])[:8] == ["v_kmh", "a1", "a2", "theta", "y_max_m", "stable", "branch", "point_type"]
     assert len(back) == len(rows)
     for a, b in zip(rows, back):

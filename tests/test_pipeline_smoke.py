@@ -8,7 +8,7 @@ import os
 
 import pytest
 
-from railhunt import paths
+from railhunt import paths, tables
 from railhunt.rrlog import read_rrd
 
 from .workflow_utils import job_inputs, scheduled_jobs, snakemake
@@ -36,7 +36,10 @@ def test_stage_outputs_for_every_case_and_creep_law(smoke_dir):
                 assert j["param_hash"] and j["railhunt_version"]
             ramp = json.loads((d / "ramp.json").read_text())
             assert 100 < ramp["v_nl_kmh"] < lin["v_cr_kmh"]  # subcritical: collapse below the hunting speed
-            rows = list(csv.DictReader(open(d / "branches_order2.csv")))
+            table = tables.read_csv(d / "branches_order2.csv")
+            rows = table.rows
+            bif2 = json.loads((d / "bifurcation_order2.json").read_text())
+            assert table.meta["param_hash"] == bif2["param_hash"]  # the table carries its stage's hash
             assert rows and set(rows[0]) >= {"v_kmh", "a1", "a2", "theta", "y_max_m", "stable", "branch", "point_type"}
             # each continuation piece is one contiguous run of rows with its own number (crossings and figures
             # join consecutive rows of one piece only)

@@ -18,8 +18,6 @@ rows carry (a1, a2, theta-hat) as in Eq. (40).
 
 from __future__ import annotations
 
-import csv
-import io
 import time
 from dataclasses import dataclass, field, replace
 
@@ -31,9 +29,6 @@ from . import dofs
 from .continuation import Branch, ContinuationError
 from .multiscale import steady
 from .settings import from_section
-
-CSV_COLUMNS = ("v_kmh", "a1", "a2", "theta", "y_max_m", "stable", "branch", "point_type",
-               "label", "piece", "chart", "f_hz", "lead_re", "rate1", "rate2", "rate3", "recon1", "recon2")
 
 
 # --------------------------------------------------------------------------- settings
@@ -546,44 +541,6 @@ def series_summary(rows: list[dict], flange: float) -> dict:
             smallest_y_max_not_asymptotic_m=float(min(r["y_max_m"] for r in bad)) if bad else None,
         )
     return out
-
-
-# --------------------------------------------------------------------------- tables
-def write_csv(path, rows: list[dict]) -> None:
-    """The branch table (one row per point, CSV_COLUMNS), written atomically."""
-    from .io import atomic_write_text
-
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=CSV_COLUMNS, extrasaction="ignore", lineterminator="\n")
-    w.writeheader()
-    for r in rows:
-        w.writerow({k: (_fmt(r[k]) if k in r else "") for k in CSV_COLUMNS})
-    atomic_write_text(path, buf.getvalue())
-
-
-def _fmt(v):
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, float):
-        return "nan" if not np.isfinite(v) else repr(v)
-    return v
-
-
-def read_csv(path) -> list[dict]:
-    """Read a branch table back (numbers as floats, stable as bool)."""
-    with open(path) as fh:
-        rows = list(csv.DictReader(fh))
-    for r in rows:
-        for k in r:
-            if k in ("point_type", "label"):
-                continue
-            if k == "stable":
-                r[k] = r[k] == "true"
-            elif k in ("branch", "chart", "piece"):
-                r[k] = int(r[k])
-            else:
-                r[k] = float(r[k])
-    return rows
 
 
 # --------------------------------------------------------------------------- the vehicle stage

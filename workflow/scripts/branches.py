@@ -9,6 +9,7 @@ from railhunt.model import compiled
 from railhunt.multiscale import stage
 from railhunt.params import P_INDEX
 from railhunt.stagelog import StageClock, Watch, stage_log
+from railhunt.tables import write_branches
 
 sm = snakemake  # noqa: F821
 clock = StageClock()
@@ -29,7 +30,7 @@ with stage_log(sm.log[0], "branches", case=case, creep=creep, order=order, param
         log.warning("v_nl %s: %s", summary["status"], summary["reason"])
     log.info("%d branches, %d rows, v_nl = %s km/h, coexisting below v_cr: %s", summary["n_branches"], len(rows),
              summary["v_nl_kmh"], summary["coexisting_below_v_cr"])
-    branches.write_csv(sm.output.csv, rows)
+    write_branches(sm.output.csv, rows, param_hash=ph)
     write_json(sm.output.json, {"case": case, "creep": creep, **summary,
                                 "settings": st.__dict__, "expansion_settings": ex}, param_hash=ph)
     clock.write(sm.output.cpu)

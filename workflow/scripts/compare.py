@@ -2,12 +2,13 @@
 import csv
 import io
 
-from railhunt import branches, compare
+from railhunt import compare
 from railhunt.figures import save
 from railhunt.figures.compare import exact_vs_approximations
 from railhunt.io import atomic_write_text, read_json, write_json
 from railhunt.orbits.table import read_csv as read_orbits
 from railhunt.stagelog import stage_log
+from railhunt.tables import read_branches
 
 sm = snakemake  # noqa: F821
 case, creep = sm.wildcards.case, sm.wildcards.creep
@@ -15,7 +16,7 @@ with stage_log(sm.log[0], "compare", case=case, creep=creep):
     orb = read_orbits(sm.input.orbits)
     orb.pop("meta", None)
     orb_rows = [dict(zip(orb, vals)) for vals in zip(*orb.values())]
-    br = {k: branches.read_csv(f) for k, f in zip(sm.params.orders, sm.input.branches)}
+    br = {k: read_branches(f) for k, f in zip(sm.params.orders, sm.input.branches)}
     errs = compare.approximation_errors(orb_rows, br, min_y_m=1e-4)
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=list(compare.COLUMNS), lineterminator="\n")

@@ -1,5 +1,5 @@
 """Fig. 7 (thin wrapper): steady modal amplitudes and phase difference over speed, Case I."""
-from railhunt.branches import read_csv
+from railhunt.tables import read_branches as read_csv
 from railhunt.figures import save
 from railhunt.figures.bifurcation import steady_figure
 from railhunt.io import read_json

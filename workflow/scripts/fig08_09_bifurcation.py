@@ -1,5 +1,5 @@
 """Figs. 8 and 9 (thin wrapper): Case I bifurcation diagrams, linear and heuristic creep."""
-from railhunt.branches import read_csv
+from railhunt.tables import read_branches as read_csv
 from railhunt.figures import save
 from railhunt.figures.bifurcation import bifurcation_figure
 from railhunt.io import read_json

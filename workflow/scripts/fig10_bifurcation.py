@@ -1,5 +1,5 @@
 """Fig. 10 (thin wrapper): Case II bifurcation diagrams, both creep laws."""
-from railhunt.branches import read_csv
+from railhunt.tables import read_branches as read_csv
 from railhunt.figures import save
 from railhunt.figures.bifurcation import bifurcation_figure
 from railhunt.io import read_json

@@ -9,6 +9,7 @@ from railhunt.io import atomic_write_text, read_json
 from railhunt.model import compiled
 from railhunt.simulate import Settings
 from railhunt.stagelog import stage_log
+from railhunt.tables import read_branches
 
 sm = snakemake  # noqa: F821
 t1 = sm.params.settings["table1"]
@@ -22,7 +23,7 @@ ph = params.param_hash(p, creep, t1, sm.params.simulate)
 with stage_log(sm.log[0], "table1", case=case, creep=creep, param_hash=ph, table1=t1) as log:
     model = compiled.load(creep, Path(sm.input.manifest).parent)
     problems = validate.problems_by_order(model, p, sm.input.modes, ex, bst, (1, 2))
-    rows = {1: branches.read_csv(sm.input.csv1), 2: branches.read_csv(sm.input.csv2)}
+    rows = {1: read_branches(sm.input.csv1), 2: read_branches(sm.input.csv2)}
     v_cr = read_json(sm.input.linear)["v_cr_kmh"]
     bif2 = read_json(sm.input.bif2)
     v_nl = bif2["v_nl_kmh"]

@@ -8,6 +8,7 @@ from railhunt.io import read_json, write_json, write_npz
 from railhunt.model import compiled
 from railhunt.simulate import Settings
 from railhunt.stagelog import Watch, stage_log
+from railhunt.tables import read_branches
 
 sm = snakemake  # noqa: F821
 case, creep = sm.wildcards.case, sm.wildcards.creep
@@ -21,7 +22,7 @@ with stage_log(sm.log[0], "validate", case=case, creep=creep, param_hash=ph, set
     model = compiled.load(creep, Path(sm.input.manifest).parent)
     orders = list(sm.params.branches["orders"])
     problems_k = validate.problems_by_order(model, p, sm.input.modes, ex, bst, orders)
-    rows_k = {k: branches.read_csv(sm.input[f"csv{k}"]) for k in orders}
+    rows_k = {k: read_branches(sm.input[f"csv{k}"]) for k in orders}
     problems, rows = problems_k[vs.order], rows_k[vs.order]
     with Watch(log, sm.params.budget_s, stage="validate") as watch:
         chk = validate.stability_check(model, p, rows, problems, sim, vs, bst.v_range_kmh, log=log.info, watch=watch)
