@@ -37,6 +37,34 @@ def test_closure_follows_relative_lazy_and_package_imports(tmp_path):
                    "railhunt/sub/c.py", "railhunt/sub/d.py", "railhunt/sub/template.py"]  # not unused.py, numpy, os
 
 
+def test_imports_inside_nested_statements_are_found(tmp_path):
+    src = tmp_path / "src"
+    (src / "railhunt").mkdir(parents=True)
+    for name in ("__init__", "p", "q", "r", "s"):
+        (src / "railhunt" / f"{name}.py").write_text("")
+    script = tmp_path / "script.py"
+    script.write_text("class A:\n    def f(self):\n        try:\n            import railhunt.p\n"
+                      "        except ImportError:\n            from railhunt import q\n"
+                      "with open('x') as fh:\n    if fh:\n        pass\n    else:\n        import railhunt.r\n"
+                      "x = [i for i in range(3)]\n")
+    got = {p.name for p in codeinputs.closure(script, src)}
+    assert got == {"__init__.py", "p.py", "q.py", "r.py"}  # not s.py
+
+
+def test_an_edited_module_is_read_again(tmp_path):
+    """The parse of each file is cached by modification time and size: an edit in the same process counts."""
+    import os
+
+    script = _package(tmp_path)
+    src = tmp_path / "src"
+    assert src / "railhunt/unused.py" not in codeinputs.closure(script, src)
+    a = src / "railhunt/a.py"
+    st = a.stat()
+    a.write_text(a.read_text() + "from . import unused\n")
+    os.utime(a, ns=(st.st_atime_ns, st.st_mtime_ns + 1))  # a new time stamp even on a coarse clock
+    assert src / "railhunt/unused.py" in codeinputs.closure(script, src)
+
+
 def test_module_file_tells_modules_from_names(tmp_path):
     _package(tmp_path)
     src = tmp_path / "src"

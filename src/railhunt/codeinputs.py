@@ -10,6 +10,7 @@ particular run does not reach, never miss one it does. A module that reads anoth
 from __future__ import annotations
 
 import ast
+import functools
 from pathlib import Path
 
 PACKAGE = "railhunt"
@@ -30,33 +31,61 @@ def imported_names(path: Path, src: Path) -> set[str]:
     """Dotted names under :data:`PACKAGE` that ``path`` imports, and each ``from M import x`` as ``M.x``
     (``x`` may be a submodule); relative imports are resolved for files under ``src``."""
     path, src = Path(path), Path(src)
-    tree = ast.parse(path.read_text(), filename=str(path))
     package = list(path.relative_to(src).parent.parts) if path.is_relative_to(src) else None
     out: set[str] = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            out.update(a.name for a in node.names)
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                if package is None:
-                    continue
-                parts = package[: len(package) - node.level + 1] + ([node.module] if node.module else [])
-                mod = ".".join(parts)
-            else:
-                mod = node.module or ""
-            out.add(mod)
-            out.update(f"{mod}.{a.name}" for a in node.names)
+    for level, module, names in _scan(*_key(path))[0]:
+        if level is None:  # import a, b
+            out.update(names)
+            continue
+        if level:
+            if package is None:
+                continue
+            module = ".".join(package[: len(package) - level + 1] + ([module] if module else []))
+        out.add(module)
+        out.update(f"{module}.{n}" for n in names)
     return {n for n in out if n == PACKAGE or n.startswith(PACKAGE + ".")}
 
 
 def code_files(path: Path) -> list[Path]:
     """The files a module declares in its module-level ``__code_files__`` (relative to its folder)."""
-    tree = ast.parse(Path(path).read_text(), filename=str(path))
+    return list(_scan(*_key(path))[1])
+
+
+def _statements(node):
+    """Every statement under ``node``, nested ones included (imports are statements: expressions, the bulk of
+    a module's nodes, need not be visited)."""
+    for name in ("body", "orelse", "finalbody", "handlers", "cases"):
+        for child in getattr(node, name, ()) or ():
+            if isinstance(child, (ast.stmt, ast.excepthandler, ast.match_case)):
+                yield child
+                yield from _statements(child)
+
+
+def _key(path) -> tuple[Path, int, int]:
+    """A file with its modification time and size, the cache key of :func:`_scan` (an edited file is read again)."""
+    path = Path(path)
+    st = path.stat()
+    return path, st.st_mtime_ns, st.st_size
+
+
+@functools.lru_cache(maxsize=None)
+def _scan(path: Path, _mtime_ns: int, _size: int) -> tuple[tuple, tuple]:
+    """One parse of ``path``: its import statements as ``(level, module, names)`` (level None for ``import``)
+    and its ``__code_files__``. Every Snakemake invocation takes the closure of ~40 scripts over the same ~60
+    modules: parsing each file once, not once per script that reaches it, saves seconds per invocation."""
+    tree = ast.parse(path.read_text(), filename=str(path))
+    imports = []
+    for node in _statements(tree):
+        if isinstance(node, ast.Import):
+            imports.append((None, "", tuple(a.name for a in node.names)))
+        elif isinstance(node, ast.ImportFrom):
+            imports.append((node.level, node.module or "", tuple(a.name for a in node.names)))
+    files: tuple = ()
     for node in tree.body:
         if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "__code_files__"
                                                 for t in node.targets):
-            return [Path(path).parent / name for name in ast.literal_eval(node.value)]
-    return []
+            files = tuple(path.parent / name for name in ast.literal_eval(node.value))
+    return tuple(imports), files
 
 
 def closure(script: Path | str, src: Path | str) -> list[Path]:
