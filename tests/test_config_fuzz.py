@@ -155,7 +155,8 @@ def stage_settings(cfg: dict, path: tuple | None = None) -> None:
     from railhunt.orbits.run import continuation_settings
     from railhunt.simulate import Settings
     from railhunt.simulate.ramp import RampSettings
-    from railhunt.simulate.runs import needs_linear, resolve_speed
+    from railhunt.simulate.runs import resolve_speed
+    from railhunt.simulate.section import needs_linear
 
     lin = cfg["linear"]["rootlocus_kmh"]
     assert params.speed_grid(lin).size >= 2

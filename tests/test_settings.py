@@ -9,7 +9,8 @@ import pytest
 from railhunt import branches, config, settings, validate
 from railhunt.crosscheck.driver import AutoSettings
 from railhunt.params import ConfigError
-from railhunt.simulate.limitcycle import Settings, integration_section
+from railhunt.simulate.limitcycle import Settings
+from railhunt.simulate.section import integration_section
 from railhunt.simulate.ramp import RampSettings
 
 

@@ -181,7 +181,7 @@ def test_start_on_cycle_reports_a_lost_cycle(model_linear, p_I):
 
 def test_settings_from_config(cfg):
     from railhunt.params import ConfigError
-    from railhunt.simulate.limitcycle import integration_section
+    from railhunt.simulate.section import integration_section
 
     s = Settings.from_config(integration_section(cfg["simulate"]))
     assert (s.dt, s.save_every, s.y_limit_delta) == (cfg["simulate"]["dt_s"], cfg["simulate"]["save_every"],

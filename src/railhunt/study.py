@@ -13,7 +13,7 @@ import copy
 import math
 
 from . import config as rh_config
-from . import linear, params
+from . import params
 from .params import ConfigError
 
 
@@ -47,6 +47,8 @@ def point_parameters(cfg: dict, i: int, j: int) -> dict:
 
 def run_point(model, p, grid_kmh, linear_settings: dict, sim_settings=None, ramp_settings=None, log=None) -> dict:
     """Linear critical speed, and (with settings) the nonlinear one by speed ramp and bisection."""
+    from . import linear  # here: the rule files import this module while Snakemake builds the DAG
+
     out: dict = {"status": "ok"}
     try:
         res = linear.run_linear(model, p, grid_kmh, linear_settings)

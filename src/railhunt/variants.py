@@ -14,7 +14,7 @@ import copy
 import numpy as np
 
 from . import config as rh_config
-from . import linear, params
+from . import params
 from .model.options import ModelOptions
 from .params import ConfigError
 
@@ -105,6 +105,8 @@ def high_conicity(model, values: dict, conicities, grid_kmh, eq_kw: dict | None 
     modes, ~190 Hz, when it is 50 Hz), the frequency (Hz) of that eigenvalue and the speed (km/h) where it
     occurs, and the largest real part of all eigenvalues (``max_re_all_per_s``).
     """
+    from . import linear  # here: the rule files import this module while Snakemake builds the DAG
+
     rows = []
     for lam in conicities:
         p = params.vector(dict(values, conicity=float(lam), delta_0=float(np.arctan(lam))))

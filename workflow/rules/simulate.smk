@@ -1,6 +1,5 @@
 # Stages `simulate` (named runs of the full nonlinear model), `ramp` (nonlinear critical speed) and Fig. 4.
-from railhunt.simulate import runs as rh_runs
-from railhunt.simulate.limitcycle import integration_section as rh_integration_section
+from railhunt.simulate import section as rh_sim_section
 
 SIM_RUNS = list(config["simulate"]["runs"])
 FIG04 = config["simulate"].get("figure04", {"run": SIM_RUNS[0], "case": CASES[0]})  # names checked in railhunt.config
@@ -12,13 +11,13 @@ wildcard_constraints:
 
 def sim_settings(wc=None):
     """The integration settings (everything in `simulate` but the runs and the figure choice)."""
-    return rh_integration_section(config["simulate"])
+    return rh_sim_section.integration_section(config["simulate"])
 
 
 def sim_linear_input(wc):
     """linear.json, only for runs that need the linear critical speed."""
     spec = config["simulate"]["runs"][wc.name]
-    return [f"results/{wc.run}/{wc.case}/{wc.creep}/linear.json"] if rh_runs.needs_linear(spec) else []
+    return [f"results/{wc.run}/{wc.case}/{wc.creep}/linear.json"] if rh_sim_section.needs_linear(spec) else []
 
 
 def sim_file_input(wc):

@@ -26,6 +26,7 @@ from .. import dofs, linear
 from ..params import P_INDEX, kmh_to_ms
 from ..settings import from_section
 from . import cycles as cy
+from .section import STAGE_KEYS
 from .integrate import RECORD_INDEX, RECORD_NAMES, Trajectory, rk4, y_limit_m
 from .spectrum import Spectrum, spectrum_db
 
@@ -34,17 +35,6 @@ LATERAL_BODIES = dofs.WHEELSETS + dofs.BOGIES + ("c",)
 _ALL = np.arange(dofs.N_STATES, dtype=np.int64)
 
 
-
-#: keys of the config's ``simulate`` section that name runs and figures, not integration settings
-NOT_SETTINGS = ("runs", "figure04")
-#: integration-section keys of the simulate stage itself (the start of a "cycle" run, the recording stride)
-STAGE_KEYS = ("start_above_kmh", "step_down_kmh", "rrd_every")
-
-
-def integration_section(simulate: dict) -> dict:
-    """The integration settings of the config's ``simulate`` section (all but the named runs and the
-    Fig. 4 choice): what the simulate and ramp stages pass to :meth:`Settings.from_config`."""
-    return {k: v for k, v in simulate.items() if k not in NOT_SETTINGS}
 
 
 @dataclass(frozen=True)

@@ -32,11 +32,6 @@ def resolve_speed(spec: dict, v_cr_kmh: float | None) -> float:
     return float(v) + float(spec.get("offset_kmh", 0.0))
 
 
-def needs_linear(spec: dict) -> bool:
-    """Whether a run needs the linear stage's v_cr (speed "hopf" or a start on the cycle)."""
-    return spec["speed_kmh"] == "hopf" or spec.get("initial", {}).get("kind") == "cycle"
-
-
 def simulate_run(model, p, spec: dict, settings: Settings, *, v_cr_kmh: float | None = None,
                  start_above_kmh: float = 50.0, step_down_kmh: float = 10.0, label: str = "",
                  base_dir: Path | str = ".") -> tuple[CycleResult, dict]:
