@@ -4,18 +4,6 @@ wildcard_constraints:
     order="[123]",
 
 
-def branch_settings(wc=None):
-    """The ``branches`` section without ``orders``: which orders are computed is not a setting of any one
-    order's continuation, so adding an order must not rerun the others."""
-    return {k: v for k, v in config["branches"].items() if k != "orders"}
-
-
-def fig_order():
-    """The approximation the bifurcation figures show: 2 (the paper's) if computed, else the highest."""
-    orders = config["branches"]["orders"]
-    return 2 if 2 in orders else max(orders)
-
-
 rule branches:
     """Steady states of the order-k modulation equations followed in speed: stability, folds, Hopf points, v_nl."""
     input:
@@ -37,12 +25,6 @@ rule branches:
         "logs/{run}/branches_{case}_{creep}_order{order}.log",
     script:
         "../scripts/branches.py"
-
-
-def _bif(case, creep):
-    k = fig_order()
-    return {f"{creep}_csv": f"results/{{run}}/{case}/{creep}/branches_order{k}.csv",
-            f"{creep}_json": f"results/{{run}}/{case}/{creep}/bifurcation_order{k}.json"}
 
 
 rule fig07:

@@ -1,9 +1,15 @@
-# Helpers shared by all rules: validated config, wildcards, parameter slices, library inputs.
+# Helpers shared by all rules: validated config, wildcards, parameter slices, library inputs; and the input and
+# params functions of the stage files (below, by file).
 from railhunt import codeinputs as rh_codeinputs
 from railhunt import config as rh_config
+from railhunt import cost as rh_cost
 from railhunt import params as rh_params
+from railhunt import report as rh_report
 from railhunt import variants as rh_variants
+from railhunt.crosscheck import auto as rh_auto
 from railhunt.params import ConfigError
+from railhunt.simulate import runs as rh_runs
+from railhunt.simulate.limitcycle import integration_section as rh_integration_section
 
 try:
     # config/config.yaml (a whole config), then every --configfile in order: overlays are merged over it, a file
@@ -57,7 +63,7 @@ def code_inputs(script):
 
 
 def module_code_inputs(module):
-    """The code inputs of a rule that runs a railhunt module (``python -m``): the module and its closure."""
+    """The code inputs of a rule that runs a railhunt module with ``python -m``, the module and its closure."""
     path = SRC / "railhunt" / module
     return [str(path)] + [str(p) for p in rh_codeinputs.closure(path, SRC) if p != path]
 
@@ -104,3 +110,158 @@ def case_parameters(wc):
 def grid(spec):
     """Speed grid dict -> list of km/h values (inclusive stop)."""
     return rh_params.speed_grid(spec).round(9).tolist()
+
+
+# The input and params functions of the stage files, one section per file. Some read constants a stage file
+# defines (SIM_RUNS, T1, FIGS, CC_COMBOS, VARIANT_NAMES, ...): they run when jobs are built, after every file has
+# been included (_bif and fig_order, called while rules/branches.smk is read, use the config only).
+
+
+# rules/simulate.smk
+def sim_settings(wc=None):
+    """The integration settings (everything in `simulate` but the runs and the figure choice)."""
+    return rh_integration_section(config["simulate"])
+
+
+def sim_linear_input(wc):
+    """linear.json, only for runs that need the linear critical speed."""
+    spec = config["simulate"]["runs"][wc.name]
+    return [f"results/{wc.run}/{wc.case}/{wc.creep}/linear.json"] if rh_runs.needs_linear(spec) else []
+
+
+def sim_file_input(wc):
+    """The initial state file of a run that starts from one (``initial.kind: file``)."""
+    init = config["simulate"]["runs"][wc.name].get("initial", {})
+    return [init["path"]] if init.get("kind") == "file" else []
+
+
+# rules/branches.smk
+def branch_settings(wc=None):
+    """The ``branches`` section without ``orders``: which orders are computed is not a setting of any one
+    order's continuation, so adding an order must not rerun the others."""
+    return {k: v for k, v in config["branches"].items() if k != "orders"}
+
+
+def fig_order():
+    """The approximation the bifurcation figures show: 2 (the paper's) if computed, else the highest."""
+    orders = config["branches"]["orders"]
+    return 2 if 2 in orders else max(orders)
+
+
+def _bif(case, creep):
+    """The branch table and bifurcation summary of ``case`` and ``creep`` a figure shows (order fig_order())."""
+    k = fig_order()
+    return {f"{creep}_csv": f"results/{{run}}/{case}/{creep}/branches_order{k}.csv",
+            f"{creep}_json": f"results/{{run}}/{case}/{creep}/bifurcation_order{k}.json"}
+
+
+# rules/validate.smk (SIM_RUNS: rules/simulate.smk)
+def _val_inputs(wc):
+    """What the validation of one case and creep law reads (and the `hopf` run's summary and trajectory, if
+    `simulate.runs` has one)."""
+    d = {
+        "manifest": manifest()(wc),
+        "linear": f"results/{wc.run}/{wc.case}/{wc.creep}/linear.json",
+        "modes": f"results/{wc.run}/{wc.case}/{wc.creep}/modes.npz",
+        "ramp": f"results/{wc.run}/{wc.case}/{wc.creep}/ramp.json",
+    }
+    for k in config["branches"]["orders"]:
+        d[f"bif{k}"] = f"results/{wc.run}/{wc.case}/{wc.creep}/bifurcation_order{k}.json"
+        d[f"csv{k}"] = f"results/{wc.run}/{wc.case}/{wc.creep}/branches_order{k}.csv"
+    if "hopf" in SIM_RUNS:
+        d["hopf_sim"] = f"results/{wc.run}/{wc.case}/{wc.creep}/sim/hopf.json"
+        d["hopf_npz"] = f"results/{wc.run}/{wc.case}/{wc.creep}/sim/hopf.npz"
+    return d
+
+
+# rules/report.smk (T1: rules/validate.smk, CC and CC_COMBOS: rules/crosscheck.smk)
+def _report_inputs(wc):
+    """Every result and figure the report stage reads (report.md, the article's TeX sources), by name."""
+    d = {"sensitivity": f"results/{wc.run}/sensitivity.json",
+         "table1": f"results/{wc.run}/{T1['case']}/{T1['creep']}/table1.csv"}
+    for c in CASES:
+        for k in CREEPS:
+            for name in rh_report.CASE_RESULTS:
+                d[f"{name}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/{name}.json"
+            for o in config["branches"]["orders"]:
+                d[f"bif{o}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/bifurcation_order{o}.json"
+    for f in FIGS + EXTRA_FIGS:
+        d[f"png_{f}"] = f"results/{wc.run}/figures/{f}.png"
+    d.update(_cost_inputs(wc))
+    if IDENT["report"] and wc.run == RUN:
+        d["identify"] = f"results/{wc.run}/identify/identify.json"
+        for c, k in VNL_COMBOS:
+            d[f"vnlsens_{c}_{k}"] = f"results/{wc.run}/identify/vnl_sensitivity_{c}_{k}.json"
+        for n in ID_RUNS:
+            d[f"idsummary_{n}"] = f"results/{n}/summary.json"
+    if config["variants"]["report"] and wc.run == RUN:
+        d["variants"] = f"results/{wc.run}/variants/variants.json"
+    return d
+
+
+def _crosscheck_combos(wc):
+    """The cross-check results the report includes (config crosscheck.report; the run's own only)."""
+    return CC_COMBOS if CC["report"] and wc.run == RUN else []  # rules/crosscheck.smk
+
+
+def _cost_inputs(wc):
+    """What the cost table reads: each method stage's CPU file, the exact orbits (railhunt.cost)."""
+    d = {}
+    for c in CASES:
+        for k in CREEPS:
+            d[f"orbits_csv_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/orbits.csv"
+            for st in rh_cost.stages(config["branches"]["orders"]):
+                d[f"cpu_{st}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/cpu/{st}.tsv"
+    for c, k in _crosscheck_combos(wc):  # the AUTO-07p row: its cost and its stable cycles
+        d[f"crosscheck_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/crosscheck.json"
+        d[f"auto_csv_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/auto/branch.csv"
+    return d
+
+
+# rules/variants.smk
+def variant_manifest(run, name, creep):
+    """The model-stage manifest of the model variant ``name`` (config `variants`)."""
+    return model_manifest(run, rh_variants.options(config, name), creep)
+
+
+def _variants_table_inputs(wc):
+    """The baseline's and every variant's linear, orbits and high-conicity results, by name."""
+    d = {}
+    for c in CASES:
+        for k in CREEPS:
+            for stage in ("linear", "orbits"):
+                d[f"{rh_variants.BASELINE}__{c}__{k}__{stage}"] = f"results/{wc.run}/{c}/{k}/{stage}.json"
+                for n in VARIANT_NAMES:
+                    d[f"{n}__{c}__{k}__{stage}"] = f"results/{wc.run}/variants/{n}/{c}/{k}/{stage}.json"
+            for n in HC_NAMES:
+                d[f"{n}__{c}__{k}__high_conicity"] = f"results/{wc.run}/variants/{n}/{c}/{k}/high_conicity.json"
+    return d
+
+
+# rules/crosscheck.smk
+def _needs_auto(*_):
+    """Stop the DAG at once, with one line, when AUTO-07p (or its compilers) is missing."""
+    msg = rh_auto.missing_tools()
+    if msg:
+        sys.stderr.write(f"crosscheck: {msg}\n")
+        raise SystemExit(1)
+    return []
+
+
+# rules/identify.smk (T1: rules/validate.smk)
+def _identify_cfg(wc):
+    """The identification's config slice (fit and summary): the run's parameters, cases, linear, identify."""
+    return {"parameters": RUN_PARAMETERS[wc.run], **{k: config[k] for k in ("cases", "linear", "identify")}}
+
+
+def _summary_inputs(wc):
+    """The results of one run that its summary.json collects, by name."""
+    d = {"table1": f"results/{wc.run}/{T1['case']}/{T1['creep']}/table1.csv"}
+    for c in CASES:
+        for k in CREEPS:
+            d[f"linear_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/linear.json"
+            d[f"orbits_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/orbits.json"
+            d[f"ramp_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/ramp.json"
+            for o in (1, 2):
+                d[f"bif{o}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/bifurcation_order{o}.json"
+    return d

@@ -1,7 +1,5 @@
 # Target `crosscheck` (not in `all`): railhunt against AUTO-07p on the same smoothed model (docs/crosscheck.md).
 # Needs AUTO-07p with gcc and gfortran (`apt-get install auto-07p gfortran`); without them the target stops at once.
-from railhunt.crosscheck import auto as rh_auto
-
 CC = config["crosscheck"]
 CC_COMBOS = [tuple(x) for x in CC["combinations"]]
 CC_WIDTHS = {f"{w:g}": float(w) for w in CC["widths_m"]}
@@ -14,15 +12,6 @@ CC_ORBIT_KEYS = ("dt_max_s", "contact_substeps", "scales", "continuation", "neut
 
 wildcard_constraints:
     width="[0-9.]+(e[-+][0-9]+)?",
-
-
-def _needs_auto(*_):
-    """Stop the DAG at once, with one line, when AUTO-07p (or its compilers) is missing."""
-    msg = rh_auto.missing_tools()
-    if msg:
-        sys.stderr.write(f"crosscheck: {msg}\n")
-        raise SystemExit(1)
-    return []
 
 
 rule crosscheck_width:

@@ -5,10 +5,6 @@
 from railhunt.identify.frozen import read_overlay
 
 
-def _identify_cfg(wc):
-    return {"parameters": RUN_PARAMETERS[wc.run], **{k: config[k] for k in ("cases", "linear", "identify")}}
-
-
 rule identify:
     """Target: the fit, its solutions and the pipeline's predictions for every identified vehicle."""
     input:
@@ -80,18 +76,6 @@ rule vnl_sensitivity:
         "logs/{run}/vnl_sensitivity_{case}_{creep}.log",
     script:
         "../scripts/vnl_sensitivity.py"
-
-
-def _summary_inputs(wc):
-    d = {"table1": f"results/{wc.run}/{T1['case']}/{T1['creep']}/table1.csv"}
-    for c in CASES:
-        for k in CREEPS:
-            d[f"linear_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/linear.json"
-            d[f"orbits_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/orbits.json"
-            d[f"ramp_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/ramp.json"
-            for o in (1, 2):
-                d[f"bif{o}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/bifurcation_order{o}.json"
-    return d
 
 
 rule run_summary:

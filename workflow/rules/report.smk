@@ -1,52 +1,8 @@
 # Stages `report` (report.md beside the paper's numbers, the TeX sources of the paper) and `paper` (the PDF).
 from railhunt import article as rh_article
-from railhunt import cost as rh_cost
-from railhunt import report as rh_report
 
 FIGS = ["fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10"]
 EXTRA_FIGS = [f"{kind}_{c}_{k}" for kind in ("rootlocus", "orbits", "compare") for c in CASES for k in CREEPS]
-
-
-def _report_inputs(wc):
-    d = {"sensitivity": f"results/{wc.run}/sensitivity.json",
-         "table1": f"results/{wc.run}/{T1['case']}/{T1['creep']}/table1.csv"}
-    for c in CASES:
-        for k in CREEPS:
-            for name in rh_report.CASE_RESULTS:
-                d[f"{name}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/{name}.json"
-            for o in config["branches"]["orders"]:
-                d[f"bif{o}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/bifurcation_order{o}.json"
-    for f in FIGS + EXTRA_FIGS:
-        d[f"png_{f}"] = f"results/{wc.run}/figures/{f}.png"
-    d.update(_cost_inputs(wc))
-    if IDENT["report"] and wc.run == RUN:
-        d["identify"] = f"results/{wc.run}/identify/identify.json"
-        for c, k in VNL_COMBOS:
-            d[f"vnlsens_{c}_{k}"] = f"results/{wc.run}/identify/vnl_sensitivity_{c}_{k}.json"
-        for n in ID_RUNS:
-            d[f"idsummary_{n}"] = f"results/{n}/summary.json"
-    if config["variants"]["report"] and wc.run == RUN:
-        d["variants"] = f"results/{wc.run}/variants/variants.json"
-    return d
-
-
-def _crosscheck_combos(wc):
-    """The cross-check results the report includes (config crosscheck.report; the run's own only)."""
-    return CC_COMBOS if CC["report"] and wc.run == RUN else []  # rules/crosscheck.smk
-
-
-def _cost_inputs(wc):
-    """What the cost table reads: each method stage's CPU file, the exact orbits (railhunt.cost)."""
-    d = {}
-    for c in CASES:
-        for k in CREEPS:
-            d[f"orbits_csv_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/orbits.csv"
-            for st in rh_cost.stages(config["branches"]["orders"]):
-                d[f"cpu_{st}_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/cpu/{st}.tsv"
-    for c, k in _crosscheck_combos(wc):  # the AUTO-07p row: its cost and its stable cycles
-        d[f"crosscheck_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/crosscheck.json"
-        d[f"auto_csv_{c}_{k}"] = f"results/{wc.run}/{c}/{k}/auto/branch.csv"
-    return d
 
 
 rule report:

@@ -1,29 +1,10 @@
 # Stages `simulate` (named runs of the full nonlinear model), `ramp` (nonlinear critical speed) and Fig. 4.
-from railhunt.simulate import runs as rh_runs
-from railhunt.simulate.limitcycle import integration_section as rh_integration_section
-
 SIM_RUNS = list(config["simulate"]["runs"])
 FIG04 = config["simulate"].get("figure04", {"run": SIM_RUNS[0], "case": CASES[0]})  # names checked in railhunt.config
 
 
 wildcard_constraints:
     name="|".join(SIM_RUNS),
-
-
-def sim_settings(wc=None):
-    """The integration settings (everything in `simulate` but the runs and the figure choice)."""
-    return rh_integration_section(config["simulate"])
-
-
-def sim_linear_input(wc):
-    """linear.json, only for runs that need the linear critical speed."""
-    spec = config["simulate"]["runs"][wc.name]
-    return [f"results/{wc.run}/{wc.case}/{wc.creep}/linear.json"] if rh_runs.needs_linear(spec) else []
-
-
-def sim_file_input(wc):
-    init = config["simulate"]["runs"][wc.name].get("initial", {})
-    return [init["path"]] if init.get("kind") == "file" else []
 
 
 rule simulate:

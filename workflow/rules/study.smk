@@ -7,8 +7,8 @@ STUDY = config["study"]
 STUDY_NX = len(STUDY["x"]["values"])
 STUDY_NY = len(STUDY["y"]["values"])
 STUDY_OPTIONS = study_options()
-STUDY_TAG = f"{STUDY['case']}_{STUDY['creep']}" + ("" if STUDY_OPTIONS == rh_variants.options(config, "baseline")
-                                                  else f"_{STUDY_OPTIONS.key()}")
+STUDY_VARIANT = "" if STUDY_OPTIONS == rh_variants.options(config, "baseline") else f"_{STUDY_OPTIONS.key()}"
+STUDY_TAG = f"{STUDY['case']}_{STUDY['creep']}{STUDY_VARIANT}"
 
 
 rule study:
@@ -24,7 +24,7 @@ rule study_point:
         manifest=lambda wc: model_manifest(wc.run, STUDY_OPTIONS, STUDY["creep"]),
         code=code_inputs("study_point.py"),
     output:
-        "results/{run}/study/" + STUDY_TAG + "/point_{i}_{j}.json",
+        f"results/{{run}}/study/{STUDY_TAG}/point_{{i}}_{{j}}.json",
     wildcard_constraints:
         i=r"\d+",
         j=r"\d+",
@@ -39,7 +39,7 @@ rule study_point:
     resources:
         runtime=30,
     log:
-        "logs/{run}/study_point_" + STUDY_TAG + "_{i}_{j}.log",
+        f"logs/{{run}}/study_point_{STUDY_TAG}_{{i}}_{{j}}.log",
     script:
         "../scripts/study_point.py"
 
@@ -47,17 +47,17 @@ rule study_point:
 rule study_gather:
     """The parameter study's points gathered into one table and the map figure."""
     input:
-        points=expand("results/{{run}}/study/" + STUDY_TAG + "/point_{i}_{j}.json", i=range(STUDY_NX),
+        points=expand("results/{{run}}/study/{tag}/point_{i}_{j}.json", tag=STUDY_TAG, i=range(STUDY_NX),
                       j=range(STUDY_NY)),
         code=code_inputs("study_gather.py"),
     output:
-        table="results/{run}/study/" + STUDY_TAG + "/study.csv",
-        pdf=report("results/{run}/figures/study_" + STUDY_TAG + ".pdf", category="Parameter study"),
-        png="results/{run}/figures/study_" + STUDY_TAG + ".png",
+        table=f"results/{{run}}/study/{STUDY_TAG}/study.csv",
+        pdf=report(f"results/{{run}}/figures/study_{STUDY_TAG}.pdf", category="Parameter study"),
+        png=f"results/{{run}}/figures/study_{STUDY_TAG}.png",
     params:
         study=STUDY,
         variant=STUDY_OPTIONS.key(),
     log:
-        "logs/{run}/study_gather_" + STUDY_TAG + ".log",
+        f"logs/{{run}}/study_gather_{STUDY_TAG}.log",
     script:
         "../scripts/study_gather.py"

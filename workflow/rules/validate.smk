@@ -4,22 +4,6 @@ VAL = config["validate"]
 T1 = VAL["table1"]
 
 
-def _val_inputs(wc):
-    d = {
-        "manifest": manifest()(wc),
-        "linear": f"results/{wc.run}/{wc.case}/{wc.creep}/linear.json",
-        "modes": f"results/{wc.run}/{wc.case}/{wc.creep}/modes.npz",
-        "ramp": f"results/{wc.run}/{wc.case}/{wc.creep}/ramp.json",
-    }
-    for k in config["branches"]["orders"]:
-        d[f"bif{k}"] = f"results/{wc.run}/{wc.case}/{wc.creep}/bifurcation_order{k}.json"
-        d[f"csv{k}"] = f"results/{wc.run}/{wc.case}/{wc.creep}/branches_order{k}.csv"
-    if "hopf" in SIM_RUNS:
-        d["hopf_sim"] = f"results/{wc.run}/{wc.case}/{wc.creep}/sim/hopf.json"
-        d["hopf_npz"] = f"results/{wc.run}/{wc.case}/{wc.creep}/sim/hopf.npz"
-    return d
-
-
 rule validate:
     """Branch points integrated from their reconstruction: does the predicted stability hold?"""
     input:

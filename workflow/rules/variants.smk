@@ -8,10 +8,6 @@ VARIANT_NAMES = list(VARIANTS["runs"])
 HC_NAMES = [rh_variants.BASELINE] + list(VARIANTS["high_conicity"]["runs"])
 
 
-def variant_manifest(run, name, creep):
-    return model_manifest(run, rh_variants.options(config, name), creep)
-
-
 rule variants:
     """Target: the model-variants table (config `variants`)."""
     input:
@@ -84,19 +80,6 @@ rule variant_high_conicity:
         "logs/{run}/variant_high_conicity_{variant}_{case}_{creep}.log",
     script:
         "../scripts/variant_high_conicity.py"
-
-
-def _variants_table_inputs(wc):
-    d = {}
-    for c in CASES:
-        for k in CREEPS:
-            for stage in ("linear", "orbits"):
-                d[f"{rh_variants.BASELINE}__{c}__{k}__{stage}"] = f"results/{wc.run}/{c}/{k}/{stage}.json"
-                for n in VARIANT_NAMES:
-                    d[f"{n}__{c}__{k}__{stage}"] = f"results/{wc.run}/variants/{n}/{c}/{k}/{stage}.json"
-            for n in HC_NAMES:
-                d[f"{n}__{c}__{k}__high_conicity"] = f"results/{wc.run}/variants/{n}/{c}/{k}/high_conicity.json"
-    return d
 
 
 rule variants_table:
