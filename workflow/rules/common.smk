@@ -218,6 +218,18 @@ def _cost_inputs(wc):
     return d
 
 
+def copy_files(sources, targets, log):
+    """Each file of ``sources`` copied to the file of ``targets`` at the same place (atomic writes); one line per
+    file into ``log``."""
+    from railhunt.io import atomic_write_bytes
+
+    lines = []
+    for src, dst in zip(sources, targets):
+        atomic_write_bytes(dst, Path(src).read_bytes())
+        lines.append(f"{src} -> {dst}")
+    Path(log).write_text("\n".join(lines) + "\n")
+
+
 # rules/variants.smk
 def variant_manifest(run, name, creep):
     """The model-stage manifest of the model variant ``name`` (config `variants`)."""

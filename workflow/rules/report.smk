@@ -42,11 +42,10 @@ rule paper_sources:
     output:
         tex=expand("paper/generated/{{run}}/{name}.tex", name=rh_article.SOURCES),
         figures=expand("paper/generated/{{run}}/figures/{f}.pdf", f=PAPER_FIGS),
+    log:
+        "logs/{run}/paper_sources.log",
     run:
-        from railhunt.io import atomic_write_bytes
-
-        for src, dst in zip(list(input.tex) + list(input.figures), list(output.tex) + list(output.figures)):
-            atomic_write_bytes(dst, Path(src).read_bytes())
+        copy_files([*input.tex, *input.figures], [*output.tex, *output.figures], log[0])
 
 
 rule paper:
@@ -62,9 +61,10 @@ rule paper:
     output:
         pdf=f"paper/build/{RUN}/ms.pdf",
     params:
-        generated=f"paper/generated/{RUN}",
-        outdir=f"paper/build/{RUN}",
-        bibdir=str(REPO / "paper"),
+        # paper/generated/<run>, paper/build/<run> and the repository's paper/, from the files they hold
+        generated=lambda wc, input: os.path.dirname(input.generated[0]),
+        outdir=lambda wc, output: os.path.dirname(output.pdf),
+        bibdir=lambda wc, input: os.path.dirname(input.bib),
         python=sys.executable,
     log:
         f"logs/{RUN}/paper_latexmk.log",
