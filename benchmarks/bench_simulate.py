@@ -38,7 +38,7 @@ from railhunt.simulate.ramp import RampSettings, speed_ramp  # noqa: E402
 @njit
 def _loop_generated(rhs, x, c, V, out, n):
     acc = 0.0
-    for i in range(n):
+    for _ in range(n):
         x[0] += 1e-15  # keeps the calls from being hoisted
         rhs(x, c, V, out)
         acc += out[dofs.DY_W11]
@@ -48,7 +48,7 @@ def _loop_generated(rhs, x, c, V, out, n):
 @njit
 def _loop_hand(x, kp, ki, kv, cp, ci, cv, b0, b2, ws, cc, heur, V, out, n):
     acc = 0.0
-    for i in range(n):
+    for _ in range(n):
         x[0] += 1e-15
         hw.rhs(x, kp, ki, kv, cp, ci, cv, b0, b2, ws, cc, heur, V, out)
         acc += out[dofs.DY_W11]

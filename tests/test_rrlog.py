@@ -60,7 +60,7 @@ def test_rrd_blueprint_shows_every_phase_plane_with_units(written):
     ents = rr["entities"]
     planes = [v for v in rr["layout"] if v[0] == "2D"]
     assert [v[1] for v in planes] == [f"/phase/{b}" for b in rrlog.PHASE_BODIES]  # opens on w11
-    for kind, origin, name in planes:
+    for _kind, origin, name in planes:
         b = origin.rsplit("/", 1)[1]
         assert f"dy_{b}/dt (cm/s)" in name and f"y_{b} (mm)" in name
         # each plane is bounded to its own motion: the trajectory fits, and fills at least half of each axis

@@ -219,7 +219,8 @@ def text_numbers(results: dict, nl: list[dict], published, cost_summary: dict, p
         out[f"sens/{sw['case']}/{sw['key']}"] = _num(sw.get("v_cr_kmh"))
     out["costverdict"] = tex_escape(cost_verdict) if cost_verdict else "--"
     rows = table1_rows or []
-    for kind, label in (("paper", "the original's speeds"), ("relative", "the relative speeds")):
+    # noqa below: label is read after the loop, for the rows the search stopped at
+    for kind, label in (("paper", "the original's speeds"), ("relative", "the relative speeds")):  # noqa: B007
         sel = [r for r in rows if r["speed"].startswith(kind)]
         errs = {k: [abs(float(r[f"err_{k}_pct"])) for r in sel if _num(_float(r.get(f"err_{k}_pct")), "x") != "--"]
                 for k in ("first", "second")}

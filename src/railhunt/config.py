@@ -28,7 +28,7 @@ from pathlib import Path
 import jsonschema
 import yaml
 
-from . import dofs, paths
+from . import paths
 from .params import ConfigError, sample_speeds, speed_grid
 
 #: top-level key of a file that is a whole config (validated alone, replaces the files before it)

@@ -61,7 +61,7 @@ def equilibrium(model, p, V: float, c=None, tol: float = 1e-12, max_iter: int = 
     x = static_guess(p) if x0 is None else np.array(x0, dtype=float)
     scale = 9.81
     res = np.inf
-    for it in range(max_iter):
+    for _ in range(max_iter):
         F = model.f(x, p, V, c)
         res = np.max(np.abs(F)) / scale
         if not np.isfinite(res):

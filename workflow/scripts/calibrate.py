@@ -1,7 +1,7 @@
 """Stage `calibration`: the creep factor that puts the calibration case at the target speed."""
 from pathlib import Path
 
-from railhunt import calibrate, params
+from railhunt import calibrate
 from railhunt.io import write_json
 from railhunt.model import compiled
 from railhunt.stagelog import stage_log

@@ -288,7 +288,7 @@ def follow(problem: Problem, u0, lam0: float, lam_range, ds: float = 0.01, ds_mi
         # ---- events on (0, s_end)
         if end is not None and s_end > 1e-12 * ds:
             events = _events(sc, chart, cur, end, s_end, detect, info)
-            for s_ev, kind, pd, einfo in sorted(events, key=lambda e: e[0]):
+            for _s_ev, kind, pd, einfo in sorted(events, key=lambda e: e[0]):
                 rec.add(pd, kind, kind, einfo)
             a, b = cur.n_unstable, end.n_unstable
             if a != b and not events:

@@ -156,7 +156,7 @@ def bifurcation_figure(panels: list[tuple[list, dict, str]], flange_m: float | N
 def steady_figure(panels: list[tuple[list, dict, str]]):
     """Fig. 7: a1 and a2 (mm, left) and theta-hat (rad, right) of the steady states, one row per panel."""
     fig, axs = new_figure(len(panels), 2, figsize=(10, 3.4 * len(panels)), squeeze=False, layout="constrained")
-    for (rows, summ, title), (ax, bx) in zip(panels, axs):
+    for (rows, _summ, title), (ax, bx) in zip(panels, axs):
         for k, (b, pieces) in enumerate(sorted(_by_branch(rows).items())):
             c = f"C{k % 10}"
             for run in (r for rs in pieces for r in _runs(rs)):

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import linear, params, published
+from .. import linear, published
 from ..params import ConfigError
 from . import fit as F
 from .space import FitSpace

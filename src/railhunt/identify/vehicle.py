@@ -12,8 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import linear, params
-from ..params import kmh_to_ms
+from .. import params
 from .space import FitSpace
 from .speeds import Abscissa, NoCrossing, SpeedWindow, critical_speed
 

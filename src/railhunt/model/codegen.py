@@ -264,7 +264,6 @@ def generate_source(creep: str, options: ModelOptions | dict | None = None) -> s
     L += _wheelset_functions(creep, options)
 
     nq = dofs.N_DOF
-    qn = [f"q[{i}]" for i in range(nq)]
     # ---- rhs
     L += ['@njit(cache=True, error_model="numpy")', "def rhs(x, c, V, out):",
           '    """dx/dt = F(x; p, V) with c = prepare(p); writes into out (62)."""',

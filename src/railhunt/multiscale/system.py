@@ -154,7 +154,7 @@ class ModalSystem:
             J = np.asarray(self.jac_smooth(X))
             return np.einsum("pk,nkl,lr->npr", self.chi_sel_T, J, self.phi, optimize=True)
         out = np.empty((X.shape[0], self.n_pairs, 2 * self.n_pairs), dtype=complex)
-        for j, q in enumerate(self.sel):
+        for _j, q in enumerate(self.sel):
             re = self.jvp(X, np.broadcast_to(np.real(self.phi[:, q]), X.shape))
             im = self.jvp(X, np.broadcast_to(np.imag(self.phi[:, q]), X.shape))
             out[:, :, q] = re + 1j * im

@@ -262,7 +262,6 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "", watc
     try:
         if watch.over():
             raise _Skipped(watch.reason())
-        ts = time.perf_counter()
         x_start = sys.reference(v_sim / 3.6) + float(sim_cfg["start_amplitude_m"]) * np.real(phi1)
         sc = st_.simulate_cycle(sys, x_start, v_sim / 3.6, t_max=float(sim_cfg["t_max_s"]),
                                 tol_rel=float(sim_cfg["tol_rel"]), amp_limit=float(settings["amplitude_max_m"]))

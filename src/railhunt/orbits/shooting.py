@@ -180,7 +180,6 @@ def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N:
         residual, or a step larger than ``max_step``; the message gives V (km/h), T and
         the residual history.
     """
-    n = sys.n
     u = np.array(u0, dtype=float)
     _, T0, _ = sys.unpack(u)
     N = sys.steps(T0) if N is None else int(N)
