@@ -47,8 +47,7 @@ int func(integer ndim, const doublereal *u, const integer *icp, const doublereal
     return 0;
 }
 int stpnt(integer ndim, doublereal t, doublereal *u, doublereal *par)
-{ u[0] = 0.0; u[1] = 0.0; par[0] = -0.5; par[1] = %r; par[3] = %r; return 0; }
-""" % (BETA, OMEGA) + _UNUSED
+""" + f"{{ u[0] = 0.0; u[1] = 0.0; par[0] = -0.5; par[1] = {BETA!r}; par[3] = {OMEGA!r}; return 0; }}\n" + _UNUSED
 
 #: dx/dt = mu x - (1 + r^2) y - x r^2: cycles r^2 = mu, frequency 1 + mu
 PERIOD_C = _HEADER + """

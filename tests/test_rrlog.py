@@ -104,7 +104,7 @@ def test_outputs_are_atomic_and_complete(written):
 
 def test_write_failure_leaves_no_file(tmp_path):
     t = np.linspace(0, 1, 11)
-    with pytest.raises(Exception):
+    with pytest.raises(ValueError, match="series w11"):
         write_simulation_rrd(tmp_path / "x.rrd", t, {"w11": (t, t)}, {"w11": np.ones(3)})  # wrong length series
     assert list(tmp_path.iterdir()) == []
 
@@ -130,6 +130,6 @@ def test_recording_is_an_ordinary_file_and_no_temporary_is_left(written):
 
 def test_failed_recording_leaves_no_file(tmp_path):
     out = tmp_path / "bad.rrd"
-    with pytest.raises(Exception):
+    with pytest.raises(ValueError, match="phase plane w11"):
         write_simulation_rrd(out, np.arange(3.0), {"w11": (np.zeros(3), np.zeros(2))}, {})  # ragged phase columns
     assert not out.exists() and not list(tmp_path.glob(".*.tmp"))

@@ -66,7 +66,7 @@ class Settings:
     diagnostics_order: int = 3
 
     @classmethod
-    def from_config(cls, d: dict, expansion: dict | None = None) -> "Settings":
+    def from_config(cls, d: dict, expansion: dict | None = None) -> Settings:
         """From the ``branches`` section; the flange width and fine grid of the ``expansion`` section, when
         given, take precedence (the steady problems must regularise the flange as the expansion did)."""
         known = {f for f in cls.__dataclass_fields__}

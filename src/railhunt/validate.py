@@ -42,7 +42,7 @@ class ValidateSettings:
     newton_tol: float = 1e-7
 
     @classmethod
-    def from_config(cls, d: dict) -> "ValidateSettings":
+    def from_config(cls, d: dict) -> ValidateSettings:
         known = set(cls.__dataclass_fields__)
         return cls(**{k: v for k, v in d.items() if k in known})
 

@@ -116,7 +116,7 @@ class Branch:
             pairs.append((int(idx[-1]), int(idx[0])))
         return pairs
 
-    def reversed(self) -> "Branch":
+    def reversed(self) -> Branch:
         """The same branch traversed backwards (tangents negated, indices remapped)."""
         N = len(self)
         rev = lambda a: None if a is None else a[::-1].copy()  # noqa: E731

@@ -46,7 +46,7 @@ class AutoSettings:
     nwtn: int = 3
 
     @classmethod
-    def from_config(cls, d: dict) -> "AutoSettings":
+    def from_config(cls, d: dict) -> AutoSettings:
         return cls(**{k: d[k] for k in asdict(cls()) if k in d})
 
     def constants(self) -> dict:

@@ -147,13 +147,13 @@ def _wheelset_functions(creep: str, options: ModelOptions) -> list[str]:
     na = nV + 4  # dG/dalpha (4), dbeta/ds (8), dbeta/dV (1)
     nf = na + (13 if heur else 0)  # dG/dF_t (4)
     for k in range(4):
-        for l in range(8):
-            term = _c(R[8 * k + l])
+        for col in range(8):
+            term = _c(R[8 * k + col])
             if heur:
-                term += f" + ({_c(R[na + k])}) * dalpha * ({_c(R[na + 4 + l])})"
-            if l == 0:
+                term += f" + ({_c(R[na + k])}) * dalpha * ({_c(R[na + 4 + col])})"
+            if col == 0:
                 term += f" + ({_c(R[nf + k])}) * dF_t"
-            L.append(f"    g[{8 * k + l}] = {term};")
+            L.append(f"    g[{8 * k + col}] = {term};")
         term = _c(R[nV + k])
         if heur:
             term += f" + ({_c(R[na + k])}) * dalpha * ({_c(R[na + 12])})"
@@ -225,9 +225,9 @@ def generate_c_source(creep: str, options: ModelOptions | dict | None = None) ->
         L += _gather("    ", ws) + ["    wheelset_derivatives(s, c, V, g, gV, gw);"]
         for k, cname in enumerate(S.W_LOCAL):
             row = (nq + idx[k]) * n
-            for l, jdx in enumerate(idx):
-                L.append(f"    J[{row + jdx}] += g[{8 * k + l}] / {mass(cname)};")
-                L.append(f"    J[{row + nq + jdx}] += g[{8 * k + 4 + l}] / {mass(cname)};")
+            for col, jdx in enumerate(idx):
+                L.append(f"    J[{row + jdx}] += g[{8 * k + col}] / {mass(cname)};")
+                L.append(f"    J[{row + nq + jdx}] += g[{8 * k + 4 + col}] / {mass(cname)};")
     L += ["}", ""]
     L += ["/* dF/dV and dF/d(flange_width) (62 each) with c from prepare(p). */",
           f"void {PREFIX}dfdp(const double *x, const double *c, double V, double *dV, double *dw)", "{",

@@ -143,14 +143,14 @@ def _wheelset_functions(creep: str, options: ModelOptions) -> list[str]:
     L += jl
     n = 32
     for k in range(4):
-        for l in range(8):
-            term = f"{_code(R[8 * k + l])}"
+        for col in range(8):
+            term = f"{_code(R[8 * k + col])}"
             if heur:
-                term += f" + ({_code(R[n + k])}) * dalpha * ({_code(R[n + 4 + l])})"
-            if l == 0:
+                term += f" + ({_code(R[n + k])}) * dalpha * ({_code(R[n + 4 + col])})"
+            if col == 0:
                 off = n + (4 + 8 if heur else 0) + k
                 term += f" + ({_code(R[off])}) * dF_t"
-            L.append(f"    out[{k}, {l}] = {term}")
+            L.append(f"    out[{k}, {col}] = {term}")
     L += ["", ""]
     return L
 
@@ -223,8 +223,10 @@ def _linear_part(options: ModelOptions):
         e = sp.expand(b[i] / m[i])
         e2 = e.coeff(S.V, 2)
         e0 = sp.simplify(e - e2 * S.V**2)
-        b0.append(len(coefs)); coefs.append(e0)
-        b2.append(len(coefs)); coefs.append(sp.simplify(e2))
+        b0.append(len(coefs))
+        coefs.append(e0)
+        b2.append(len(coefs))
+        coefs.append(sp.simplify(e2))
     return coefs, kterms, cterms, b0, b2
 
 
@@ -311,7 +313,7 @@ def _wheelset_calls(ind: str, kind: str) -> list[str]:
             L.append(f"{ind}wheelset_jacobian(s, c, V, g)")
             for k, (cname, i) in enumerate(zip(S.W_LOCAL, idx)):
                 m = f"c[{MODEL_PARAMS.index(mass[cname])}]"
-                for l, jdx in enumerate(idx):
-                    L.append(f"{ind}out[{nq + i}, {jdx}] += g[{k}, {l}] / {m}")
-                    L.append(f"{ind}out[{nq + i}, {nq + jdx}] += g[{k}, {4 + l}] / {m}")
+                for col, jdx in enumerate(idx):
+                    L.append(f"{ind}out[{nq + i}, {jdx}] += g[{k}, {col}] / {m}")
+                    L.append(f"{ind}out[{nq + i}, {nq + jdx}] += g[{k}, {4 + col}] / {m}")
     return L

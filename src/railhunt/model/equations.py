@@ -18,7 +18,7 @@ import sympy as sp
 
 from .. import dofs, paths
 from . import symbolic as S
-from .options import ModelOptions
+from .options import DEFAULT, ModelOptions
 
 PATH = paths.REPO / "docs" / "equations.md"
 
@@ -40,7 +40,7 @@ def _txt(expr) -> str:
     return re.sub(r"\bd_([A-Za-z0-9_]+)", r"\1'", s)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _lin(expr) -> str:
     """A linear form in the coordinates, each coefficient factored: ``y_t1 - y_c + (h_0 + h_G - h)*phi_c``."""
     expr = sp.expand(expr)
@@ -54,7 +54,7 @@ def _lin(expr) -> str:
     return _txt(sp.Add(*terms, evaluate=False)) if terms else "0"
 
 
-def generalised_forces(options: ModelOptions = ModelOptions()) -> list[str]:
+def generalised_forces(options: ModelOptions = DEFAULT) -> list[str]:
     """Each coordinate's suspension force as one line per element: ``- count*coef * (d) * (dd/dq)``."""
     lines: dict[str, list[str]] = {n: [] for n in dofs.Q_NAMES}
     check = {n: sp.S.Zero for n in dofs.Q_NAMES}
@@ -87,7 +87,7 @@ def _displacement(body: str, point, axis: int) -> sp.Expr:
     return sp.expand((u0 + theta.cross(r))[axis])
 
 
-def lever_arms(options: ModelOptions = ModelOptions()) -> list[str]:
+def lever_arms(options: ModelOptions = DEFAULT) -> list[str]:
     L = ["| element | coefficient x count | axis | bodies A - B | point on A | along the axis, A | along the axis, B | "
          "curvature input |", "|---|---|---|---|---|---|---|---|"]
     for el in S.suspension_elements(options):

@@ -32,7 +32,7 @@ and ``y``: the code generator emits explicit branches for them, and
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
@@ -253,7 +253,7 @@ def element_forces(el: Element, options: ModelOptions = DEFAULT) -> dict[str, sp
     return out
 
 
-@lru_cache(maxsize=None)
+@cache
 def suspension_forces(options: ModelOptions = DEFAULT) -> tuple[sp.Expr, ...]:
     """Sum of all suspension generalised forces, one per coordinate (linear in q, q')."""
     tot = {n: sp.S.Zero for n in dofs.Q_NAMES}

@@ -31,7 +31,7 @@ first harmonic of xi_p, and D_k C = 0), see docs/multiscale.md.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
@@ -70,7 +70,7 @@ class OrderEquations:
     dF: tuple
 
 
-@lru_cache(maxsize=None)
+@cache
 def order_equations(order: int) -> OrderEquations:
     """Collect powers of epsilon in Eq. (12) with the expansions (16), (17).
 
@@ -151,7 +151,7 @@ class HarmonicBalance:
     solvability: tuple
 
 
-@lru_cache(maxsize=None)
+@cache
 def harmonic_balance(order: int) -> HarmonicBalance:
     """Project the order equations onto e^{i m omega T0} and solve order by order.
 
@@ -215,7 +215,7 @@ class Modulation:
     Dtheta: sp.Expr
 
 
-@lru_cache(maxsize=None)
+@cache
 def modulation_equations() -> Modulation:
     """Solve D_n (a/2 e^{i theta}) = S for the real D_n a and D_n theta (Eq. 21b -> 34).
 
@@ -287,7 +287,7 @@ def _needs_symbol(nd) -> sp.Symbol:
     return sp.Symbol(f"P{nd[1]}") if nd[0] == "P" else sp.Symbol(f"D{nd[2]}P{nd[1]}")
 
 
-@lru_cache(maxsize=None)
+@cache
 def plan(order: int) -> Plan:
     """Numeric plan up to ``order`` (1..3), with the arbitrary constants C_p^(n) = 0."""
     if not 1 <= order <= 3:

@@ -24,7 +24,7 @@ g_j (the flange, Eq. A.15), treated exactly (:mod:`.fourier`).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 

@@ -66,11 +66,11 @@ def _batch_modal_jac(jac, X, x_eq, c, V, chiT, phi, base, out):
         jac(x, c, V, J)
         Jphi[:, :] = 0.0
         for k in range(n):
-            for l in range(n):
-                v = J[k, l]
+            for col in range(n):
+                v = J[k, col]
                 if v != 0.0:
                     for r in range(R):
-                        Jphi[k, r] += v * phi[l, r]
+                        Jphi[k, r] += v * phi[col, r]
         for p in range(P):
             for r in range(R):
                 s = 0.0 + 0.0j

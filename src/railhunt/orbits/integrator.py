@@ -107,7 +107,10 @@ def flow(rhs, x0, c, V, dt, N, every, rec):
     """
     n = x0.size
     x = x0.copy()
-    k1 = np.empty(n); k2 = np.empty(n); k3 = np.empty(n); k4 = np.empty(n)
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
     t = np.empty(n)
     for i in range(n):
         rec[0, i] = x[i]

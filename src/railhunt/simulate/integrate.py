@@ -22,7 +22,7 @@ therefore ``3 delta`` (config ``simulate.y_limit_delta``).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 from numba import njit, types
@@ -113,7 +113,7 @@ _ARR = types.float64[::1]
 RHS_SIGNATURE = types.void(_ARR, _ARR, types.float64, _ARR)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _compiled_kernel():
     """:func:`_rk4_kernel` compiled for a first-class function argument of :data:`RHS_SIGNATURE`.
 

@@ -72,7 +72,7 @@ class Settings:
     n_out_cycles: int = 16
 
     @classmethod
-    def from_config(cls, section: dict) -> "Settings":
+    def from_config(cls, section: dict) -> Settings:
         """Settings from the config's ``simulate`` section (keys ``dt_s``, ``save_every``, ... and ``cycle``)."""
         kw = {
             "dt": section.get("dt_s", cls.dt),

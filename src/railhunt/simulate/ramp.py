@@ -52,7 +52,7 @@ class RampSettings:
     bisect_max_jump_kmh: float = 10.0
 
     @classmethod
-    def from_config(cls, section: dict) -> "RampSettings":
+    def from_config(cls, section: dict) -> RampSettings:
         known = set(cls.__dataclass_fields__)
         bad = set(section) - known
         if bad:
