@@ -80,8 +80,8 @@ def main():
     u, N = pt.u, pt.cycle.N
     for sub in (1, 2, 4, 8):
         s2 = type(sys)(**{**sys.__dict__, "contact_substeps": sub})
-        tp = timeit(lambda: shooting.residual(s2, u, N), 20)
-        tv = timeit(lambda: shooting.evaluate(s2, u, N), 5)
+        tp = timeit(lambda s2=s2: shooting.residual(s2, u, N), 20)
+        tv = timeit(lambda s2=s2: shooting.evaluate(s2, u, N), 5)
         print(f"contact sub-steps {sub}: plain period {1e3 * tp:.2f} ms, with monodromy {1e3 * tv:.1f} ms "
               f"({tv / tp:.0f}x)")
     x0, T, V = sys.unpack(u)

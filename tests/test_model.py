@@ -160,7 +160,7 @@ def test_newtons_third_law_of_the_suspension(p_I):
     pos = {b: [float(sp.sympify(c).subs(sub)) for c in S.body_position(b)] for b in dofs.BODIES}
     for x in random_states(5):
         Q = np.array(forces(x, p_I))
-        get = lambda c, b: Q[dofs.q_index(f"{c}_{b}")] if c in dofs.BODY_COORDS[b] else 0.0  # noqa: E731
+        get = lambda c, b, Q=Q: Q[dofs.q_index(f"{c}_{b}")] if c in dofs.BODY_COORDS[b] else 0.0  # noqa: E731
         Fy = sum(get("y", b) for b in dofs.BODIES)
         Fz = sum(get("z", b) for b in dofs.BODIES)
         Mz = sum(get("psi", b) + pos[b][0] * get("y", b) for b in dofs.BODIES)

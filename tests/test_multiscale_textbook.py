@@ -115,8 +115,8 @@ def test_dead_band_coefficients_exact():
     geo = fourier.contact(s0, Y, d)
     pts = [iv[0] % (2 * np.pi) for iv in geo.intervals] + [iv[1] % (2 * np.pi) for iv in geo.intervals]
     for m in range(-7, 8):
-        re = quad(lambda t: g(t) * np.cos(m * t), 0, 2 * np.pi, points=pts, limit=200)[0] / (2 * np.pi)
-        im = -quad(lambda t: g(t) * np.sin(m * t), 0, 2 * np.pi, points=pts, limit=200)[0] / (2 * np.pi)
+        re = quad(lambda t, m=m: g(t) * np.cos(m * t), 0, 2 * np.pi, points=pts, limit=200)[0] / (2 * np.pi)
+        im = -quad(lambda t, m=m: g(t) * np.sin(m * t), 0, 2 * np.pi, points=pts, limit=200)[0] / (2 * np.pi)
         assert abs(ex[m % n] - (re + 1j * im)) < 1e-9
     # the describing function of a symmetric dead band
     a = 0.02
@@ -136,7 +136,8 @@ def test_windowed_product_and_crossing_sum_exact():
     geo = fourier.contact(s0, Y, d)
     got = fourier.Window(geo, n).apply(c)
     for m in (0, 1, -2, 5):
-        ref = sum(quad(lambda t: y(t) * np.cos(m * t), a, b)[0] - 1j * quad(lambda t: y(t) * np.sin(m * t), a, b)[0]
+        ref = sum(quad(lambda t, m=m: y(t) * np.cos(m * t), a, b)[0]
+                  - 1j * quad(lambda t, m=m: y(t) * np.sin(m * t), a, b)[0]
                   for a, b, _ in geo.intervals) / (2 * np.pi)
         assert abs(got[m % n] - ref) < 1e-10
     # int delta(s(t) - d) h(t) dt over a period = sum_c h(t_c) / |s'(t_c)| at the +delta crossings

@@ -236,7 +236,7 @@ def follow(problem: Problem, u0, lam0: float, lam_range, ds: float = 0.01, ds_mi
         if leaves_domain:
             # A point counts as on the curve only if it passes the step acceptance test, so the
             # bisection cannot slide onto another branch that crosses near the boundary.
-            def on_curve(s, X):
+            def on_curve(s, X, chart=chart, cur=cur):
                 pd = chart.point(s)
                 return (pd is not None and pd.tau @ cur.tau >= cos_max
                         and np.linalg.norm(X - cur.X - s * cur.tau) <= s)

@@ -134,7 +134,7 @@ def periods_at_speed(rh: dict, v_kmh: float, steps=None, n_sample: int = 16) -> 
             if (g[j] == 0 and j > 0) or (g[j + 1] == 0 and j + 1 == n_sample and k < ks[-1]):
                 continue  # a root on a sample (or on the next step's first point) is found once
             t = grid[j] if g[j] == 0 else (grid[j + 1] if g[j + 1] == 0 else brentq(
-                lambda x: hermite(x, v[k], v[k + 1], dv[k], dv[k + 1], h) - v_kmh, grid[j], grid[j + 1],
+                lambda x, k=k, h=h: hermite(x, v[k], v[k + 1], dv[k], dv[k + 1], h) - v_kmh, grid[j], grid[j + 1],
                 xtol=1e-14))
             st_a, st_b = rh["stability"][k], rh["stability"][k + 1]
             stab = st_a if (st_a == st_b and st_a != NEUTRAL) else None

@@ -205,7 +205,7 @@ def detect(sys: OrbitSystem, a: OrbitPoint, b: OrbitPoint, st: Settings, r: np.n
         # exactly at grazing the discrete map is not smooth and Newton may stall near 1e-6 (1 nm)
         acc = st.grazing_accept_tol if kind == "grazing" else None
 
-        def gs(sig, acc=acc, cache=cache, kind=kind):
+        def gs(sig, acc=acc, cache=cache, kind=kind, g=g):
             if sig not in cache:
                 if watch is not None:
                     watch.note(f"locating a {kind} between V = {a.v_kmh:.4f} and {b.v_kmh:.4f} km/h "
