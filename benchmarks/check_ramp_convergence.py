@@ -43,10 +43,10 @@ def main(argv=None):
             for name, (s, rs) in variants.items():
                 t0 = time.perf_counter()
                 out = run_ramp(m, p, v_cr, s, rs)
-                print(f"case {case:2s} {creep:9s} {name:8s}: v_nl {out['v_nl_kmh']:.3f} (r) {out['v_nl_half_rate_kmh']:.3f} "
-                      f"(r/2), bisection {out['v_nl_bisect_kmh']:.3f} [{out['bisect_bracket_kmh'][0]:.3f}, "
-                      f"{out['bisect_bracket_kmh'][1]:.3f}] km/h, unresolved {out['bisect_unresolved']} "
-                      f"({time.perf_counter() - t0:.1f} s)", flush=True)
+                print(f"case {case:2s} {creep:9s} {name:8s}: v_nl {out['v_nl_kmh']:.3f} (r) "
+                      f"{out['v_nl_half_rate_kmh']:.3f} (r/2), bisection {out['v_nl_bisect_kmh']:.3f} "
+                      f"[{out['bisect_bracket_kmh'][0]:.3f}, {out['bisect_bracket_kmh'][1]:.3f}] km/h, "
+                      f"unresolved {out['bisect_unresolved']} ({time.perf_counter() - t0:.1f} s)", flush=True)
 
 
 if __name__ == "__main__":

@@ -34,7 +34,8 @@ def test_linear_json_and_parameter_override(capsys):
     "argv, message",
     [
         (["linear", "--case", "III", "--creep", "linear"], "--case 'III': not a case of the config"),
-        (["linear", "--case", "I", "--creep", "linear", "--set", "k_creep=-1"], "parameters.k_creep.value = -1.0: must be > 0"),
+        (["linear", "--case", "I", "--creep", "linear", "--set", "k_creep=-1"],
+         "parameters.k_creep.value = -1.0: must be > 0"),
         (["linear", "--case", "I", "--creep", "linear", "--set", "C_sx=-3"], "cases.I.C_sx.value = -3.0: must be >= 0"),
         (["linear", "--case", "I", "--creep", "linear", "--set", "foo=1"], "'foo' is not a parameter"),
         (["linear", "--case", "I", "--creep", "linear", "--set", "m_c=heavy"], "value 'heavy' is not a number"),
@@ -63,7 +64,8 @@ def test_info(capsys):
 
 def test_model_switches_change_the_variant_and_its_hash(capsys):
     hashes = []
-    for argv in ([], ["--model", "roll_shift=true"], ["--model", "lateral_arms=printed", "--model", "roll_shift=false"]):
+    for argv in ([], ["--model", "roll_shift=true"],
+                 ["--model", "lateral_arms=printed", "--model", "roll_shift=false"]):
         assert main(["info", *argv]) == 0
         out = capsys.readouterr().out
         hashes.append(re.search(r"model hash \(linear creep\): (\w+)", out).group(1))
@@ -105,7 +107,8 @@ def test_config_prints_every_value_and_its_file(capsys, tmp_path):
     over.write_text("ramp:\n  hold_s: 30.0\n")
     assert main(["config", str(paths.CONFIG_DIR / "smoke.yaml"), str(over)]) == 0
     out = capsys.readouterr().out.splitlines()
-    assert out[0] == f"# effective config: config/config.yaml (base), then config/smoke.yaml (overlay), then {over} (overlay)"
+    assert out[0] == (f"# effective config: config/config.yaml (base), then config/smoke.yaml (overlay), "
+                      f"then {over} (overlay)")
     assert any(re.match(rf"ramp.hold_s = 30.0 +# {re.escape(str(over))}$", ln) for ln in out)
     assert any(re.match(r"ramp.rate_kmh_per_s = 2.0 +# config/smoke.yaml$", ln) for ln in out)
     assert any(re.match(r"parameters.K_py.value = 5000000.0 +# config/config.yaml$", ln) for ln in out)
@@ -128,7 +131,8 @@ def test_linear_reuses_the_pipelines_model_and_says_so(smoke_linear_dir, monkeyp
     monkeypatch.setattr(paths, "RESULTS", smoke_linear_dir / "results")
     assert main(["linear", "--case", "I", "--creep", "linear"]) == 0
     err = capsys.readouterr().err
-    assert f"using the pipeline's generated linear-creep model in {smoke_linear_dir / 'results/smoke/model/linear'}" in err
+    assert (f"using the pipeline's generated linear-creep model in "
+            f"{smoke_linear_dir / 'results/smoke/model/linear'}") in err
     assert "generating" not in err and "compiling" not in err  # the pipeline's numba cache is warm
 
 

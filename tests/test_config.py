@@ -120,17 +120,22 @@ BAD = [
     # cross-key checks: grids, pairs, names, implied speeds, step orders
     (_set(["expansion", "modes_kmh"], {"start": 760.0, "stop": 240.0, "step": 2.0}),
      "expansion.modes_kmh.stop = 240.0: must exceed expansion.modes_kmh.start = 760.0"),
-    (_set(["expansion", "modes_kmh", "step"], 600.0), "expansion.modes_kmh.step = 600.0: must not exceed the grid's span"),
+    (_set(["expansion", "modes_kmh", "step"], 600.0),
+     "expansion.modes_kmh.step = 600.0: must not exceed the grid's span"),
     (_set(["linear", "rootlocus_kmh", "step"], 1e-3), "linear.rootlocus_kmh.step = 0.001: gives 750001 speeds"),
-    (_set(["expansion", "modes_kmh", "stop"], 700.0), "expansion.modes_kmh = {'start': 240.0, 'stop': 700.0, 'step': 2.0}: "
-                                                      "speeds 240-700 km/h must extend beyond branches.v_range_kmh"),
-    (_set(["orbits", "speed_window_kmh"], [100.0, -200.0]), "orbits.speed_window_kmh = [100.0, -200.0]: must be increasing"),
-    (_set(["orbits", "speed_window_kmh"], [10.0, 100.0]), "orbits.speed_window_kmh = [10.0, 100.0]: must contain the linear "
-                                                         "critical speed"),
+    (_set(["expansion", "modes_kmh", "stop"], 700.0),
+     "expansion.modes_kmh = {'start': 240.0, 'stop': 700.0, 'step': 2.0}: "
+     "speeds 240-700 km/h must extend beyond branches.v_range_kmh"),
+    (_set(["orbits", "speed_window_kmh"], [100.0, -200.0]),
+     "orbits.speed_window_kmh = [100.0, -200.0]: must be increasing"),
+    (_set(["orbits", "speed_window_kmh"], [10.0, 100.0]),
+     "orbits.speed_window_kmh = [10.0, 100.0]: must contain the linear critical speed"),
     (_set(["orbits", "simulation", "offset_kmh"], 150.0), "orbits.simulation.offset_kmh = 150.0: must lie inside "
                                                           "orbits.speed_window_kmh"),
-    (_set(["orbits", "hopf_amplitude_m"], 1e-4), "orbits.hopf_amplitude_m = 0.0001: must lie between orbits.amplitude_min_m"),
-    (_set(["orbits", "continuation", "ds"], 5.0), "orbits.continuation.ds = 5.0: must lie in [orbits.continuation.ds_min, orbits.continuation.ds_max]"),
+    (_set(["orbits", "hopf_amplitude_m"], 1e-4),
+     "orbits.hopf_amplitude_m = 0.0001: must lie between orbits.amplitude_min_m"),
+    (_set(["orbits", "continuation", "ds"], 5.0),
+     "orbits.continuation.ds = 5.0: must lie in [orbits.continuation.ds_min, orbits.continuation.ds_max]"),
     (_set(["branches", "v_range_kmh"], [750.0, 250.0]), "branches.v_range_kmh = [750.0, 250.0]: must be increasing"),
     (_set(["branches", "orders"], [1, 2, 2]), "branches.orders = [1, 2, 2]: must not repeat an item"),
     (_set(["branches", "orders"], [2, 3]), "branches.orders = [2, 3]: must include 1 and 2"),
@@ -145,11 +150,14 @@ BAD = [
     (_set(["simulate", "runs", "v525", "offset_kmh"], -600.0),
      "simulate.runs.v525.offset_kmh = -600.0: speed_kmh + offset = -74.5 km/h must lie in (0, 2000]"),
     (_set(["simulate", "figure04", "run"], "nope"), "simulate.figure04.run = 'nope': not among simulate.runs"),
-    (_set(["simulate", "cycle", "chunk_s"], 500.0), "simulate.cycle.chunk_s = 500.0: must not exceed simulate.cycle.t_max_s"),
+    (_set(["simulate", "cycle", "chunk_s"], 500.0),
+     "simulate.cycle.chunk_s = 500.0: must not exceed simulate.cycle.t_max_s"),
     (_set(["simulate", "dt_s"], 1e-9), "simulate.dt_s = 1e-09: must be >= 1e-05"),
     (_set(["ramp", "v_floor_kmh"], 150.0), "ramp.v_floor_kmh = 150.0: must not exceed the lowest ramp start"),
-    (_set(["calibration", "target_kmh"], 900.0), "calibration.target_kmh = 900.0: must lie inside linear.rootlocus_kmh"),
-    (_set(["expansion", "fig3", "t_end_s"], 0.05), "expansion.fig3.dt_slow_s = 0.1: must not exceed expansion.fig3.t_end_s"),
+    (_set(["calibration", "target_kmh"], 900.0),
+     "calibration.target_kmh = 900.0: must lie inside linear.rootlocus_kmh"),
+    (_set(["expansion", "fig3", "t_end_s"], 0.05),
+     "expansion.fig3.dt_slow_s = 0.1: must not exceed expansion.fig3.t_end_s"),
     (_set(["study", "x", "values"], [0.02, 0.02]), "study.x.values[1] = 0.02: must exceed study.x.values[0] = 0.02"),
     (_set(["study", "x", "values"], [0.02, 1.5]),
      "study.x.values[1] = 1.5: parameters.conicity.value = 1.5: must be < 1 (wheel conicity lambda (1))"),
@@ -158,18 +166,21 @@ BAD = [
     (_set(["study", "x", "key"], "N_0"), "study.x.key = 'N_0': a derived value cannot be varied"),
     (_set(["study", "y", "key"], "conicity"), "study.y.key = 'conicity': must differ from study.x.key"),
     # initial states: kind, keys and names from the DOF table
-    (_set(["simulate", "runs", "v525", "initial"], {"kind": "file"}), "simulate.runs.v525.initial: kind file needs 'path'"),
+    (_set(["simulate", "runs", "v525", "initial"], {"kind": "file"}),
+     "simulate.runs.v525.initial: kind file needs 'path'"),
     (_set(["simulate", "runs", "v525", "initial"], {"kind": "perturb", "y_w13": 1e-3}),
-     "simulate.runs.v525.initial.y_w13 = 0.001: not a state name; allowed: <coordinate>_<body> with y/z/psi/phi/gamma of "
-     "c, t1, t2; y/z/psi/phi of w11, w12, w21, w22 (e.g. y_w11)"),
+     "simulate.runs.v525.initial.y_w13 = 0.001: not a state name; allowed: <coordinate>_<body> with "
+     "y/z/psi/phi/gamma of c, t1, t2; y/z/psi/phi of w11, w12, w21, w22 (e.g. y_w11)"),
     (_set(["simulate", "runs", "v525", "initial"], {"kind": "perturb", "gamma_w11": 1e-3}),
      "simulate.runs.v525.initial.gamma_w11 = 0.001: not a state name"),
     (_set(["simulate", "runs", "v525", "initial"], {"kind": "perturb", "perturb_m": 1e-3}),
      "simulate.runs.v525.initial.perturb_m = 0.001: a key of kind cycle, not of kind perturb"),
     (_set(["simulate", "runs", "hopf", "initial"], {"kind": "cycle", "y_w11": 1e-3}),
      "simulate.runs.hopf.initial.y_w11 = 0.001: a state offset (kind perturb); kind cycle takes perturb_m"),
-    (_set(["simulate", "runs", "hopf", "initial"], {"kind": "jump"}), "simulate.runs.hopf.initial.kind = 'jump': must be one of"),
-    (_set(["simulate", "runs", "hopf", "speed_kmh"], "fast"), "simulate.runs.hopf.speed_kmh = 'fast': must be a number > 0 and <= 2000 or 'hopf'"),
+    (_set(["simulate", "runs", "hopf", "initial"], {"kind": "jump"}),
+     "simulate.runs.hopf.initial.kind = 'jump': must be one of"),
+    (_set(["simulate", "runs", "hopf", "speed_kmh"], "fast"),
+     "simulate.runs.hopf.speed_kmh = 'fast': must be a number > 0 and <= 2000 or 'hopf'"),
     (_set(["parameters", "N_0", "value"], "derivd"), "parameters.N_0.value = 'derivd': must be a number or 'derived'"),
 ]
 
@@ -231,7 +242,8 @@ def test_initial_state_files_are_checked_up_front(cfg, tmp_path):
         "short.npz": (dict(x0=x[:-1]), "array 'x0' has shape (61,); a state is 62 values in the order of "
                                        "railhunt.dofs.STATE_NAMES (y_c, ..., d_phi_w22)"),
         "other_key.npz": (dict(state=x), "no array 'x0' (the file has state; set initial.key)"),
-        "nan.npz": (dict(x0=np.where(np.arange(x.size) == 40, np.nan, x)), f"{dofs.STATE_NAMES[40]} = nan is not finite"),
+        "nan.npz": (dict(x0=np.where(np.arange(x.size) == 40, np.nan, x)),
+                    f"{dofs.STATE_NAMES[40]} = nan is not finite"),
         "text.npz": ("not an npz", "not a readable .npz file"),
         "strings.npz": (dict(x0=np.array(["a"] * dofs.N_STATES)), "holds <U1 values, not numbers"),
         "shuffled.npz": (dict(x0=x, state_names=np.array(dofs.STATE_NAMES[1:] + dofs.STATE_NAMES[:1])),
@@ -312,10 +324,13 @@ def test_an_overlay_cannot_stand_alone():
 def test_broken_yaml_names_file_line_and_column(tmp_path):
     cases = {
         "flow.yaml": ("run: paper\nparameters:\n  m_c: {value: 1\n  K_py: 2\n",
-                      ":4:7: not valid YAML: while parsing a flow mapping (line 3, column 8): did not find expected ',' or '}'"),
-        "tab.yaml": ("run: paper\n\tlinear: 1\n", ":2:1: not valid YAML: while scanning a plain scalar (line 1, column 6): "
-                                                  "found a tab character that violates indentation"),
-        "dup.yaml": ("ramp:\n  hold_s: 1.0\n  hold_s: 2.0\n", ":3:3: not valid YAML: duplicate key 'hold_s' (first given on line 2)"),
+                      ":4:7: not valid YAML: while parsing a flow mapping (line 3, column 8): "
+                      "did not find expected ',' or '}'"),
+        "tab.yaml": ("run: paper\n\tlinear: 1\n",
+                     ":2:1: not valid YAML: while scanning a plain scalar (line 1, column 6): "
+                     "found a tab character that violates indentation"),
+        "dup.yaml": ("ramp:\n  hold_s: 1.0\n  hold_s: 2.0\n",
+                     ":3:3: not valid YAML: duplicate key 'hold_s' (first given on line 2)"),
     }
     for name, (text, message) in cases.items():
         f = tmp_path / name

@@ -76,10 +76,12 @@ def test_method_rows_against_the_exact_orbits():
                              "convergence": {"rows": conv, "auto_fit": None}}
     results["auto_rows"] = [{"width_m": 1e-4, "v_kmh": 340.0, "y_max_m": 0.0095 * 1.02, "stable": True,
                              "max_abs_multiplier": 0.9},
-                            {"width_m": 1e-4, "v_kmh": 320.0, "y_max_m": 0.006, "stable": False, "max_abs_multiplier": 1.2},
+                            {"width_m": 1e-4, "v_kmh": 320.0, "y_max_m": 0.006, "stable": False,
+                             "max_abs_multiplier": 1.2},
                             {"width_m": 1e-4, "v_kmh": 340.0, "y_max_m": 1e-5, "stable": True,  # at the Hopf point:
                              "max_abs_multiplier": 1.0},                                            # no verdict
-                            {"width_m": 3e-5, "v_kmh": 340.0, "y_max_m": 0.02, "stable": True, "max_abs_multiplier": 0.9}]
+                            {"width_m": 3e-5, "v_kmh": 340.0, "y_max_m": 0.02, "stable": True,
+                             "max_abs_multiplier": 0.9}]
     auto = cost.method_rows("I", "linear", cpu, results, rows, [2])[-1]
     assert auto["method"] == "AUTO-07p (w = 1e-04 m)" and auto["cpu_s"] == 7.0
     assert auto["dv_nl_kmh"] == pytest.approx(0.6)

@@ -79,7 +79,8 @@ def test_cant_deficiency_is_carried_by_the_rails(model_linear, vals):
     total = 0.0
     out = np.empty(4)
     for ws in dofs.WHEELSETS:
-        s = np.array([x[dofs.q_index(f"{k}_{ws}")] for k in S.W_LOCAL] + [x[dofs.v_index(f"{k}_{ws}")] for k in S.W_LOCAL])
+        s = np.array([x[dofs.q_index(f"{k}_{ws}")] for k in S.W_LOCAL]
+                     + [x[dofs.v_index(f"{k}_{ws}")] for k in S.W_LOCAL])
         model_linear.module.wheelset_forces(s, c, V, out)
         total += out[0]
     mass = v["m_c"] + 2 * v["m_t"] + 4 * v["m_w"]

@@ -28,7 +28,8 @@ def assert_axes_have_units(fig):
                 continue  # an axis shared with the panel below shows its numbers (and unit) there
             assert UNIT.search(label), f"axis label without a unit: {label!r}"
             # a scale factor or offset printed beside the axis would change what the numbers mean
-            assert axis.get_offset_text().get_text() == "", f"{label!r} has an offset {axis.get_offset_text().get_text()!r}"
+            assert axis.get_offset_text().get_text() == "", \
+                f"{label!r} has an offset {axis.get_offset_text().get_text()!r}"
 
 
 def legend_entries(ax) -> dict:
@@ -56,7 +57,8 @@ def _branch_rows():
     for k, (v, y) in enumerate([(380, 0.0001), (360, 0.003), (340, 0.006), (330, 0.0085), (340, 0.0095),
                                 (380, 0.0102), (420, 0.0106)]):
         rows.append({"v_kmh": float(v), "y_max_m": y, "stable": k >= 3, "branch": 1, "piece": 1,
-                     "point_type": "fold" if k == 3 else "regular", "a1": y, "a2": y / 10, "theta": 0.1 * k, "chart": 0})
+                     "point_type": "fold" if k == 3 else "regular", "a1": y, "a2": y / 10, "theta": 0.1 * k,
+                     "chart": 0})
     for k, (v, y) in enumerate([(400, 0.0098), (345, 0.0099), (340, 0.0100), (345, 0.0101), (400, 0.0103)]):
         rows.append({"v_kmh": float(v), "y_max_m": y, "stable": k >= 2, "branch": 2, "piece": 1,
                      "point_type": "regular", "a1": y, "a2": y / 5, "theta": -0.1 * k, "chart": 0})
@@ -157,7 +159,8 @@ def test_phase_portraits_in_mm_without_offset():
     th = np.linspace(0, 2 * np.pi, 200)
     pan = {"key": "linear", "y": 0.0102 * np.sin(th), "dy": 0.0102 * 9.4 * np.cos(th), "title": "(a) linear creep"}
     fig = phase_portraits([pan, dict(pan, key="heuristic", title="(b) heuristic creep")],
-                          extra={"linear": [{"y": 0.01 * np.sin(th), "dy": 0.094 * np.cos(th), "label": "approximation 2"}]})
+                          extra={"linear": [{"y": 0.01 * np.sin(th), "dy": 0.094 * np.cos(th),
+                                             "label": "approximation 2"}]})
     assert_axes_have_units(fig)
     ax = fig.axes[0]
     assert "(mm)" in ax.get_xlabel() and np.abs(ax.lines[0].get_xdata()).max() == pytest.approx(10.2, rel=1e-3)

@@ -218,7 +218,8 @@ def test_every_published_number_gets_a_row_with_a_cause():
     c = rs["v_cr/I/heuristic"].cause
     assert "alpha = 0.9874" in c and "369.00" in c and "explains 8.00 of the 8.82" in c
     assert "stay below it (360.00 to 374.00, nearest 2.00 away)" in c
-    assert rs["v_cr/II/linear"].identified["median"] == 644.0 and "Fitted by the identification" in rs["v_cr/II/linear"].cause
+    assert rs["v_cr/II/linear"].identified["median"] == 644.0
+    assert "Fitted by the identification" in rs["v_cr/II/linear"].cause
     assert "C_sx" in rs["v_cr/II/linear"].cause and "552.20" in rs["v_cr/II/linear"].cause
     v = rs["v_nl/I/linear"].cause
     assert "312.16" in v and "-13.3 km/h from the expansion" in v and "-54.8 km/h" in v

@@ -106,7 +106,8 @@ def test_root_locus_tracks_branches_without_jumps(hopf_I):
 
 def test_no_crossing_on_the_grid_raises_a_clear_error(model_linear, p_I):
     rl = linear.root_locus(model_linear, p_I, np.arange(100.0, 300.0, 20.0))
-    with pytest.raises(linear.ConvergenceError, match="no oscillatory eigenvalue crosses Re = 0 between 100.0 and 280.0"):
+    with pytest.raises(linear.ConvergenceError,
+                       match="no oscillatory eigenvalue crosses Re = 0 between 100.0 and 280.0"):
         linear.hunting_speed(model_linear, p_I, rl)
 
 

@@ -47,7 +47,8 @@ def test_comparison_rows_pair_published_and_computed(tmp_path):
                                 {"counts": {"paper": 2}, "not_from_paper": {"K_px": (1e7, "zhai")}})
     assert "| linear critical (hunting) speed, Case I, linear creep (km/h) |" in md
     assert "withheld" not in md
-    assert "![Root locus, Case I, linear creep](figures/rootlocus_I_linear.png)" in md and "| `K_px` | 10000000.0 | zhai |" in md
+    assert "![Root locus, Case I, linear creep](figures/rootlocus_I_linear.png)" in md
+    assert "| `K_px` | 10000000.0 | zhai |" in md
 
 
 def test_macro_names_are_letters_only():

@@ -60,7 +60,8 @@ def test_the_budget_is_spent_once_and_named(log):
         time.sleep(0.25)
         w.note("branch hopf, point 13")
         assert w.over() and w.over()
-        with pytest.raises(BudgetExhausted, match=r"budget of 0.2 s \(budget_s.orbits\) reached at: branch hopf, point 13"):
+        with pytest.raises(BudgetExhausted,
+                           match=r"budget of 0.2 s \(budget_s.orbits\) reached at: branch hopf, point 13"):
             w.check()
     warnings = [m for _, m in h.lines if m.startswith("budget of")]
     assert len(warnings) == 1  # said once, where it was reached

@@ -112,8 +112,10 @@ def _bad_overlays(d):
         "reversed_modes.yaml": "expansion:\n  modes_kmh: {start: 470.0, stop: 290.0, step: 5.0}\n",
         "hopf_offset.yaml": "simulate:\n  runs:\n    below20_small: {offset_kmh: -900.0}\n",
         "file_without_path.yaml": "simulate:\n  runs:\n    mine: {speed_kmh: 400.0, initial: {kind: file}}\n",
-        "short_state.yaml": "simulate:\n  runs:\n    mine: {speed_kmh: 400.0, initial: {kind: file, path: short.npz}}\n",
-        "unknown_state.yaml": "simulate:\n  runs:\n    mine: {speed_kmh: 400.0, initial: {kind: perturb, y_w13: 1.0e-3}}\n",
+        "short_state.yaml": "simulate:\n  runs:\n"
+                            "    mine: {speed_kmh: 400.0, initial: {kind: file, path: short.npz}}\n",
+        "unknown_state.yaml": "simulate:\n  runs:\n"
+                              "    mine: {speed_kmh: 400.0, initial: {kind: perturb, y_w13: 1.0e-3}}\n",
     }
     np.savez(d / "short.npz", x0=np.zeros(61))
     for name, t in files.items():

@@ -92,8 +92,8 @@ def ramp(model, p: np.ndarray, lin: Mapping, cfg: Mapping) -> dict:
     from .simulate import Settings, integration_section
     from .simulate.ramp import RampSettings, run_ramp
 
-    out = run_ramp(model, p, float(lin["summary"]["v_cr_kmh"]), Settings.from_config(integration_section(cfg["simulate"])),
-                   RampSettings.from_config(cfg["ramp"]))
+    out = run_ramp(model, p, float(lin["summary"]["v_cr_kmh"]),
+                   Settings.from_config(integration_section(cfg["simulate"])), RampSettings.from_config(cfg["ramp"]))
     return {k: v for k, v in out.items() if not k.startswith("_")}
 
 

@@ -674,13 +674,17 @@ def run(systems, modes, order: int, settings: Settings, flange: float, v_cr: flo
         rs = [r for r in rows if r["branch"] == bid + 1 and r["point_type"] != "failed"]
         ps = [p for p in traced.pieces if p.id == bid]
         branches.append(dict(
-            branch=bid + 1, n_points=len(rs), charts=[p.pivot for p in ps], stop=[p.branch.info.get("stop") for p in ps],
-            v_min_kmh=min(r["v_kmh"] for r in rs) if rs else None, v_max_kmh=max(r["v_kmh"] for r in rs) if rs else None,
-            y_max_min_m=min(r["y_max_m"] for r in rs) if rs else None, y_max_max_m=max(r["y_max_m"] for r in rs) if rs else None,
+            branch=bid + 1, n_points=len(rs), charts=[p.pivot for p in ps],
+            stop=[p.branch.info.get("stop") for p in ps],
+            v_min_kmh=min(r["v_kmh"] for r in rs) if rs else None,
+            v_max_kmh=max(r["v_kmh"] for r in rs) if rs else None,
+            y_max_min_m=min(r["y_max_m"] for r in rs) if rs else None,
+            y_max_max_m=max(r["y_max_m"] for r in rs) if rs else None,
             n_stable=sum(r["stable"] for r in rs),
             n_folds=sum(len(p.branch.specials("fold")) for p in ps),
             kinks=sum(len(p.branch.info.get("kinks", [])) for p in ps),
-            unexplained_stability_changes=[x for p in ps for x in p.branch.info.get("unexplained_stability_changes", [])],
+            unexplained_stability_changes=[x for p in ps
+                                           for x in p.branch.info.get("unexplained_stability_changes", [])],
             unlocated_events=[x for p in ps for x in p.branch.info.get("unlocated_events", [])],
         ))
     status, reason = outcome(an, traced, v_range, flange, watch)

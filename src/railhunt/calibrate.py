@@ -64,4 +64,5 @@ def calibrate(model, cfg: dict, grid_kmh=None) -> Calibration:
     p = p0.copy()
     p[P_INDEX["k_creep"]] = k
     h = critical_speed(model, p, grid_kmh, tol_v)
-    return Calibration(k_creep=float(k), v_cr_kmh=h.v_cr_kmh, f_hopf_hz=h.f_hopf_hz, target_kmh=target, evaluations=count[0])
+    return Calibration(k_creep=float(k), v_cr_kmh=h.v_cr_kmh, f_hopf_hz=h.f_hopf_hz, target_kmh=target,
+                       evaluations=count[0])

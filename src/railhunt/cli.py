@@ -122,7 +122,8 @@ def cmd_info(args) -> int:
               + (f"pipeline's generated model: {found}" if found else "no pipeline run has it (the cache is used)"))
     print(f"generated-code cache: {compiled.default_cache_dir()}")
     print(f"config: {args.config or paths.DEFAULT_CONFIG}" + (f" + {', '.join(args.overlay)}" if args.overlay else ""))
-    print(f"run: {cfg['run']}, cases: {', '.join(cfg['analysis']['cases'])}, creep laws: {', '.join(cfg['analysis']['creep_laws'])}")
+    print(f"run: {cfg['run']}, cases: {', '.join(cfg['analysis']['cases'])}, "
+          f"creep laws: {', '.join(cfg['analysis']['creep_laws'])}")
     if args.full:
         print(json.dumps(cfg, indent=2, default=str))
     return 0
@@ -138,7 +139,8 @@ def cmd_config(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="railhunt", description="Nonlinear hunting of a 31-DOF dual-bogie railway vehicle.")
+    ap = argparse.ArgumentParser(prog="railhunt",
+                                 description="Nonlinear hunting of a 31-DOF dual-bogie railway vehicle.")
     ap.add_argument("--version", action="version", version=f"railhunt {__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
 
@@ -162,7 +164,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("config", help="the effective config of `snakemake --configfile FILES...` and the file each "
                                       "value came from (broken YAML: file, line and column)")
     p.add_argument("files", nargs="*", help="config files in the order given to snakemake --configfile: overlays "
-                                            "on config/config.yaml; one with `complete: true` replaces what precedes it")
+                                            "on config/config.yaml; one with `complete: true` replaces what "
+                                            "precedes it")
     p.add_argument("--overlaid", action="store_true", help="only the values not from a whole config or the schema")
     p.add_argument("--no-base", action="store_true", help="without config/config.yaml (snakemake "
                                                           "--replace-workflow-config): the first file must be whole")

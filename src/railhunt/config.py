@@ -376,7 +376,8 @@ def _errors(instance, sub: dict, at: tuple) -> list[tuple]:
             # alternatives of one value (a number or "hopf"): say them all
             words = " or ".join(_words(alt) for alt in best.validator_value)
             desc = _schema_at(_schema(), list(path))[1]
-            msg = f"config error: {fmt_path(path)} = {best.instance!r}: must be {words}" + (f" ({desc})" if desc else "")
+            msg = (f"config error: {fmt_path(path)} = {best.instance!r}: must be {words}"
+                   + (f" ({desc})" if desc else ""))
         else:
             if best.context:  # the deepest error is the most specific one for anyOf/oneOf failures of objects
                 best = max(best.context, key=lambda e: len(e.absolute_path))
@@ -490,7 +491,8 @@ def _check_increasing(cfg: dict, key: str) -> None:
     vals = _get(cfg, key)
     for i in range(1, len(vals)):
         if not vals[i] > vals[i - 1]:
-            raise _err(f"{key}[{i}]", vals[i], f"must exceed {key}[{i - 1}] = {vals[i - 1]!r} (values strictly increasing)")
+            raise _err(f"{key}[{i}]", vals[i],
+                       f"must exceed {key}[{i - 1}] = {vals[i - 1]!r} (values strictly increasing)")
 
 
 def _check_names(cfg: dict) -> None:
@@ -575,7 +577,8 @@ def _check_speeds(cfg: dict) -> None:
         raise _err("orbits.simulation.offset_kmh", off, f"must lie inside orbits.speed_window_kmh = {[lo, hi]!r}")
     if v_lo + off < 0:
         raise _err("orbits.simulation.offset_kmh", off, f"v_cr + offset must be a speed for every v_cr on "
-                                                        f"linear.rootlocus_kmh (from {v_lo:g} km/h): allowed >= {-v_lo:g}")
+                                                        f"linear.rootlocus_kmh (from {v_lo:g} km/h): "
+                                                        f"allowed >= {-v_lo:g}")
     r = cfg["ramp"]
     if r["v_floor_kmh"] > v_lo + r["start_above_kmh"]:
         raise _err("ramp.v_floor_kmh", r["v_floor_kmh"],
@@ -589,8 +592,8 @@ def _check_speeds(cfg: dict) -> None:
                    "(finite differences in speed)")
     step = cfg["validate"]["sample_step_kmh"]
     if sample_speeds((blo, bhi), step).size == 0:
-        raise _err("validate.sample_step_kmh", step, f"no multiple of it lies in branches.v_range_kmh = {[blo, bhi]!r}: "
-                                                     "no branch point would be checked")
+        raise _err("validate.sample_step_kmh", step, f"no multiple of it lies in branches.v_range_kmh = "
+                                                     f"{[blo, bhi]!r}: no branch point would be checked")
     t1 = cfg["validate"]["table1"]
     plo, phi = t1["paper_range_kmh"]
     for i, v in enumerate(t1["speeds_kmh"]):
@@ -616,7 +619,8 @@ def _check_steps(cfg: dict) -> None:
                    f"orbits.amplitude_max_m = {o['amplitude_max_m']!r}")
     cyc = cfg["simulate"]["cycle"]
     if cyc["chunk_s"] > cyc["t_max_s"]:
-        raise _err("simulate.cycle.chunk_s", cyc["chunk_s"], f"must not exceed simulate.cycle.t_max_s = {cyc['t_max_s']!r}")
+        raise _err("simulate.cycle.chunk_s", cyc["chunk_s"],
+                   f"must not exceed simulate.cycle.t_max_s = {cyc['t_max_s']!r}")
     f3 = cfg["expansion"]["fig3"]
     for k in ("dt_s", "dt_slow_s"):
         if f3[k] > f3["t_end_s"]:
@@ -645,7 +649,8 @@ def _check_crosscheck(cfg: dict) -> None:
     par = cfg.get("parameters", {})
     fw, dl = (par.get(k, {}).get("value") for k in ("flange_width", "delta"))
     if isinstance(fw, (int, float)) and isinstance(dl, (int, float)) and not fw < dl:
-        raise _err("parameters.flange_width.value", fw, f"must be < delta = {dl!r} (the two flanges' blends would overlap)")
+        raise _err("parameters.flange_width.value", fw,
+                   f"must be < delta = {dl!r} (the two flanges' blends would overlap)")
     cc = cfg.get("crosscheck")
     if not cc:
         return
@@ -653,7 +658,8 @@ def _check_crosscheck(cfg: dict) -> None:
         if case not in cfg.get("cases", {}):
             raise _err("crosscheck.combinations", case, "not a case defined under 'cases'")
     if not any(math.isclose(cc["compare_width_m"], w, rel_tol=1e-9) for w in cc["widths_m"]):
-        raise _err("crosscheck.compare_width_m", cc["compare_width_m"], f"not among crosscheck.widths_m = {cc['widths_m']!r}")
+        raise _err("crosscheck.compare_width_m", cc["compare_width_m"],
+                   f"not among crosscheck.widths_m = {cc['widths_m']!r}")
     if isinstance(dl, (int, float)) and max(cc["widths_m"]) >= dl:
         raise _err("crosscheck.widths_m", cc["widths_m"], f"every width must be < delta = {dl!r}")
     lo, hi = cc["speed_window_kmh"]

@@ -250,10 +250,12 @@ def render_markdown(rows: list[dict], shared: dict) -> list[str]:
     L = ["## Cost beside accuracy", "",
          "CPU time of the stage processes that give each method's number (s, from start of the interpreter to "
          "the written result, imports and loading or compiling the numba code included; the model and linear "
-         "stages, shared by every method, are listed below), and the method's error against the exact periodic orbits: v_nl - v_nl(exact) in km/h, and the median and "
+         "stages, shared by every method, are listed below), and the method's error against the exact periodic "
+         "orbits: v_nl - v_nl(exact) in km/h, and the median and "
          "largest relative error of y_max (n compared cycles). Order k includes the tracking of the principal "
          "modes; bisection includes the ramp that brackets it.", "",
-         "| case | creep | method | CPU (s) | v_nl (km/h) | v_nl error (km/h) | y_max error median | y_max error max | n |",
+         "| case | creep | method | CPU (s) | v_nl (km/h) | v_nl error (km/h) | y_max error median | "
+         "y_max error max | n |",
          "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         ref = r.get("reference")
@@ -303,7 +305,8 @@ def render_tex(rows: list[dict]) -> str:
                     f"{_tex_pct(r['y_err_max'])}") + "\\\\")
     L += ["\\bottomrule\\end{tabular}"]
     if any(r["method"].startswith("AUTO") for r in rows):
-        L += ["\\par\\smallskip\\parbox{\\linewidth}{\\footnotesize " + AUTO_NOTE.replace("w -> 0", "$w \\to 0$").replace("v_nl", "$v_{nl}$") + "}"]
+        L += ["\\par\\smallskip\\parbox{\\linewidth}{\\footnotesize "
+              + AUTO_NOTE.replace("w -> 0", "$w \\to 0$").replace("v_nl", "$v_{nl}$") + "}"]
     L += ["\\end{table}"]
     return "\n".join(L) + "\n"
 

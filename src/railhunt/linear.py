@@ -112,7 +112,8 @@ def eigen(A: np.ndarray, cluster_tol: float = 1e-6) -> Eigen:
     Left eigenvectors from LAPACK satisfy ``vl^H A = lam vl^H``, so ``chi = conj(vl)``
     satisfies ``chi^T A = lam chi^T``; each ``chi_j`` is scaled so ``chi_j^T phi_j = 1``.
     Distinct eigenvalues make ``chi_i^T phi_j = 0`` for ``i != j`` automatically; clusters of
-    eigenvalues equal to ``cluster_tol`` (relative) are biorthonormalised as blocks. Each right vector is first scaled to unit length with its largest component real.
+    eigenvalues equal to ``cluster_tol`` (relative) are biorthonormalised as blocks. Each right vector is
+    first scaled to unit length with its largest component real.
     """
     lam, vl, vr = scipy.linalg.eig(A, left=True, right=True)
     order = np.lexsort((-lam.imag, -lam.real))

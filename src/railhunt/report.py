@@ -218,14 +218,17 @@ def render_nonlinear(rows: list[dict]) -> list[str]:
          "limit); orbits: the fold of the exact periodic orbits of the full 62-state model. Last column: the second "
          "approximation minus the exact fold. `-`: that method was not run (order 3 outside its overlay) or found "
          "no fold in its speed window (the stage's JSON says which).", "",
-         "| case | creep | v_cr | order 1 | order 2 | order 3 | ramp (half rate: change) | bisection | orbits | order 2 - orbits |",
+         "| case | creep | v_cr | order 1 | order 2 | order 3 | ramp (half rate: change) | bisection | orbits | "
+         "order 2 - orbits |",
          "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        d = r["order2_kmh"] - r["orbits_kmh"] if is_finite_number(r["order2_kmh"]) and is_finite_number(r["orbits_kmh"]) else None
+        d = (r["order2_kmh"] - r["orbits_kmh"]
+             if is_finite_number(r["order2_kmh"]) and is_finite_number(r["orbits_kmh"]) else None)
         half = -r["ramp_halving_diff_kmh"] if is_finite_number(r["ramp_halving_diff_kmh"]) else None
-        L.append(f"| {r['case']} | {r['creep']} | {_num(r['v_cr_kmh'])} | {_num(r['order1_kmh'])} | {_num(r['order2_kmh'])} | "
-                 f"{_num(r['order3_kmh'])} | {_num(r['ramp_kmh'])} ({_num(half, '{:+.2f}')}) | "
-                 f"{_num(r['bisect_kmh'])} | {_num(r['orbits_kmh'], '{:.3f}')} | {_num(d, '{:+.2f}')} |")
+        L.append(f"| {r['case']} | {r['creep']} | {_num(r['v_cr_kmh'])} | {_num(r['order1_kmh'])} | "
+                 f"{_num(r['order2_kmh'])} | {_num(r['order3_kmh'])} | {_num(r['ramp_kmh'])} "
+                 f"({_num(half, '{:+.2f}')}) | {_num(r['bisect_kmh'])} | {_num(r['orbits_kmh'], '{:.3f}')} | "
+                 f"{_num(d, '{:+.2f}')} |")
     return L
 
 
@@ -255,8 +258,8 @@ def render_branches(results: dict) -> list[str]:
         co = b.get("coexisting_below_v_cr") or {}
         hopf = "; ".join(f"{h['kind']} {h['v_kmh']:.2f} km/h: {h.get('criticality')}" for h in b.get("hopf_points", []))
         lab = ", ".join(f"{k} {v['v_kmh']:.1f}" for k, v in sorted(b.get("labels", {}).items()) if k != "A")
-        L.append(f"| {case} | {creep} | {b.get('n_branches')} | {co.get('total')} ({co.get('stable')} / {co.get('unstable')}) "
-                 f"| {hopf} | {lab} |")
+        L.append(f"| {case} | {creep} | {b.get('n_branches')} | {co.get('total')} "
+                 f"({co.get('stable')} / {co.get('unstable')}) | {hopf} | {lab} |")
     return L
 
 
@@ -264,7 +267,8 @@ def render_series(results: dict) -> list[str]:
     L = ["## Where the expansion stops being asymptotic", "",
          "Median ratio of the size of each order's contribution to the amplitude rates to the previous order's, on "
          "the branch points of the second approximation (`series` of bifurcation_order2.json).", "",
-         "| case | creep | order 2 / order 1 (no contact) | order 2 / order 1 (flange contact) | order 3 / order 2 (flange contact) |",
+         "| case | creep | order 2 / order 1 (no contact) | order 2 / order 1 (flange contact) | "
+         "order 3 / order 2 (flange contact) |",
          "|---|---|---|---|---|"]
     for case, creep, s in _per_case(results, "bifurcation_order2", "series"):
         L.append(f"| {case} | {creep} | {_num(_g(s, 'order2_over_order1', 'median_without_contact'), '{:.3f}')} | "
@@ -277,10 +281,11 @@ def render_validation(results: dict) -> list[str]:
     L = ["## Predicted stability against direct integration", "",
          "Each branch point of the second approximation at the sampled speeds is reconstructed (Eq. 36a) and used as "
          "the initial state of a direct integration of the full model. Nearest-state criterion: the motion stays when "
-         "its final first-harmonic modal amplitudes are nearer to the start than to any other predicted steady state at "
-         "that speed or to the equilibrium; amplitude criterion: its wheelset amplitudes end within `stay_tol_rel` of "
-         "the start's.", "",
-         "| case | creep | points | held (nearest state) | stable held | unstable held | indistinguishable | held (amplitude criterion) |",
+         "its final first-harmonic modal amplitudes are nearer to the start than to any other predicted steady "
+         "state at that speed or to the equilibrium; amplitude criterion: its wheelset amplitudes end within "
+         "`stay_tol_rel` of the start's.", "",
+         "| case | creep | points | held (nearest state) | stable held | unstable held | indistinguishable | "
+         "held (amplitude criterion) |",
          "|---|---|---|---|---|---|---|---|"]
     for case, creep, s in _per_case(results, "validation", "stability"):
         L.append(f"| {case} | {creep} | {s['n_points']} | {_num(s['fraction_held'], '{:.0%}')} | "
@@ -293,18 +298,20 @@ def render_table1(rows: list[dict] | None) -> list[str]:
     if not rows:
         return []
     L = ["## Table 1: maximum lateral displacement, Case II, heuristic creep", "",
-         "Every stable cycle of the first and second approximations at the paper's speeds and at the speeds that sit at "
-         "the same relative place between our nonlinear and linear critical speeds; direct integration started on the "
-         "second-order (else first-order) reconstruction. Errors relative to the direct integration.", "",
-         "| speed | v (km/h) | cycle | direct integration (mm) | first approx. (mm) | error | second approx. (mm) | error |",
+         "Every stable cycle of the first and second approximations at the paper's speeds and at the speeds that "
+         "sit at the same relative place between our nonlinear and linear critical speeds; direct integration "
+         "started on the second-order (else first-order) reconstruction. Errors relative to the direct "
+         "integration.", "",
+         "| speed | v (km/h) | cycle | direct integration (mm) | first approx. (mm) | error | second approx. (mm) | "
+         "error |",
          "|---|---|---|---|---|---|---|---|"]
 
     mm = lambda v: _mm(v, "-")  # noqa: E731
     pct = lambda v, note: _pct(v, "{:+.1f} %", note or "-")  # noqa: E731
     for r in rows:
-        L.append(f"| {r['speed']} | {float(r['v_kmh']):.2f} | {r['cycle']} | {mm(r['y_max_sim_m'])} ({r['sim_status']}) | "
-                 f"{mm(r['y_max_first_m'])} | {pct(r['err_first_pct'], r.get('note_first'))} | {mm(r['y_max_second_m'])} | "
-                 f"{pct(r['err_second_pct'], r.get('note_second'))} |")
+        L.append(f"| {r['speed']} | {float(r['v_kmh']):.2f} | {r['cycle']} | {mm(r['y_max_sim_m'])} "
+                 f"({r['sim_status']}) | {mm(r['y_max_first_m'])} | {pct(r['err_first_pct'], r.get('note_first'))} | "
+                 f"{mm(r['y_max_second_m'])} | {pct(r['err_second_pct'], r.get('note_second'))} |")
     return L
 
 
@@ -374,22 +381,24 @@ def findings(results: dict, sens: dict | None, parameters: dict | None = None, n
     sat = ((sens or {}).get("saturation_at_rest") or {}).get("I")
     if sat and is_finite_number(lin.get(("I", "heuristic"))) and is_finite_number(lin.get(("I", "linear"))):
         a, eq = sat["alpha"], sat["v_cr_linear_scaled_kmh"]
-        out.append(f"Case I with heuristic creep hunts at {lin[('I', 'heuristic')]:.2f} km/h against the paper's 376: at "
-                   f"rest the spin creep of the coned wheels already saturates the creep forces (alpha = {a:.4f}, every "
-                   f"creep coefficient {100 * (1 - a):.2f} % lower); linear creep with k_creep * alpha hunts at "
-                   f"{eq:.2f} km/h, so the saturation at rest accounts for {lin[('I', 'linear')] - eq:.2f} of the "
-                   f"{lin[('I', 'linear')] - lin[('I', 'heuristic')]:.2f} km/h between the two laws.")
+        out.append(f"Case I with heuristic creep hunts at {lin[('I', 'heuristic')]:.2f} km/h against the paper's "
+                   "376: at rest the spin creep of the coned wheels already saturates the creep forces "
+                   f"(alpha = {a:.4f}, every creep coefficient {100 * (1 - a):.2f} % lower); linear creep with "
+                   f"k_creep * alpha hunts at {eq:.2f} km/h, so the saturation at rest accounts for "
+                   f"{lin[('I', 'linear')] - eq:.2f} of the {lin[('I', 'linear')] - lin[('I', 'heuristic')]:.2f} km/h "
+                   "between the two laws.")
     if sens and len(sens["base"]) >= 2:
         base = sens["base"]
         for c in base:
             sw = [s for s in sens["swapped"] if s["case"] == c and is_finite_number(s["change_kmh"])]
             if sw:
                 top = max(sw, key=lambda s: abs(s["change_kmh"]))
-                out.append(f"Case {c}: v_cr = {base[c]:.2f} km/h; of the case dampings, {top['key']} moves it most: set "
-                           f"to case {top['from_case']}'s {top['value']:.0f} N s/m it becomes {top['v_cr_kmh']:.2f} km/h "
-                           f"({top['change_kmh']:+.1f}).")
+                out.append(f"Case {c}: v_cr = {base[c]:.2f} km/h; of the case dampings, {top['key']} moves it most: "
+                           f"set to case {top['from_case']}'s {top['value']:.0f} N s/m it becomes "
+                           f"{top['v_cr_kmh']:.2f} km/h ({top['change_kmh']:+.1f}).")
     nl = nonlinear_speeds(results) if nl is None else nl
-    d_ob = [r["bisect_kmh"] - r["orbits_kmh"] for r in nl if is_finite_number(r["bisect_kmh"]) and is_finite_number(r["orbits_kmh"])]
+    d_ob = [r["bisect_kmh"] - r["orbits_kmh"] for r in nl
+            if is_finite_number(r["bisect_kmh"]) and is_finite_number(r["orbits_kmh"])]
     if d_ob:
         out.append(f"The exact orbit folds and the constant-speed bisection of direct integration agree to within "
                    f"{max(map(abs, d_ob)):.2f} km/h in all {len(d_ob)} case/creep combinations.")
@@ -415,8 +424,9 @@ def findings(results: dict, sens: dict | None, parameters: dict | None = None, n
     ser = [s for s in ser if is_finite_number(s[2])]
     if ser:
         out.append("On flange-contact branches the second-order correction of the amplitude rates is "
-                   f"{min(s[2] for s in ser):.0%}-{max(s[2] for s in ser):.0%} of the first-order one (median), against "
-                   f"{min(s[3] for s in ser if is_finite_number(s[3])):.1%}-{max(s[3] for s in ser if is_finite_number(s[3])):.1%} "
+                   f"{min(s[2] for s in ser):.0%}-{max(s[2] for s in ser):.0%} of the first-order one (median), "
+                   f"against {min(s[3] for s in ser if is_finite_number(s[3])):.1%}-"
+                   f"{max(s[3] for s in ser if is_finite_number(s[3])):.1%} "
                    "without contact: the expansion is not asymptotic in flange contact, where the stiff flange "
                    + (f"(K_ry = {float(parameters['K_ry']['value']) / 1e6:.3g} MN/m) " if parameters else "")
                    + "dominates.")
@@ -425,7 +435,7 @@ def findings(results: dict, sens: dict | None, parameters: dict | None = None, n
     if paper_rows:
         e2 = [float(r["err_second_pct"]) for r in paper_rows if r["err_second_pct"] not in ("", None)]
         n1 = sum(r["y_max_first_m"] in ("", None) for r in paper_rows)
-        out.append(f"Table 1 (Case II, heuristic creep) at 525.5 and 550 km/h: {len(paper_rows)} stable cycles; the first "
-                   f"approximation finds {len(paper_rows) - n1} of them, the second all, with errors "
+        out.append(f"Table 1 (Case II, heuristic creep) at 525.5 and 550 km/h: {len(paper_rows)} stable cycles; "
+                   f"the first approximation finds {len(paper_rows) - n1} of them, the second all, with errors "
                    + (f"{min(e2):+.1f} to {max(e2):+.1f} %" if e2 else "-") + " against direct integration.")
     return out

@@ -17,7 +17,8 @@ MAX_PRINT_LINE = 79
 _CHECKS = (
     (re.compile(r"^! (.*)"), "LaTeX error: {0}"),
     (re.compile(r"LaTeX Warning: Reference `([^']*)' on page \S+ undefined"), "undefined reference {0}"),
-    (re.compile(r"(?:LaTeX|Package natbib) Warning: Citation `([^']*)' on page \S+ undefined"), "undefined citation {0}"),
+    (re.compile(r"(?:LaTeX|Package natbib) Warning: Citation `([^']*)' on page \S+ undefined"),
+     "undefined citation {0}"),
     (re.compile(r"LaTeX Warning: Float too large for page by ([0-9.]+pt)"), "float too large for the page by {0}"),
     (re.compile(r"LaTeX Warning: There were undefined references"), "undefined references"),
 )

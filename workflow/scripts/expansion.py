@@ -24,7 +24,8 @@ with stage_log(sm.log[0], "expansion", case=case, creep=creep, param_hash=ph, se
     v_cr = float(lin["v_cr_kmh"])
     watch.note("deriving the equations of the expansion (sympy)")
     log.info("derived equations:\n%s", stage.symbolic_report(3))
-    watch.note(f"tracking the principal pairs from {v_cr:.2f} km/h over {grid.size} speeds ({grid[0]:g}-{grid[-1]:g} km/h)")
+    watch.note(f"tracking the principal pairs from {v_cr:.2f} km/h over {grid.size} speeds "
+               f"({grid[0]:g}-{grid[-1]:g} km/h)")
     with clock.phase("modes"):  # what the branches need; the checks below are not (cost module)
         table = stage.modes_table(model, p, v_cr, lin["phi"], grid, st["track_step_kmh"])
     log.info("tracked principal pairs on %d speeds, smallest MAC between steps %.4f", grid.size, table["mac"].min())

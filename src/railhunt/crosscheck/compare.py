@@ -151,7 +151,8 @@ def _pieces(n: int, splits) -> list[tuple[int, int]]:
 
 
 def match_point(rh: dict, v_kmh: float, period_s: float, steps) -> tuple | None:
-    """railhunt's cycle matching an AUTO point: the candidate of :func:`periods_at_speed` on ``steps`` nearest in period."""
+    """railhunt's cycle matching an AUTO point: the candidate of :func:`periods_at_speed` on ``steps`` nearest in
+    period."""
     cands = periods_at_speed(rh, v_kmh, steps=steps)
     return min(cands, key=lambda c: abs(c[0] - period_s)) if cands else None
 
@@ -354,7 +355,8 @@ def summarize(case: str, creep: str, linear: dict, orbits: dict, jobs: list[dict
         # the fold's speed and its period apart: at a flat-bottomed fold the period locates the fold along the
         # curve, which the speed hardly does (docs/crosscheck.md, findings)
         speeds_ok = bool(pairs) and all(
-            p["auto"] is not None and abs(p["diff_kmh"]) <= tol["fold_kmh"] and p["auto"]["turn"] == p["railhunt"]["turn"]
+            p["auto"] is not None and abs(p["diff_kmh"]) <= tol["fold_kmh"]
+            and p["auto"]["turn"] == p["railhunt"]["turn"]
             for p in pairs) and all(e["on_neutral_family"] for e in w["folds"]["auto_only"])
         checks.append({"item": f"fold speeds, same width {w['width_m']:.0e} m (AUTO - railhunt)", "unit": "km/h",
                        "value": max((p.get("diff_kmh") or 0.0 for p in pairs), key=abs, default=None),

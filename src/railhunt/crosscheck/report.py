@@ -71,9 +71,9 @@ def markdown_section(results: dict, level: int = 2) -> list[str]:
           "Lowest fold of cycles of each tool; the period difference is the largest over every AUTO point, "
           "against railhunt's cycle at the same speed; stability compares AUTO's Floquet verdict with railhunt's "
           "at every AUTO point away from a stability change and off railhunt's neutral family.", "",
-          "| case | creep | width (m) | fold AUTO (km/h) | fold railhunt (km/h) | difference (km/h) | period at the fold "
-          "(rel.) | periods along the branch (rel., points) | stability (points, disagreeing) | AUTO restarts | "
-          "within tolerance |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+          "| case | creep | width (m) | fold AUTO (km/h) | fold railhunt (km/h) | difference (km/h) | "
+          "period at the fold (rel.) | periods along the branch (rel., points) | stability (points, disagreeing) | "
+          "AUTO restarts | within tolerance |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for (c, k), cc in results.items():
         for w in cc["widths"]:
             p = _lowest_pair(w)
@@ -90,8 +90,9 @@ def markdown_section(results: dict, level: int = 2) -> list[str]:
           "railhunt's fold of the exact (unsmoothed) dead band from the `orbits` stage on the same branch (the one "
           "from the critical Hopf point); the last column is the exact v_nl, the lowest fold of every branch, "
           "with its branch where that is another one.", "",
-          "| case | creep | " + " | ".join(f"w = {w:.0e} m" for w in ws) + " | limit (exponent q) | exact, same branch | "
-          "limit - exact (km/h) | exact v_nl |", "|---|---|" + "---|" * len(ws) + "---|---|---|---|"]
+          "| case | creep | " + " | ".join(f"w = {w:.0e} m" for w in ws) + " | limit (exponent q) | "
+          "exact, same branch | limit - exact (km/h) | exact v_nl |",
+          "|---|---|" + "---|" * len(ws) + "---|---|---|---|"]
     for (c, k), cc in results.items():
         cv = cc["convergence"]
         byw = {r["width_m"]: r for r in cv["rows"]}
@@ -144,10 +145,10 @@ def article_tex(results: dict) -> str:
         return head + ("This run does not include the cross-check against AUTO-07p: run the target "
                        "\\texttt{crosscheck}, then set \\texttt{crosscheck.report} to true.\n")
     return head + ("\\begin{table}[htbp]\\centering\\small\n" + tex_table(results)
-                   + "\\caption{railhunt against AUTO-07p on the same smoothed model: Hopf speed (AUTO minus the linear "
-                   "stage), the lowest fold of cycles of both tools at the compared smoothing width $w$, AUTO's fold "
-                   "extrapolated to $w \\to 0$ and railhunt's exact fold ($w = 0$) on the same branch, the one from "
-                   "the critical Hopf point (the exact $v_{nl}$ can lie on another branch: report.md).}"
+                   + "\\caption{railhunt against AUTO-07p on the same smoothed model: Hopf speed (AUTO minus the "
+                   "linear stage), the lowest fold of cycles of both tools at the compared smoothing width $w$, "
+                   "AUTO's fold extrapolated to $w \\to 0$ and railhunt's exact fold ($w = 0$) on the same branch, "
+                   "the one from the critical Hopf point (the exact $v_{nl}$ can lie on another branch: report.md).}"
                    "\\label{tab:crosscheck}\n"
                    "\\end{table}\n")
 

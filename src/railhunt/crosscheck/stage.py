@@ -121,7 +121,8 @@ def railhunt_at(rh: dict, rows: dict, plan: list[dict], tol: float, neutral_tol:
             except (sh.ShootingError, np.linalg.LinAlgError):
                 continue
             out["period_s"][i] = cyc.T
-            out["stability"][i] = "stable" if mu < 1 - neutral_tol else ("unstable" if mu > 1 + neutral_tol else "neutral")
+            out["stability"][i] = ("stable" if mu < 1 - neutral_tol
+                                   else ("unstable" if mu > 1 + neutral_tol else "neutral"))
     return out
 
 

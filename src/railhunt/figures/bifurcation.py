@@ -102,7 +102,8 @@ def bifurcation_axes(ax, rows: list[dict], summary: dict, title: str = "", flang
     drawn inside it. ``legend``: its location (None: no legend).
     """
     v_cr = summary["v_cr_kmh"]
-    lo, hi = summary.get("settings", {}).get("v_range_kmh", [min(r["v_kmh"] for r in rows), max(r["v_kmh"] for r in rows)])
+    lo, hi = summary.get("settings", {}).get("v_range_kmh",
+                                             [min(r["v_kmh"] for r in rows), max(r["v_kmh"] for r in rows)])
     ax.plot([lo, v_cr], [0, 0], "k-", lw=1.4)
     ax.plot([v_cr, hi], [0, 0], "k--", lw=1.0)
     branch_lines(ax, rows, "y_max_m", 1e3)

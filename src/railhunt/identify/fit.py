@@ -4,8 +4,9 @@ Fitting m numbers with n > m free parameters has, generically, an (n - m)-dimens
 Each start is therefore driven to a nearby point of that family by scipy's bounded least squares (the ``dogbox``
 trust region, valid for fewer residuals than unknowns: its Gauss-Newton step is the minimum-norm one, so on a
 linear problem it lands on the point of the family nearest the start in one step, where the interior scaling of
-``trf`` creeps towards it), and the set of solutions from many starts samples the family. :func:`distinct` keeps the solutions that are apart; :func:`identifiability` says, per parameter,
-how much of its range the solutions span and how strongly the fitted numbers depend on it.
+``trf`` creeps towards it), and the set of solutions from many starts samples the family. :func:`distinct` keeps
+the solutions that are apart; :func:`identifiability` says, per parameter, how much of its range the solutions
+span and how strongly the fitted numbers depend on it.
 """
 
 from __future__ import annotations

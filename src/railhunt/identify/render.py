@@ -59,8 +59,8 @@ def findings(ident: Mapping, vnl: Mapping[str, Mapping]) -> list[str]:
         verdict = ("two critical speeds do not identify the vehicle" if wide else
                    "every free parameter is pinned to within half its range")
         out.append(f"{n} distinct vehicles inside the physical ranges reproduce both fitted speeds {fitted} to "
-                   f"{ident.get('tol_kmh', 0.01):g} km/h; {len(wide)} of the {len(free)} free parameters span more than "
-                   f"half their range over them ({', '.join(wide) or 'none'}): {verdict}.")
+                   f"{ident.get('tol_kmh', 0.01):g} km/h; {len(wide)} of the {len(free)} free parameters span more "
+                   f"than half their range over them ({', '.join(wide) or 'none'}): {verdict}.")
     for k, p in ident["predictions"].items():
         if p["n"]:
             out.append(f"Predicted, not fitted: {k} = {p['median']:.1f} km/h (median; {p['min']:.1f} to {p['max']:.1f} "
@@ -79,9 +79,10 @@ def markdown(ident: Mapping, vnl: Mapping[str, Mapping], runs: list[str]) -> lis
     L = ["## Which vehicle did the paper compute? The identification", "",
          f"The unprinted parameters ({len(ident['free'])} groups, ranges and sources in `docs/parameters.md`) fitted "
          f"to the paper's two linear-creep critical speeds only ({', '.join(ident['targets'])}); multi-start bounded "
-         f"least squares (scipy's dogbox) from {ident['n_starts']} starts (the baseline and a scrambled Sobol' sequence): "
-         f"{ident['n_converged']} converged, {ident['n_distinct_verified']} distinct solutions confirmed by the linear "
-         f"stage itself (`{ident.get('status')}`{': ' + ident['reason'] if ident.get('reason') else ''}). "
+         f"least squares (scipy's dogbox) from {ident['n_starts']} starts (the baseline and a scrambled Sobol' "
+         f"sequence): {ident['n_converged']} converged, {ident['n_distinct_verified']} distinct solutions "
+         "confirmed by the linear stage itself "
+         f"(`{ident.get('status')}`{': ' + ident['reason'] if ident.get('reason') else ''}). "
          + (f"The runs {', '.join(runs)} are the solution nearest the textbook baseline, then the most different "
             "ones; each went through the whole pipeline (`config/identified/<run>.yaml`)." if runs else
             "No frozen solution is run through the pipeline here (`identify.runs` is empty)."), ""]

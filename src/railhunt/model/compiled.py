@@ -4,8 +4,9 @@ Generated modules are cached by the model hash (:func:`codegen.model_hash`): a
 change of the model source regenerates them; a parameter edit does not. The
 cache directory is ``$RAILHUNT_CACHE`` or ``~/.cache/railhunt``. The pipeline's
 ``model`` stage installs a copy into ``results/<run>/model/<creep>/`` (:func:`install`: from the cache,
-with its warm numba cache, when the cache holds the model hash) and later stages load from there. A model variant (:class:`.options.ModelOptions`) is
-recorded in the manifest, so a stage loads whatever variant its model stage built.
+with its warm numba cache, when the cache holds the model hash) and later stages load from there. A model
+variant (:class:`.options.ModelOptions`) is recorded in the manifest, so a stage loads whatever variant its
+model stage built.
 """
 
 from __future__ import annotations
@@ -151,8 +152,8 @@ def _import(path: Path, name: str) -> ModuleType:
 
 def pipeline_model_dir(creep: str, results: Path | str, options: ModelOptions | dict | None = None) -> Path | None:
     """The model stage's output of any run under ``results`` (``<run>/model/<creep>/`` or a variant's
-    ``<run>/variants/model/<key>/<creep>/``) with the current model hash of the variant ``options``, or None. Its numba cache is warm, so
-    loading from there skips generation and compilation."""
+    ``<run>/variants/model/<key>/<creep>/``) with the current model hash of the variant ``options``, or None.
+    Its numba cache is warm, so loading from there skips generation and compilation."""
     mh = codegen.model_hash(creep, as_options(options))
     found = [*Path(results).glob(f"*/model/{creep}/{MANIFEST_FILE}"),
              *Path(results).glob(f"*/variants/model/*/{creep}/{MANIFEST_FILE}")]
@@ -161,7 +162,8 @@ def pipeline_model_dir(creep: str, results: Path | str, options: ModelOptions | 
             manifest = json.loads(m.read_text())
         except (OSError, ValueError):
             continue
-        if manifest.get("model_hash") == mh and manifest.get("creep") == creep and (m.parent / manifest["module"]).exists():
+        if (manifest.get("model_hash") == mh and manifest.get("creep") == creep
+                and (m.parent / manifest["module"]).exists()):
             return m.parent
     return None
 

@@ -99,8 +99,8 @@ def lever_arms(options: ModelOptions = DEFAULT) -> list[str]:
         point = "(" + ", ".join(_txt(sp.simplify(c)) for c in pa) + ")"
         if pb != pa:
             point += " on A; (" + ", ".join(_txt(sp.simplify(c)) for c in pb) + ") on B"
-        L.append(f"| `{el.name}` | `{el.coef}` x {el.count} | {AXES[el.axis]} | {el.body_a} - {el.body_b} | `{point}` | "
-                 f"`{_lin(ua)}` | `{_lin(ub)}` | `{_txt(ci)}` |")
+        L.append(f"| `{el.name}` | `{el.coef}` x {el.count} | {AXES[el.axis]} | {el.body_a} - {el.body_b} | "
+                 f"`{point}` | `{_lin(ua)}` | `{_lin(ub)}` | `{_txt(ci)}` |")
     return L
 
 
@@ -122,11 +122,13 @@ def preload_terms() -> list[str]:
 #: contact quantities of one wheel, in the paper's order: (key in WheelsetForces.parts, printed name, equation)
 CONTACT = (
     ("r", "r_p", "rolling radius"), ("xi_x", "Vxi_px", "A.26, A.29 (longitudinal creepage times V)"),
-    ("xi_y", "Vxi_py", "A.27, A.30 (lateral creepage times V)"), ("xi_sp", "Vxi_psp", "A.27, A.28 (spin creepage times V)"),
+    ("xi_y", "Vxi_py", "A.27, A.30 (lateral creepage times V)"),
+    ("xi_sp", "Vxi_psp", "A.27, A.28 (spin creepage times V)"),
     ("Fx_star", "F*_px", "A.26, A.29"), ("Fy_star", "F*_py", "A.27, A.30"), ("Mz_star", "M*_pz", "A.28, A.31"),
     ("Fx", "F_px", "A.16, A.21"), ("Fy", "F_py", "A.17, A.22"), ("Fz", "F_pz", "A.18, A.23"),
     ("Mx", "M_px", "A.19, A.24"), ("Mz", "M_pz", "A.20, A.25"), ("Nz", "N_pz", "A.34"), ("Ny", "N_py", "A.35"),
-    ("Rx", "R_px", "A.36, A.39"), ("Ry", "R_py", "A.37, A.40"), ("Rz", "R_pz", "A.38, A.41"), ("beta", "beta_p", "A.33"),
+    ("Rx", "R_px", "A.36, A.39"), ("Ry", "R_py", "A.37, A.40"), ("Rz", "R_pz", "A.38, A.41"),
+    ("beta", "beta_p", "A.33"),
 )
 
 
@@ -139,7 +141,8 @@ def resultants(wf: S.WheelsetForces) -> list[sp.Expr]:
     sym = {(side, key): _part_symbol(side, name) for side in "LR" for key, name, _ in CONTACT}
     a, p = S.ALPHA, S.P
     g = lambda key: [sym[(side, key)] for side in "LR"]  # noqa: E731
-    Fx, Fy, Fz, Mx, Mz, Ny, Nz, Rx, Ry, Rz = (g(k) for k in ("Fx", "Fy", "Fz", "Mx", "Mz", "Ny", "Nz", "Rx", "Ry", "Rz"))
+    Fx, Fy, Fz, Mx, Mz, Ny, Nz, Rx, Ry, Rz = (
+        g(k) for k in ("Fx", "Fy", "Fz", "Mx", "Mz", "Ny", "Nz", "Rx", "Ry", "Rz"))
     out = [
         sum(a * Fy[i] + Ny[i] for i in range(2)) - S.F_T,
         sum(a * Fz[i] + Nz[i] for i in range(2)),

@@ -47,7 +47,8 @@ def integrate_modulation(ex: Expansion, a0, theta0, t_end: float, dt: float, ord
     """(t, a (T, P), theta (T, P)) of the modulation equations from (a0, theta0)."""
     P = ex.sys.n_pairs
     n = int(round(t_end / dt))
-    Y = rk4(modulation_flow(ex, order), np.concatenate([np.asarray(a0, float), np.asarray(theta0, float)]), dt, n, every)
+    Y = rk4(modulation_flow(ex, order), np.concatenate([np.asarray(a0, float), np.asarray(theta0, float)]), dt, n,
+            every)
     t = np.arange(Y.shape[0]) * dt * every
     return t, Y[:, :P], Y[:, P:]
 
@@ -77,7 +78,8 @@ def integrate_amplitudes(ex: Expansion, A0, t_end: float, dt: float, order: int 
         sol = solve_ivp(rhs, (0.0, t[-1]), np.concatenate([A0.real, A0.imag]), method="LSODA", t_eval=t,
                         rtol=rtol, atol=atol)
         if not sol.success:
-            raise FloatingPointError(f"modulation equations: {sol.message} (t = {sol.t[-1] if sol.t.size else 0:.3f} s)")
+            raise FloatingPointError(f"modulation equations: {sol.message} "
+                                     f"(t = {sol.t[-1] if sol.t.size else 0:.3f} s)")
         Y = (sol.y[:P] + 1j * sol.y[P:]).T
     else:
         raise ValueError(f"method must be 'rk4' or 'lsoda', got {method!r}")

@@ -100,7 +100,8 @@ class ModalSystem:
         self.chi = np.asarray(self.chi, dtype=complex)
         n2 = self.lam.size
         if n2 % 2 or self.phi.shape[1] != n2 or self.chi.shape != self.phi.shape:
-            raise ValueError(f"modal system: lam {self.lam.shape}, phi {self.phi.shape}, chi {self.chi.shape} inconsistent")
+            raise ValueError(f"modal system: lam {self.lam.shape}, phi {self.phi.shape}, chi {self.chi.shape} "
+                             "inconsistent")
         for j in range(0, n2, 2):
             if abs(self.lam[j + 1] - np.conj(self.lam[j])) > 1e-9 * abs(self.lam[j]) or np.abs(
                 self.phi[:, j + 1] - np.conj(self.phi[:, j])
@@ -188,7 +189,8 @@ class ModalSystem:
         if ys == 0:
             return np.zeros((X.shape[0], self.n_pairs), dtype=complex)
         h = self.fd_step * max(np.abs(X).max(), ys) / ys
-        d = (np.asarray(self.f_smooth(X + h * Y)) - 2 * np.asarray(self.f_smooth(X)) + np.asarray(self.f_smooth(X - h * Y)))
+        d = (np.asarray(self.f_smooth(X + h * Y)) - 2 * np.asarray(self.f_smooth(X))
+             + np.asarray(self.f_smooth(X - h * Y)))
         return _project(d / h**2, self.chi_sel_T)
 
     # ------------------------------------------------------------------ full f and the reduced ODE (9)

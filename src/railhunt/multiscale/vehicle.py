@@ -172,7 +172,8 @@ class ModeTracker:
                 raise ValueError(f"speed {key:.3f} km/h outside the tracked range "
                                  f"{self.v_ref[0]:.1f}-{self.v_ref[-1]:.1f} km/h")
             i = int(np.argmin(np.abs(self.v_ref - key)))
-            md = modes_at(self.model, self.p, key, self.phi_ref[i][:, [0, 2]], c=self.c, x0=self._x_eq, eq_kw=self.eq_kw)
+            md = modes_at(self.model, self.p, key, self.phi_ref[i][:, [0, 2]], c=self.c, x0=self._x_eq,
+                          eq_kw=self.eq_kw)
             if md.mac < 0.8:
                 raise linear.ConvergenceError(f"principal modes at {key:.3f} km/h do not match the reference at "
                                               f"{self.v_ref[i]:.2f} km/h (MAC {md.mac:.3f})")

@@ -379,7 +379,8 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "", watc
         "period_s": np.array([q.cycle.T for _, q in all_pts]),
         "y_max_m": np.array([q.y_max for _, q in all_pts]),
         "contact_max_m": np.array([q.contacts for _, q in all_pts]),
-        "multipliers": np.array([np.pad(q.floquet.mu[:N_MU], (0, max(0, N_MU - q.floquet.mu.size))) for _, q in all_pts]),
+        "multipliers": np.array([np.pad(q.floquet.mu[:N_MU], (0, max(0, N_MU - q.floquet.mu.size)))
+                                 for _, q in all_pts]),
         "trivial_multiplier": np.array([q.floquet.trivial for _, q in all_pts]),
         "flow_invariance": np.array([q.floquet.invariance for _, q in all_pts]),
         "x0": np.array([q.cycle.x0 for _, q in all_pts]),

@@ -161,6 +161,7 @@ def vehicle_system(model, p, settings: dict, omega: float, label: str = "") -> O
         x_scale=x_scale, T_scale=float(sc["period_s"]), V_scale=V_scale,
         dt_max=float(settings["dt_max_s"]), dV=1e-4 * V_scale, reference=reference,
         rowptr=rowptr, col=col, contact_index=contact, contact_gap=gap, contact_names=dofs.WHEELSETS,
-        events=(ev_idx, ev_lvl, ev_rate.astype(np.int64), ev_act), contact_substeps=int(settings.get("contact_substeps", 1)),
+        events=(ev_idx, ev_lvl, ev_rate.astype(np.int64), ev_act),
+        contact_substeps=int(settings.get("contact_substeps", 1)),
         label=label,
     )

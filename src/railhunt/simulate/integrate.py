@@ -4,8 +4,9 @@ Two integrators take the generated right-hand side of :mod:`railhunt.model`:
 
 * :func:`rk4`: fixed-step classical fourth-order Runge-Kutta (the paper's method,
   Sec. 6.1), compiled end to end with numba (:func:`_rk4_kernel`; no Python call
-  per step; the right-hand side is a first-class function argument). The speed may vary linearly in time, ``V(t) = V0 + a (t - t0)``, for
-  speed ramps; the stage speeds follow the stage times. Non-finite states and
+  per step; the right-hand side is a first-class function argument). The speed may
+  vary linearly in time, ``V(t) = V0 + a (t - t0)``, for speed ramps; the stage
+  speeds follow the stage times. Non-finite states and
   lateral wheelset displacements beyond a physical limit stop the loop inside the
   compiled code; Python then raises :class:`SimulationError`.
 * :func:`adaptive`: ``scipy.integrate.solve_ivp`` (DOP853 or Radau with the

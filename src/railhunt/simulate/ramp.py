@@ -325,8 +325,9 @@ def run_ramp(model, p, v_cr_kmh: float, settings: Settings, rs: RampSettings, *,
         start = run_to_cycle(model, p, v0, x0, settings, c=c, label=label)
         out["start_cycle"], out["_start"] = start.summary(), start
         if start.lost(rs.collapse_amp_m):
-            raise _Outcome("no_large_cycle", f"no large cycle at the ramp start {v0:.2f} km/h (status {start.status}, "
-                                             f"amplitude {start.amp_m['w11']:.3g} m, threshold {rs.collapse_amp_m:g} m)")
+            raise _Outcome("no_large_cycle", f"no large cycle at the ramp start {v0:.2f} km/h "
+                                             f"(status {start.status}, amplitude {start.amp_m['w11']:.3g} m, "
+                                             f"threshold {rs.collapse_amp_m:g} m)")
         log(f"start cycle at {v0:.2f} km/h: amplitude {start.amp_m['w11']:.4g} m, period {start.period_s:.4f} s")
         for rate, key in ((rs.rate_kmh_per_s, "v_nl_kmh"), (rs.rate_kmh_per_s / 2, "v_nl_half_rate_kmh")):
             r = speed_ramp(model, p, start.x_final, v0, rate, settings, rs.collapse_amp_m, rs.v_floor_kmh, c=c,
