@@ -68,7 +68,7 @@ def _key(path) -> tuple[Path, int, int]:
     return path, st.st_mtime_ns, st.st_size
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _scan(path: Path, _mtime_ns: int, _size: int) -> tuple[tuple, tuple]:
     """One parse of ``path``: its import statements as ``(level, module, names)`` (level None for ``import``)
     and its ``__code_files__``. Every Snakemake invocation takes the closure of ~40 scripts over the same ~60

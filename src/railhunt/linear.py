@@ -61,7 +61,7 @@ def equilibrium(model, p, V: float, c=None, tol: float = 1e-12, max_iter: int = 
     x = static_guess(p) if x0 is None else np.array(x0, dtype=float)
     scale = 9.81
     res = np.inf
-    for it in range(max_iter):
+    for _ in range(max_iter):
         F = model.f(x, p, V, c)
         res = np.max(np.abs(F)) / scale
         if not np.isfinite(res):
@@ -112,7 +112,8 @@ def eigen(A: np.ndarray, cluster_tol: float = 1e-6) -> Eigen:
     Left eigenvectors from LAPACK satisfy ``vl^H A = lam vl^H``, so ``chi = conj(vl)``
     satisfies ``chi^T A = lam chi^T``; each ``chi_j`` is scaled so ``chi_j^T phi_j = 1``.
     Distinct eigenvalues make ``chi_i^T phi_j = 0`` for ``i != j`` automatically; clusters of
-    eigenvalues equal to ``cluster_tol`` (relative) are biorthonormalised as blocks. Each right vector is first scaled to unit length with its largest component real.
+    eigenvalues equal to ``cluster_tol`` (relative) are biorthonormalised as blocks. Each right vector is
+    first scaled to unit length with its largest component real.
     """
     lam, vl, vr = scipy.linalg.eig(A, left=True, right=True)
     order = np.lexsort((-lam.imag, -lam.real))

@@ -43,7 +43,7 @@ class ValidateSettings:
     newton_tol: float = 1e-7
 
     @classmethod
-    def from_config(cls, d: dict) -> "ValidateSettings":
+    def from_config(cls, d: dict) -> ValidateSettings:
         """From the ``validate`` section (``examples`` and ``table1`` are the figure's and Table 1's)."""
         return from_section(cls, d, "validate", skip=("examples", "table1"))
 

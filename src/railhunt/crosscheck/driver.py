@@ -47,7 +47,7 @@ class AutoSettings:
     nwtn: int = 3
 
     @classmethod
-    def from_config(cls, d: dict) -> "AutoSettings":
+    def from_config(cls, d: dict) -> AutoSettings:
         return from_section(cls, d, "crosscheck.auto")
 
     def constants(self) -> dict:

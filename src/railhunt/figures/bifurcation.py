@@ -102,7 +102,8 @@ def bifurcation_axes(ax, rows: list[dict], summary: dict, title: str = "", flang
     drawn inside it. ``legend``: its location (None: no legend).
     """
     v_cr = summary["v_cr_kmh"]
-    lo, hi = summary.get("settings", {}).get("v_range_kmh", [min(r["v_kmh"] for r in rows), max(r["v_kmh"] for r in rows)])
+    lo, hi = summary.get("settings", {}).get("v_range_kmh",
+                                             [min(r["v_kmh"] for r in rows), max(r["v_kmh"] for r in rows)])
     ax.plot([lo, v_cr], [0, 0], "k-", lw=1.4)
     ax.plot([v_cr, hi], [0, 0], "k--", lw=1.0)
     branch_lines(ax, rows, "y_max_m", 1e3)
@@ -156,7 +157,7 @@ def bifurcation_figure(panels: list[tuple[list, dict, str]], flange_m: float | N
 def steady_figure(panels: list[tuple[list, dict, str]]):
     """Fig. 7: a1 and a2 (mm, left) and theta-hat (rad, right) of the steady states, one row per panel."""
     fig, axs = new_figure(len(panels), 2, figsize=(10, 3.4 * len(panels)), squeeze=False, layout="constrained")
-    for (rows, summ, title), (ax, bx) in zip(panels, axs):
+    for (rows, _summ, title), (ax, bx) in zip(panels, axs):
         for k, (b, pieces) in enumerate(sorted(_by_branch(rows).items())):
             c = f"C{k % 10}"
             for run in (r for rs in pieces for r in _runs(rs)):

@@ -65,7 +65,7 @@ class Settings:
     n_out_cycles: int = 16
 
     @classmethod
-    def from_config(cls, section: dict) -> "Settings":
+    def from_config(cls, section: dict) -> Settings:
         """Settings from the integration part of the config's ``simulate`` section (:func:`integration_section`:
         keys ``dt_s``, ``save_every``, ``y_limit_delta`` and the ``cycle`` subsection)."""
         top = from_section(cls, {k: v for k, v in section.items() if k != "cycle"}, "simulate",
