@@ -120,21 +120,21 @@ class Settings:
 
 
 # --------------------------------------------------------------------------- points
-def make_point(sys: OrbitSystem, cyc: sh.Cycle, r_orient: np.ndarray, kind: str = "regular", **info) -> OrbitPoint:
+def make_point(system: OrbitSystem, cyc: sh.Cycle, r_orient: np.ndarray, kind: str = "regular", **info) -> OrbitPoint:
     """An :class:`OrbitPoint` from a converged cycle; the tangent is oriented by ``r_orient``."""
     tau = sh.tangent(cyc.Ju, r_orient)
-    return OrbitPoint(cycle=cyc, floquet=sh.floquet(sys, cyc), tau=tau, y_max=sh.amplitude(sys, cyc),
-                      contacts=sh.contact_max(sys, cyc), kind=kind, info=dict(info))
+    return OrbitPoint(cycle=cyc, floquet=sh.floquet(system, cyc), tau=tau, y_max=sh.amplitude(system, cyc),
+                      contacts=sh.contact_max(system, cyc), kind=kind, info=dict(info))
 
 
-def chart_point(sys, a: OrbitPoint, b: OrbitPoint, r: np.ndarray, sigma: float, st: Settings,
+def chart_point(system, a: OrbitPoint, b: OrbitPoint, r: np.ndarray, sigma: float, st: Settings,
                 accept_tol: float | None = None) -> OrbitPoint:
     """The cycle with ``r . u = sigma`` between a and b (predictor: the secant), tangent oriented from a to b."""
     sa, sb = float(r @ a.u), float(r @ b.u)
     w = (sigma - sa) / (sb - sa) if sb != sa else 0.0
-    cyc = sh.correct(sys, a.u + w * (b.u - a.u), r, sigma, N=a.cycle.N, Ju0=a.cycle.Ju, tol=st.tol,
+    cyc = sh.correct(system, a.u + w * (b.u - a.u), r, sigma, N=a.cycle.N, Ju0=a.cycle.Ju, tol=st.tol,
                      max_iter=3 * st.max_iter, accept_tol=accept_tol, stall_iter=st.stall_iter)
-    return make_point(sys, cyc, r * (1.0 if sb >= sa else -1.0))
+    return make_point(system, cyc, r * (1.0 if sb >= sa else -1.0))
 
 
 # --------------------------------------------------------------------------- detection
@@ -168,7 +168,7 @@ def _tracked_modulus(mu_ref: complex):
     return g
 
 
-def detect(sys: OrbitSystem, a: OrbitPoint, b: OrbitPoint, st: Settings, r: np.ndarray | None = None,
+def detect(system: OrbitSystem, a: OrbitPoint, b: OrbitPoint, st: Settings, r: np.ndarray | None = None,
            log=None, watch=None) -> list[OrbitPoint]:
     """Special points between consecutive points a and b, located and in arclength order.
 
@@ -190,10 +190,10 @@ def detect(sys: OrbitSystem, a: OrbitPoint, b: OrbitPoint, st: Settings, r: np.n
         kind = _kind_of(mu)
         if not (fold and kind == "branch_point"):  # the +1 crossing of a fold is the fold itself
             tests.append((kind, _tracked_modulus(mu), {"multiplier": [mu.real, mu.imag]}))
-    gap = sys.contact_gap
+    gap = system.contact_gap
     for j in range(a.contacts.size):  # contact onset (or end) of each contact state: a grazing cycle
         if (a.contacts[j] - gap) * (b.contacts[j] - gap) < 0:
-            name = sys.contact_names[j] if j < len(sys.contact_names) else str(j)
+            name = system.contact_names[j] if j < len(system.contact_names) else str(j)
             tests.append(("grazing", lambda pt, j=j: pt.contacts[j] - gap,
                           {"contact": name, "onset": bool(b.contacts[j] > gap)}))
     found = []
@@ -210,14 +210,14 @@ def detect(sys: OrbitSystem, a: OrbitPoint, b: OrbitPoint, st: Settings, r: np.n
                 if watch is not None:
                     watch.note(f"locating a {kind} between V = {a.v_kmh:.4f} and {b.v_kmh:.4f} km/h "
                                f"(corrector {len(cache) + 1} of Brent's method)")
-                cache[sig] = chart_point(sys, a, b, r, sig, st, accept_tol=acc)
+                cache[sig] = chart_point(system, a, b, r, sig, st, accept_tol=acc)
             return g(cache[sig])
 
         pt = None
         if ga * gb < 0:
             try:
                 sig = brentq(gs, sa, sb, xtol=st.locate_xtol * max(abs(sb - sa), 1e-14), maxiter=40)
-                pt = cache.get(sig) or chart_point(sys, a, b, r, sig, st, accept_tol=acc)
+                pt = cache.get(sig) or chart_point(system, a, b, r, sig, st, accept_tol=acc)
                 info["located"] = True
                 info["g"] = float(g(pt))
                 if not pt.cycle.converged:
@@ -231,7 +231,7 @@ def detect(sys: OrbitSystem, a: OrbitPoint, b: OrbitPoint, st: Settings, r: np.n
         if pt is None:  # linear interpolation between a and b; the row is marked unlocated
             w = ga / (ga - gb) if ga != gb else 0.5
             try:
-                pt = chart_point(sys, a, b, r, sa + w * (sb - sa), st, accept_tol=acc)
+                pt = chart_point(system, a, b, r, sa + w * (sb - sa), st, accept_tol=acc)
             except (sh.ShootingError, np.linalg.LinAlgError) as e:
                 if log:
                     log.warning("  %s between %.3f and %.3f km/h not located: %s", kind, a.v_kmh, b.v_kmh, e)
@@ -251,7 +251,7 @@ def detect(sys: OrbitSystem, a: OrbitPoint, b: OrbitPoint, st: Settings, r: np.n
 
 
 # --------------------------------------------------------------------------- continuation
-def _amplitude_step(sys: OrbitSystem, a: OrbitPoint, st: Settings, log=None):
+def _amplitude_step(system: OrbitSystem, a: OrbitPoint, st: Settings, log=None):
     """Past a corner of the branch: a step on the amplitude chart ``u[amp] = u_a[amp] +- dA``.
 
     Grazing contact bends a branch within micrometres of amplitude (the map is C^1
@@ -259,16 +259,16 @@ def _amplitude_step(sys: OrbitSystem, a: OrbitPoint, st: Settings, log=None):
     hyperplane at ``ds_min`` may miss it; the amplitude of y_w11 at the start of the
     cycle keeps growing through such corners. Returns ``(point, chart row)`` or None.
     """
-    r = sh.unit_row(sys, sys.amp_index)
-    sgn0 = 1.0 if a.tau[sys.amp_index] >= 0 else -1.0
+    r = sh.unit_row(system, system.amp_index)
+    sgn0 = 1.0 if a.tau[system.amp_index] >= 0 else -1.0
     for sgn in (sgn0, -sgn0):
         for dA in (4 * st.ds_min, 16 * st.ds_min, 64 * st.ds_min):
             try:
-                cyc = sh.correct(sys, a.u, r, float(r @ a.u) + sgn * dA, N=a.cycle.N, Ju0=a.cycle.Ju, tol=st.tol,
+                cyc = sh.correct(system, a.u, r, float(r @ a.u) + sgn * dA, N=a.cycle.N, Ju0=a.cycle.Ju, tol=st.tol,
                                  max_iter=3 * st.max_iter, stall_iter=st.stall_iter)
             except (sh.ShootingError, np.linalg.LinAlgError):
                 continue
-            b = make_point(sys, cyc, sgn * r)
+            b = make_point(system, cyc, sgn * r)
             b.info["chart"] = "amplitude"
             if log:
                 log.info("  corner passed on the amplitude chart (dA = %+.1e scaled) at V = %.4f km/h", sgn * dA,
@@ -277,7 +277,7 @@ def _amplitude_step(sys: OrbitSystem, a: OrbitPoint, st: Settings, log=None):
     return None
 
 
-def follow(sys: OrbitSystem, start: OrbitPoint, st: Settings, name: str, log=None, stop=None,
+def follow(system: OrbitSystem, start: OrbitPoint, st: Settings, name: str, log=None, stop=None,
            watch=None) -> OrbitBranch:
     """Continue from ``start`` along ``start.tau`` until a speed/amplitude bound, a failure or ``max_points``.
 
@@ -300,12 +300,12 @@ def follow(sys: OrbitSystem, start: OrbitPoint, st: Settings, name: str, log=Non
                 br.end_reason = "budget"
                 break
         u_pred = a.u + ds * a.tau
-        x0p, Tp, Vp = sys.unpack(u_pred)
+        x0p, Tp, Vp = system.unpack(u_pred)
         b = None
         try:
-            cyc = sh.correct(sys, u_pred, a.tau, float(a.tau @ a.u) + ds, N=sys.steps(Tp), Ju0=a.cycle.Ju,
+            cyc = sh.correct(system, u_pred, a.tau, float(a.tau @ a.u) + ds, N=system.steps(Tp), Ju0=a.cycle.Ju,
                              tol=st.tol, max_iter=st.max_iter, max_step=2.0 * ds + 0.01, stall_iter=st.stall_iter)
-            b = make_point(sys, cyc, a.tau)
+            b = make_point(system, cyc, a.tau)
             turn = float(np.arccos(np.clip(b.tau @ a.tau, -1.0, 1.0)))
             moved = float(np.linalg.norm(cyc.u - u_pred))
             why = None
@@ -326,7 +326,7 @@ def follow(sys: OrbitSystem, start: OrbitPoint, st: Settings, name: str, log=Non
                     log.info("  kink accepted at ds_min: %s at V = %.3f km/h", why, b.v_kmh)
                 b.info["kink"] = why
             else:
-                step = _amplitude_step(sys, a, st, log)
+                step = _amplitude_step(system, a, st, log)
                 if step is None:
                     br.failures.append({"v_kmh": Vp * 3.6, "reason": why})
                     br.end_reason = "newton_failed"
@@ -334,12 +334,12 @@ def follow(sys: OrbitSystem, start: OrbitPoint, st: Settings, name: str, log=Non
                         log.warning("  branch %s ends at ds_min near V = %.3f km/h: %s", name, Vp * 3.6, why)
                     break
                 b, r = step
-        ref = sys.reference(b.cycle.V)[sys.phase_sign_index] / sys.x_scale[sys.phase_sign_index]
-        start_b = float(b.u[sys.phase_sign_index] - ref)
+        ref = system.reference(b.cycle.V)[system.phase_sign_index] / system.x_scale[system.phase_sign_index]
+        start_b = float(b.u[system.phase_sign_index] - ref)
         if start_b <= 0.0:
             # the start of the cycle passed through the equilibrium: the branch went through a Hopf point
             # (beyond it lie the same cycles shifted by half a period); end at a, estimate the Hopf point
-            start_a = float(a.u[sys.phase_sign_index] - ref)
+            start_a = float(a.u[system.phase_sign_index] - ref)
             w = start_a / (start_a - start_b)
             br.info["hopf_estimate"] = {"v_kmh": a.v_kmh + w * (b.v_kmh - a.v_kmh),
                                         "period_s": a.cycle.T + w * (b.cycle.T - a.cycle.T)}
@@ -348,7 +348,7 @@ def follow(sys: OrbitSystem, start: OrbitPoint, st: Settings, name: str, log=Non
                 log.info("  branch %s returned to the equilibrium near V = %.3f km/h (a Hopf point)", name,
                          br.info["hopf_estimate"]["v_kmh"])
             break
-        for sp in detect(sys, a, b, st, r, log, watch):
+        for sp in detect(system, a, b, st, r, log, watch):
             br.points.append(sp)
         br.points.append(b)
         if log:
@@ -364,7 +364,7 @@ def follow(sys: OrbitSystem, start: OrbitPoint, st: Settings, name: str, log=Non
         if b.y_max > st.amp_max_m:
             br.end_reason = "amplitude_max"
             break
-        if b.y_max < st.amp_min_m or start_b * sys.x_scale[sys.phase_sign_index] < st.amp_min_m:
+        if b.y_max < st.amp_min_m or start_b * system.x_scale[system.phase_sign_index] < st.amp_min_m:
             br.end_reason = "amplitude_min"
             break
         if stop is not None:

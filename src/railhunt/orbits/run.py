@@ -54,7 +54,7 @@ def _row(pt: OrbitPoint, branch: str, neutral_tol: float) -> dict:
     }
 
 
-def _on_branch(sys: OrbitSystem, pt: OrbitPoint, br: OrbitBranch, st: Settings, tol: float = 1e-6):
+def _on_branch(system: OrbitSystem, pt: OrbitPoint, br: OrbitBranch, st: Settings, tol: float = 1e-6):
     """Whether the cycle ``pt`` lies on branch ``br``: corrected at pt's speed from the nearest segment.
 
     Returns ``(joined, distance)`` with distance the scaled max-norm gap between ``pt``
@@ -62,7 +62,7 @@ def _on_branch(sys: OrbitSystem, pt: OrbitPoint, br: OrbitBranch, st: Settings, 
     """
     best = np.inf
     pts = br.points
-    r = sh.unit_row(sys, -1)  # fix the speed at pt's
+    r = sh.unit_row(system, -1)  # fix the speed at pt's
     for a, b in zip(pts[:-1], pts[1:]):
         Va, Vb = a.cycle.V, b.cycle.V
         if not (min(Va, Vb) <= pt.cycle.V <= max(Va, Vb)) or Va == Vb:
@@ -72,7 +72,7 @@ def _on_branch(sys: OrbitSystem, pt: OrbitPoint, br: OrbitBranch, st: Settings, 
         if np.max(np.abs(guess - pt.u)) > 50 * st.ds_max:
             continue
         try:
-            cyc = sh.correct(sys, guess, r, float(pt.u[-1]), N=pt.cycle.N, tol=st.tol, max_iter=3 * st.max_iter,
+            cyc = sh.correct(system, guess, r, float(pt.u[-1]), N=pt.cycle.N, tol=st.tol, max_iter=3 * st.max_iter,
                              stall_iter=st.stall_iter)
         except sh.ShootingError:
             continue
@@ -80,7 +80,7 @@ def _on_branch(sys: OrbitSystem, pt: OrbitPoint, br: OrbitBranch, st: Settings, 
     return best < tol, best
 
 
-def equilibrium_hopf(sys: OrbitSystem, v_kmh: float, omega: float, half_width_kmh: float = 5.0,
+def equilibrium_hopf(system: OrbitSystem, v_kmh: float, omega: float, half_width_kmh: float = 5.0,
                      tol_kmh: float = 1e-4):
     """A Hopf point of the equilibrium near ``v_kmh``: Re lambda(V) = 0 of the eigenvalue nearest i omega.
 
@@ -90,10 +90,10 @@ def equilibrium_hopf(sys: OrbitSystem, v_kmh: float, omega: float, half_width_km
     """
     from scipy.optimize import brentq
 
-    J = np.empty((sys.n, sys.n))
+    J = np.empty((system.n, system.n))
 
     def lam(v):
-        sys.jac(np.ascontiguousarray(sys.reference(v / 3.6)), sys.c, v / 3.6, J)
+        system.jac(np.ascontiguousarray(system.reference(v / 3.6)), system.c, v / 3.6, J)
         ev = np.linalg.eigvals(J)
         return ev[np.argmin(np.abs(ev - 1j * omega))]
 
@@ -132,7 +132,7 @@ def _special(pt: OrbitPoint, branch: str) -> dict:
     }
 
 
-def relocate_fold(sys: OrbitSystem, br: OrbitBranch, fold: OrbitPoint, st: Settings, dt_factor: float = 0.5):
+def relocate_fold(system: OrbitSystem, br: OrbitBranch, fold: OrbitPoint, st: Settings, dt_factor: float = 0.5):
     """The fold of ``br`` recomputed with the RK4 step scaled by ``dt_factor`` (a discretisation check).
 
     The fold's neighbours on the branch are re-corrected at their speeds with the finer
@@ -141,20 +141,20 @@ def relocate_fold(sys: OrbitSystem, br: OrbitBranch, fold: OrbitPoint, st: Setti
     """
     i = next(k for k, q in enumerate(br.points) if q is fold)
     a, b = br.points[i - 1], br.points[i + 1]
-    fine = replace(sys, dt_max=sys.dt_max * dt_factor)
-    r = sh.unit_row(sys, sys.amp_index)  # the amplitude is monotone through a fold of the hunting branch
+    fine = replace(system, dt_max=system.dt_max * dt_factor)
+    r = sh.unit_row(system, system.amp_index)  # the amplitude is monotone through a fold of the hunting branch
     pts = []
     for q in (a, b):
         cyc = sh.correct(fine, q.u, r, float(r @ q.u), N=fine.steps(q.cycle.T), tol=st.tol, max_iter=3 * st.max_iter,
                          stall_iter=st.stall_iter)
-        pts.append(make_point(fine, cyc, r * np.sign(b.u[sys.amp_index] - a.u[sys.amp_index])))
+        pts.append(make_point(fine, cyc, r * np.sign(b.u[system.amp_index] - a.u[system.amp_index])))
     for sp in detect(fine, pts[0], pts[1], st, r):
         if sp.kind == "fold":
             return sp
     return None
 
 
-def multiplier_check(sys: OrbitSystem, pt: OrbitPoint, periods: int, eps: float) -> dict:
+def multiplier_check(system: OrbitSystem, pt: OrbitPoint, periods: int, eps: float) -> dict:
     """Direct-simulation check of the leading Floquet multiplier of ``pt``.
 
     Perturbs the cycle's start along the (real part of the) leading non-trivial
@@ -166,24 +166,24 @@ def multiplier_check(sys: OrbitSystem, pt: OrbitPoint, periods: int, eps: float)
     """
     fl = pt.floquet
     v = np.real(fl.vectors[:, 0])
-    if np.max(np.abs(v / sys.x_scale)) < 1e-3 * np.max(np.abs(fl.vectors[:, 0] / sys.x_scale)):
+    if np.max(np.abs(v / system.x_scale)) < 1e-3 * np.max(np.abs(fl.vectors[:, 0] / system.x_scale)):
         v = np.imag(fl.vectors[:, 0])
-    v = v / np.max(np.abs(v / sys.x_scale))
+    v = v / np.max(np.abs(v / system.x_scale))
     cyc = pt.cycle
-    f = np.empty(sys.n)
-    sys.rhs(np.ascontiguousarray(cyc.x0), sys.c, cyc.V, f)
-    k = sys.phase_index
+    f = np.empty(system.n)
+    system.rhs(np.ascontiguousarray(cyc.x0), system.c, cyc.V, f)
+    k = system.phase_index
 
     def proj(d):
         return d - f * (d[k] / f[k])
 
     x = cyc.x0 + eps * v
-    rec = np.empty((cyc.N + 1, sys.n))
+    rec = np.empty((cyc.N + 1, system.n))
     dist = []
     for _ in range(periods):
-        x, _ = sys.kern.flow_period(x, cyc.T, cyc.V, sys.c, cyc.N, sys.rowptr, sys.col, rec, sys.events,
-                                    sys.contact_substeps)
-        dist.append(float(np.max(np.abs(proj(x - cyc.x0) / sys.x_scale))))
+        x, _ = system.kern.flow_period(x, cyc.T, cyc.V, system.c, cyc.N, system.rowptr, system.col, rec, system.events,
+                                    system.contact_substeps)
+        dist.append(float(np.max(np.abs(proj(x - cyc.x0) / system.x_scale))))
     kk = np.arange(periods + 1)
     logd = np.log(np.concatenate([[eps], dist]))
     rate = float(np.exp(np.polyfit(kk, logd, 1)[0]))
@@ -237,22 +237,22 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "", watc
     omega = float(np.asarray(modes["lam"])[0].imag)
     phi1 = np.asarray(modes["phi"])[:, 0]
     x_eq = np.asarray(modes["x_eq"], dtype=float)
-    sys = vehicle_system(model, p, settings, omega, label=label)
+    system = vehicle_system(model, p, settings, omega, label=label)
     st = continuation_settings(settings, v_cr)
     log.info("v_cr = %.4f km/h, omega = %.4f rad/s; dt_max = %.2e s, contact sub-steps %d; window %.1f-%.1f km/h",
-             v_cr, omega, sys.dt_max, sys.contact_substeps, st.v_min_kmh, st.v_max_kmh)
+             v_cr, omega, system.dt_max, system.contact_substeps, st.v_min_kmh, st.v_max_kmh)
     t_compile = time.perf_counter()
     watch.note("compiling (first use of this model) or loading the shooting kernels")
-    sh.residual(sys, sys.pack(x_eq, 2 * np.pi / omega, v_cr / 3.6), 4)  # compile or load the kernels
+    sh.residual(system, system.pack(x_eq, 2 * np.pi / omega, v_cr / 3.6), 4)  # compile or load the kernels
     t_compile = time.perf_counter() - t_compile
 
     # ---- (a) from the Hopf point
     A0 = float(settings["hopf_amplitude_m"])
     watch.note(f"correcting the first cycle at the Hopf point ({v_cr:.3f} km/h, amplitude {A0:g} m)")
-    start = st_.hopf_start(sys, v_cr / 3.6, omega, phi1, x_eq, A0, tol=st.tol)
+    start = st_.hopf_start(system, v_cr / 3.6, omega, phi1, x_eq, A0, tol=st.tol)
     log.info("hopf start: A = %.2e m at V = %.4f km/h, T = %.5f s, residual history %s", A0, start.v_kmh,
              start.cycle.T, start.cycle.history)
-    branches = {"hopf": follow(sys, start, st, "hopf", log, watch=watch)}
+    branches = {"hopf": follow(system, start, st, "hopf", log, watch=watch)}
 
     # ---- (b) from the cycle the simulation settles to
     sim_cfg = settings["simulation"]
@@ -262,11 +262,11 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "", watc
     try:
         if watch.over():
             raise _Skipped(watch.reason())
-        x_start = sys.reference(v_sim / 3.6) + float(sim_cfg["start_amplitude_m"]) * np.real(phi1)
-        sc = st_.simulate_cycle(sys, x_start, v_sim / 3.6, t_max=float(sim_cfg["t_max_s"]),
+        x_start = system.reference(v_sim / 3.6) + float(sim_cfg["start_amplitude_m"]) * np.real(phi1)
+        sc = st_.simulate_cycle(system, x_start, v_sim / 3.6, t_max=float(sim_cfg["t_max_s"]),
                                 tol_rel=float(sim_cfg["tol_rel"]), amp_limit=float(settings["amplitude_max_m"]))
-        sim_pt = st_.shoot_at_speed(sys, sc.x0, sc.T, v_sim / 3.6, tol=st.tol, start="simulation")
-        joined, dist = _on_branch(sys, sim_pt, branches["hopf"], st)
+        sim_pt = st_.shoot_at_speed(system, sc.x0, sc.T, v_sim / 3.6, tol=st.tol, start="simulation")
+        joined, dist = _on_branch(system, sim_pt, branches["hopf"], st)
         sim_info.update({
             "settled_after_s": sc.t_settle, "sim_amplitude_m": sc.amplitude, "sim_period_s": sc.T,
             "shooting_y_max_m": sim_pt.y_max, "shooting_period_s": sim_pt.cycle.T,
@@ -288,11 +288,11 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "", watc
                 # cheap filter (nearest point of the Hopf branch), then a corrector at b's speed
                 if np.min(np.max(np.abs(hopf_u - b.u), axis=1)) > st.ds_max:
                     return None
-                return "joined_hopf_branch" if _on_branch(sys, b, branches["hopf"], st)[0] else None
+                return "joined_hopf_branch" if _on_branch(system, b, branches["hopf"], st)[0] else None
 
-            fwd = follow(sys, sim_pt, st, "simulation", log, stop=joins_hopf, watch=watch)
+            fwd = follow(system, sim_pt, st, "simulation", log, stop=joins_hopf, watch=watch)
             back_start = replace(sim_pt, tau=-sim_pt.tau, info=dict(sim_pt.info))
-            bwd = follow(sys, back_start, st, "simulation", log, stop=joins_hopf, watch=watch)
+            bwd = follow(system, back_start, st, "simulation", log, stop=joins_hopf, watch=watch)
             pts = list(reversed(bwd.points[1:])) + fwd.points
             branches["simulation"] = OrbitBranch(name="simulation", points=pts,
                                                  end_reason=f"{bwd.end_reason}/{fwd.end_reason}",
@@ -312,7 +312,7 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "", watc
     for name, br in branches.items():
         est = br.info.get("hopf_estimate")
         if est:
-            found = equilibrium_hopf(sys, est["v_kmh"], 2 * np.pi / est["period_s"])
+            found = equilibrium_hopf(system, est["v_kmh"], 2 * np.pi / est["period_s"])
             end_hopf[name] = {"kind": "hopf", "branch": name, "v_kmh": found[0] if found else est["v_kmh"],
                               "period_s": 2 * np.pi / found[1] if found else est["period_s"], "y_max_m": 0.0,
                               "max_abs_multiplier": 1.0, "located": bool(found),
@@ -338,7 +338,7 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "", watc
         watch.note("relocating the lowest fold with half the RK4 step (dt check)")
         q, name = min(low, key=lambda f: f[0].v_kmh)
         try:
-            fine = relocate_fold(sys, branches[name], q, st)
+            fine = relocate_fold(system, branches[name], q, st)
             dt_check = {"dt_factor": 0.5, "v_fold_kmh": q.v_kmh,
                         "v_fold_fine_kmh": None if fine is None else fine.v_kmh,
                         "difference_kmh": None if fine is None else fine.v_kmh - q.v_kmh}
@@ -356,7 +356,7 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "", watc
         elif cand:
             watch.note(f"checking the leading multiplier of a {want} cycle by direct simulation")
             q = cand[len(cand) // 2]
-            checks.append(multiplier_check(sys, q, int(settings["multiplier_check_periods"]), 1e-4))
+            checks.append(multiplier_check(system, q, int(settings["multiplier_check_periods"]), 1e-4))
             log.info("multiplier check (%s cycle at %.2f km/h): |mu|max = %.5f, measured %.5f per period", want,
                      q.v_kmh, q.floquet.max_abs, checks[-1]["measured_rate"])
 
@@ -371,7 +371,7 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "", watc
             brows = [hrow] + brows if br.info.get("hopf_at_start") else brows + [hrow]
         rows += brows
     all_pts = [(name, q) for name, br in branches.items() for q in br.points]
-    rel = [sh.relative_periodicity(sys, q.cycle.x0, q.cycle.traj[-1], q.cycle.V) for _, q in all_pts]
+    rel = [sh.relative_periodicity(system, q.cycle.x0, q.cycle.traj[-1], q.cycle.V) for _, q in all_pts]
     arrays = {
         "branch": np.array([name for name, _ in all_pts]),
         "point_type": np.array([point_type(q, st.neutral_tol) for _, q in all_pts]),
@@ -406,12 +406,12 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "", watc
         "trivial_multiplier_note": "eigenvalue of the monodromy matrix nearest 1; at a fold a second multiplier "
                                    "meets it and the defective pair splits by ~sqrt(rounding): see flow_invariance",
         "flow_invariance_max": float(max(q.floquet.invariance for _, q in all_pts)),
-        "numerics": {"dt_max_s": sys.dt_max, "contact_substeps": sys.contact_substeps,
-                     "jacobian_nonzeros": int(sys.rowptr[-1]), "tol_scaled": st.tol,
+        "numerics": {"dt_max_s": system.dt_max, "contact_substeps": system.contact_substeps,
+                     "jacobian_nonzeros": int(system.rowptr[-1]), "tol_scaled": st.tol,
                      "neutral_tol": st.neutral_tol},
         "n_points": n_pts,
     }
     # wall times are logged, not stored: result files are deterministic
     log.info("v_nl = %s km/h; %d points in %.1f s (%.3f s per point; kernels loaded in %.2f s)", v_nl, n_pts, total,
              total / max(n_pts, 1), t_compile)
-    return {"rows": rows, "summary": summary, "arrays": arrays, "branches": branches, "system": sys}
+    return {"rows": rows, "summary": summary, "arrays": arrays, "branches": branches, "system": system}

@@ -38,9 +38,9 @@ def stalled(hist: list, n: int) -> bool:
     return n > 0 and len(hist) > n + 1 and min(hist[-n:]) > 0.5 * min(hist[:-n])
 
 
-def unit_row(sys: OrbitSystem, index: int) -> np.ndarray:
+def unit_row(system: OrbitSystem, index: int) -> np.ndarray:
     """The chart row that picks component ``index`` of u = (x0, T, V) (negative indices count from the end)."""
-    r = np.zeros(sys.n + 2)
+    r = np.zeros(system.n + 2)
     r[index] = 1.0
     return r
 
@@ -103,43 +103,43 @@ class Cycle:
 
 
 # --------------------------------------------------------------------------- evaluation
-def _residual(sys: OrbitSystem, xT, x0) -> np.ndarray:
-    G = np.empty(sys.n + 1)
-    G[: sys.n] = (xT - x0) / sys.x_scale
-    G[sys.n] = (x0[sys.phase_index] - sys.phase_value) / sys.x_scale[sys.phase_index]
+def _residual(system: OrbitSystem, xT, x0) -> np.ndarray:
+    G = np.empty(system.n + 1)
+    G[: system.n] = (xT - x0) / system.x_scale
+    G[system.n] = (x0[system.phase_index] - system.phase_value) / system.x_scale[system.phase_index]
     return G
 
 
-def residual(sys: OrbitSystem, u: np.ndarray, N: int) -> np.ndarray:
+def residual(system: OrbitSystem, u: np.ndarray, N: int) -> np.ndarray:
     """Scaled periodicity and phase residuals (n + 1) by one plain RK4 period (no sensitivities)."""
-    x0, T, V = sys.unpack(u)
+    x0, T, V = system.unpack(u)
     if not (T > 0):
-        return np.full(sys.n + 1, np.inf)
-    rec = np.empty((N + 1, sys.n))
-    xT, _ = sys.kern.flow_period(np.ascontiguousarray(x0), T, V, sys.c, N, sys.rowptr, sys.col, rec, sys.events,
-                                 sys.contact_substeps)
-    return _residual(sys, xT, x0)
+        return np.full(system.n + 1, np.inf)
+    rec = np.empty((N + 1, system.n))
+    xT, _ = system.kern.flow_period(np.ascontiguousarray(x0), T, V, system.c, N, system.rowptr, system.col, rec,
+                                    system.events, system.contact_substeps)
+    return _residual(system, xT, x0)
 
 
-def evaluate(sys: OrbitSystem, u: np.ndarray, N: int):
+def evaluate(system: OrbitSystem, u: np.ndarray, N: int):
     """Residuals, their scaled Jacobian (n + 1, n + 2), ``Z`` and the trajectory, by one variational period."""
-    x0, T, V = sys.unpack(u)
-    n = sys.n
+    x0, T, V = system.unpack(u)
+    n = system.n
     rec = np.empty((N + 1, n))
-    xT, Z, _ = sys.kern.flow_variational(np.ascontiguousarray(x0), T, V, sys.c, N, sys.dV, sys.rowptr, sys.col, rec,
-                                         sys.events, sys.contact_substeps)
-    G = _residual(sys, xT, x0)
+    xT, Z, _ = system.kern.flow_variational(np.ascontiguousarray(x0), T, V, system.c, N, system.dV, system.rowptr,
+                                            system.col, rec, system.events, system.contact_substeps)
+    G = _residual(system, xT, x0)
     Ju = np.zeros((n + 1, n + 2))
-    inv = 1.0 / sys.x_scale
-    Ju[:n, :n] = (Z[:, :n] - np.eye(n)) * inv[:, None] * sys.x_scale[None, :]
-    Ju[:n, n] = Z[:, n] * inv * sys.T_scale
-    Ju[:n, n + 1] = Z[:, n + 1] * inv * sys.V_scale
-    Ju[n, sys.phase_index] = 1.0
+    inv = 1.0 / system.x_scale
+    Ju[:n, :n] = (Z[:, :n] - np.eye(n)) * inv[:, None] * system.x_scale[None, :]
+    Ju[:n, n] = Z[:, n] * inv * system.T_scale
+    Ju[:n, n + 1] = Z[:, n + 1] * inv * system.V_scale
+    Ju[n, system.phase_index] = 1.0
     return G, Ju, Z, rec
 
 
 # --------------------------------------------------------------------------- Newton
-def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N: int | None = None,
+def correct(system: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N: int | None = None,
             Ju0: np.ndarray | None = None, tol: float = 1e-9, max_iter: int = 12,
             contraction: float = 0.25, max_step: float | None = None, accept_tol: float | None = None,
             stall_iter: int = 0) -> Cycle:
@@ -147,13 +147,13 @@ def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N:
 
     Parameters
     ----------
-    sys : OrbitSystem
+    system : OrbitSystem
     u0 : ndarray (n + 2)
         Initial guess (scaled).
     r, sigma :
         The constraint row and its value (scaled units).
     N : int, optional
-        RK4 steps per period; default ``sys.steps(T0)``. Fixed during the iteration.
+        RK4 steps per period; default ``system.steps(T0)``. Fixed during the iteration.
     Ju0 : ndarray, optional
         A Jacobian of the periodicity/phase rows to start the chord iteration with
         (e.g. the previous point's); default: computed at ``u0``.
@@ -181,8 +181,8 @@ def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N:
         the residual history.
     """
     u = np.array(u0, dtype=float)
-    _, T0, _ = sys.unpack(u)
-    N = sys.steps(T0) if N is None else int(N)
+    _, T0, _ = system.unpack(u)
+    N = system.steps(T0) if N is None else int(N)
     r = np.asarray(r, dtype=float)
     hist: list[float] = []
     jac_evals = 0
@@ -190,7 +190,7 @@ def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N:
     def full(uu):
         nonlocal jac_evals
         jac_evals += 1
-        G, Ju, Z, rec = evaluate(sys, uu, N)
+        G, Ju, Z, rec = evaluate(system, uu, N)
         return G, Ju, Z, rec
 
     def factor(Ju):
@@ -202,13 +202,13 @@ def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N:
         fresh = True
     else:
         Ju, fresh = Ju0, False
-        G = residual(sys, u, N)
+        G = residual(system, u, N)
     lu = factor(Ju)
 
     def fail(msg):
-        _, T, V = sys.unpack(u)
+        _, T, V = system.unpack(u)
         h = ", ".join(f"{v:.2e}" for v in hist)
-        return ShootingError(f"{sys.label}: shooting at V = {V * 3.6:.3f} km/h, T = {T:.5f} s (N = {N}): {msg}; "
+        return ShootingError(f"{system.label}: shooting at V = {V * 3.6:.3f} km/h, T = {T:.5f} s (N = {N}): {msg}; "
                              f"residual history [{h}]")
 
     for it in range(max_iter + 1):
@@ -239,7 +239,7 @@ def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N:
         lam = 1.0
         while True:
             u_try = u + lam * du
-            G_try = residual(sys, u_try, N)
+            G_try = residual(system, u_try, N)
             res_try = max(float(np.max(np.abs(G_try))), abs(float(r @ u_try - sigma)))
             if (np.isfinite(res_try) and res_try < grow * res) or lam <= 1.0 / 64:
                 break
@@ -255,7 +255,7 @@ def correct(sys: OrbitSystem, u0: np.ndarray, r: np.ndarray, sigma: float, *, N:
         fresh = False
     # sensitivities and trajectory at the solution
     G, Ju, Z, rec = full(u)
-    x0, T, V = sys.unpack(u)
+    x0, T, V = system.unpack(u)
     final = max(float(np.max(np.abs(G))), abs(float(r @ u - sigma)))
     limit = 10 * max(tol, accept_tol or 0.0)
     if final > limit:
@@ -299,18 +299,18 @@ class Floquet:
         return float(np.abs(self.mu[0])) if self.mu.size else 0.0
 
 
-def floquet(sys: OrbitSystem, cyc: Cycle) -> Floquet:
+def floquet(system: OrbitSystem, cyc: Cycle) -> Floquet:
     """Floquet multipliers of ``cyc`` (see :class:`Floquet`)."""
-    n = sys.n
+    n = system.n
     Phi = cyc.monodromy
     lam = np.linalg.eigvals(Phi)
     trivial = complex(lam[np.argmin(np.abs(lam - 1.0))])
     f = np.empty(n)
-    sys.rhs(np.ascontiguousarray(cyc.x0), sys.c, cyc.V, f)
-    k = sys.phase_index
+    system.rhs(np.ascontiguousarray(cyc.x0), system.c, cyc.V, f)
+    k = system.phase_index
     if abs(f[k]) == 0.0:
-        raise ShootingError(f"{sys.label}: the flow is tangent to the phase section at V = {cyc.V * 3.6:.3f} km/h")
-    w = 1.0 / sys.x_scale
+        raise ShootingError(f"{system.label}: the flow is tangent to the phase section at V = {cyc.V * 3.6:.3f} km/h")
+    w = 1.0 / system.x_scale
     invariance = float(np.max(np.abs(w * (Phi @ f - f))) / np.max(np.abs(w * f)))
     P = Phi - np.outer(f, Phi[k]) / f[k]
     mu, vec = np.linalg.eig(P)
@@ -335,19 +335,19 @@ def refined_max(y: np.ndarray) -> float:
     return float(b - 0.25 * (a - c) * d)
 
 
-def amplitude(sys: OrbitSystem, cyc: Cycle) -> float:
+def amplitude(system: OrbitSystem, cyc: Cycle) -> float:
     """``y_max``: the largest deviation of state ``amp_index`` from the reference over the cycle."""
-    ref = sys.reference(cyc.V)[sys.amp_index]
-    return refined_max(cyc.traj[:, sys.amp_index] - ref)
+    ref = system.reference(cyc.V)[system.amp_index]
+    return refined_max(cyc.traj[:, system.amp_index] - ref)
 
 
-def contact_max(sys: OrbitSystem, cyc: Cycle) -> np.ndarray:
+def contact_max(system: OrbitSystem, cyc: Cycle) -> np.ndarray:
     """Largest ``|deviation|`` of each contact state over the cycle (each wheelset's max |y|)."""
-    ref = sys.reference(cyc.V)
-    return np.array([refined_max(np.abs(cyc.traj[:, i] - ref[i])) for i in sys.contact_index])
+    ref = system.reference(cyc.V)
+    return np.array([refined_max(np.abs(cyc.traj[:, i] - ref[i])) for i in system.contact_index])
 
 
-def relative_periodicity(sys: OrbitSystem, x0, xT, V) -> float:
+def relative_periodicity(system: OrbitSystem, x0, xT, V) -> float:
     """``max |x(T) - x0| / max |x0 - x_eq|`` in the scaled norm."""
-    ref = sys.reference(V)
-    return float(np.max(np.abs((xT - x0) / sys.x_scale)) / np.max(np.abs((x0 - ref) / sys.x_scale)))
+    ref = system.reference(V)
+    return float(np.max(np.abs((xT - x0) / system.x_scale)) / np.max(np.abs((x0 - ref) / system.x_scale)))

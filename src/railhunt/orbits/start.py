@@ -28,7 +28,7 @@ class NoCycle(RuntimeError):
     """The simulation settled to the equilibrium, or did not settle, or left the physical range."""
 
 
-def hopf_start(sys: OrbitSystem, V_cr: float, omega: float, phi1: np.ndarray, x_eq: np.ndarray,
+def hopf_start(system: OrbitSystem, V_cr: float, omega: float, phi1: np.ndarray, x_eq: np.ndarray,
                amplitude: float, tol: float = 1e-9, max_iter: int = 20) -> OrbitPoint:
     """The cycle of amplitude ``amplitude`` (of state ``amp_index``) on the branch from the Hopf point.
 
@@ -37,31 +37,31 @@ def hopf_start(sys: OrbitSystem, V_cr: float, omega: float, phi1: np.ndarray, x_
     entry is 1. The returned point's tangent points to increasing amplitude.
     """
     x0 = x_eq + amplitude * np.real(phi1)
-    u0 = sys.pack(x0, 2 * np.pi / omega, V_cr)
-    r = sh.unit_row(sys, sys.amp_index)
-    sigma = (x_eq[sys.amp_index] + amplitude) / sys.x_scale[sys.amp_index]
-    cyc = sh.correct(sys, u0, r, sigma, tol=tol, max_iter=max_iter)
-    _check_cycle(sys, cyc)
-    return make_point(sys, cyc, r, kind="start", start="hopf", amplitude_m=amplitude)
+    u0 = system.pack(x0, 2 * np.pi / omega, V_cr)
+    r = sh.unit_row(system, system.amp_index)
+    sigma = (x_eq[system.amp_index] + amplitude) / system.x_scale[system.amp_index]
+    cyc = sh.correct(system, u0, r, sigma, tol=tol, max_iter=max_iter)
+    _check_cycle(system, cyc)
+    return make_point(system, cyc, r, kind="start", start="hopf", amplitude_m=amplitude)
 
 
-def shoot_at_speed(sys: OrbitSystem, x0, T, V, tol: float = 1e-9, max_iter: int = 20, kind="start", **info):
+def shoot_at_speed(system: OrbitSystem, x0, T, V, tol: float = 1e-9, max_iter: int = 20, kind="start", **info):
     """Shooting at fixed speed V from the guess (x0, T); the tangent points to increasing V."""
-    r = sh.unit_row(sys, sys.n + 1)
-    cyc = sh.correct(sys, sys.pack(x0, T, V), r, V / sys.V_scale, tol=tol, max_iter=max_iter)
-    _check_cycle(sys, cyc)
-    return make_point(sys, cyc, r, kind=kind, **info)
+    r = sh.unit_row(system, system.n + 1)
+    cyc = sh.correct(system, system.pack(x0, T, V), r, V / system.V_scale, tol=tol, max_iter=max_iter)
+    _check_cycle(system, cyc)
+    return make_point(system, cyc, r, kind=kind, **info)
 
 
-def _check_cycle(sys: OrbitSystem, cyc: sh.Cycle) -> None:
+def _check_cycle(system: OrbitSystem, cyc: sh.Cycle) -> None:
     """Refuse the equilibrium (a trivial solution of the shooting equations) and a start at a minimum."""
-    ref = sys.reference(cyc.V)
-    dev = float(np.max(np.abs((cyc.traj - ref) / sys.x_scale)))
+    ref = system.reference(cyc.V)
+    dev = float(np.max(np.abs((cyc.traj - ref) / system.x_scale)))
     if dev < 1e-6:
-        raise sh.ShootingError(f"{sys.label}: shooting at {cyc.V * 3.6:.3f} km/h converged to the equilibrium "
+        raise sh.ShootingError(f"{system.label}: shooting at {cyc.V * 3.6:.3f} km/h converged to the equilibrium "
                                f"(largest scaled deviation {dev:.1e})")
-    if cyc.x0[sys.phase_sign_index] < ref[sys.phase_sign_index]:
-        raise sh.ShootingError(f"{sys.label}: shooting at {cyc.V * 3.6:.3f} km/h converged to a minimum of the "
+    if cyc.x0[system.phase_sign_index] < ref[system.phase_sign_index]:
+        raise sh.ShootingError(f"{system.label}: shooting at {cyc.V * 3.6:.3f} km/h converged to a minimum of the "
                                "phase variable, not a maximum")
 
 
@@ -100,7 +100,7 @@ class SimulatedCycle:
     rel_change: float
 
 
-def simulate_cycle(sys: OrbitSystem, x_start: np.ndarray, V: float, *, t_max: float = 120.0, chunk: float = 5.0,
+def simulate_cycle(system: OrbitSystem, x_start: np.ndarray, V: float, *, t_max: float = 120.0, chunk: float = 5.0,
                    tol_rel: float = 1e-4, n_confirm: int = 5, amp_min: float = 1e-5, amp_limit: float = np.inf,
                    dt: float | None = None) -> SimulatedCycle:
     """Integrate at constant speed V from ``x_start`` until the y_w11 maxima repeat.
@@ -115,10 +115,10 @@ def simulate_cycle(sys: OrbitSystem, x_start: np.ndarray, V: float, *, t_max: fl
         The amplitude fell below ``amp_min`` (the equilibrium attracts), exceeded
         ``amp_limit``, the state became non-finite, or ``t_max`` passed unsettled.
     """
-    dt = sys.dt_max if dt is None else dt
-    n = sys.n
-    ref = sys.reference(V)
-    k_amp, k_ph = sys.amp_index, sys.phase_index
+    dt = system.dt_max if dt is None else dt
+    n = system.n
+    ref = system.reference(V)
+    k_amp, k_ph = system.amp_index, system.phase_index
     steps = int(round(chunk / dt))
     x = np.ascontiguousarray(x_start, dtype=float)
     t0 = 0.0
@@ -129,12 +129,13 @@ def simulate_cycle(sys: OrbitSystem, x_start: np.ndarray, V: float, *, t_max: fl
     while t0 < t_max:
         rec = np.empty((steps + 1, n))
         # the shooting's own discrete flow (split at the flange kinks), in physical time: T = chunk
-        x, _ = sys.kern.flow_period(x, steps * dt, V, sys.c, steps, sys.rowptr, sys.col, rec, sys.events,
-                                    sys.contact_substeps)
+        x, _ = system.kern.flow_period(x, steps * dt, V, system.c, steps, system.rowptr, system.col, rec, system.events,
+                                    system.contact_substeps)
         if not np.all(np.isfinite(x)):
-            raise NoCycle(f"{sys.label}: simulation at {V * 3.6:.3f} km/h blew up before t = {t0 + chunk:.1f} s")
-        if np.isfinite(amp_limit) and np.max(np.abs(rec[:, sys.contact_index] - ref[sys.contact_index])) > amp_limit:
-            raise NoCycle(f"{sys.label}: simulation at {V * 3.6:.3f} km/h exceeded the amplitude limit "
+            raise NoCycle(f"{system.label}: simulation at {V * 3.6:.3f} km/h blew up before t = {t0 + chunk:.1f} s")
+        excursion = np.max(np.abs(rec[:, system.contact_index] - ref[system.contact_index]))
+        if np.isfinite(amp_limit) and excursion > amp_limit:
+            raise NoCycle(f"{system.label}: simulation at {V * 3.6:.3f} km/h exceeded the amplitude limit "
                           f"{amp_limit:.4g} m before t = {t0 + chunk:.1f} s")
         y = rec[:, k_amp] - ref[k_amp]
         d = rec[:, k_ph]
@@ -142,15 +143,15 @@ def simulate_cycle(sys: OrbitSystem, x_start: np.ndarray, V: float, *, t_max: fl
         f0, f1 = np.empty(n), np.empty(n)
         for i in idx:
             # the maximum of the cubic Hermite interpolant of y on [t_i, t_i+1] (slopes from F)
-            sys.rhs(np.ascontiguousarray(rec[i]), sys.c, V, f0)
-            sys.rhs(np.ascontiguousarray(rec[i + 1]), sys.c, V, f1)
+            system.rhs(np.ascontiguousarray(rec[i]), system.c, V, f0)
+            system.rhs(np.ascontiguousarray(rec[i + 1]), system.c, V, f1)
             s_, val = _hermite_max(y[i], y[i + 1], dt * f0[k_amp], dt * f1[k_amp])
             peaks_t.append(t0 + (i + s_) * dt)
             peaks_a.append(val)
             last = (rec[i].copy() if s_ < 0.5 else rec[i + 1].copy(), t0 + i * dt)
         amax = np.max(np.abs(y[steps // 2:]))
         if amax < amp_min:
-            raise NoCycle(f"{sys.label}: simulation at {V * 3.6:.3f} km/h settled to the equilibrium "
+            raise NoCycle(f"{system.label}: simulation at {V * 3.6:.3f} km/h settled to the equilibrium "
                           f"(|y_w11| < {amp_min:.1e} m at t = {t0 + chunk:.1f} s)")
         t0 += chunk
         if len(peaks_a) > n_confirm + 1:
@@ -161,5 +162,5 @@ def simulate_cycle(sys: OrbitSystem, x_start: np.ndarray, V: float, *, t_max: fl
                 T = float(P[-1])
                 return SimulatedCycle(x0=last[0], T=T, V=V, amplitude=float(A[-1]), t_settle=t0,
                                       n_periods=len(peaks_a), rel_change=float(rel))
-    raise NoCycle(f"{sys.label}: simulation at {V * 3.6:.3f} km/h did not settle in {t_max:.0f} s "
+    raise NoCycle(f"{system.label}: simulation at {V * 3.6:.3f} km/h did not settle in {t_max:.0f} s "
                   f"(last relative change of the maxima {rel:.2e}, tolerance {tol_rel:.1e})")
