@@ -7,7 +7,6 @@
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 import re
@@ -15,7 +14,7 @@ from collections import Counter
 from collections.abc import Mapping
 from pathlib import Path
 
-from . import __version__, captions, comparison, published, runsummary
+from . import __version__, captions, comparison, published, runsummary, tables
 from .article import tex_escape
 
 PAPER_TABLE1 = published.TABLE1_CASE  # the case and creep law of the paper's Table 1
@@ -25,11 +24,6 @@ CASE_RESULTS = ("linear", "ramp", "orbits", "validation", "expansion", "approx_e
 # --------------------------------------------------------------------------- reading results
 def _read_json(path: Path):
     return json.loads(Path(path).read_text())
-
-
-def _read_csv(path: Path):
-    with open(path, newline="") as fh:
-        return list(csv.DictReader(line for line in fh if not line.startswith("#")))
 
 
 def collect(files: Mapping[str, str | Path], run: str, cases=("I", "II"), creeps=("linear", "heuristic")) -> dict:
@@ -53,7 +47,7 @@ def collect(files: Mapping[str, str | Path], run: str, cases=("I", "II"), creeps
                     entry[f"bifurcation_order{k}"] = _read_json(f)
             out["per_case"][(case, creep)] = entry
     if files.get("table1"):
-        out["per_case"].setdefault(PAPER_TABLE1, {})["table1"] = _read_csv(files["table1"])
+        out["per_case"].setdefault(PAPER_TABLE1, {})["table1"] = tables.read_csv(files["table1"]).rows
     return out
 
 

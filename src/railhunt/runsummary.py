@@ -9,12 +9,11 @@ identified vehicle, so the two columns are computed the same way.
 
 from __future__ import annotations
 
-import csv
 import math
 from collections.abc import Mapping
 from pathlib import Path
 
-from . import published
+from . import published, tables
 from .io import read_json
 
 
@@ -28,11 +27,6 @@ def _get(d, *keys):
             return None
         d = d[k]
     return d
-
-
-def read_table1(path) -> list[dict]:
-    with open(path, newline="") as fh:
-        return list(csv.DictReader(line for line in fh if not line.startswith("#")))
 
 
 def case_summary(linear=None, bif1=None, bif2=None, orbits=None, ramp=None, validation=None) -> dict:
@@ -68,7 +62,7 @@ def summarise(files: Mapping[str, str | Path], cases, creeps) -> dict:
     parsed = {(c, k): {n: _json(files.get(f"{n}_{c}_{k}")) for n in ("linear", "bif1", "bif2", "orbits", "ramp",
                                                                       "validation")}
               for c in cases for k in creeps}
-    return from_parsed(parsed, read_table1(files["table1"]) if files.get("table1") else None)
+    return from_parsed(parsed, tables.read_csv(files["table1"]).rows if files.get("table1") else None)
 
 
 def from_parsed(per_case: Mapping, table1: list[dict] | None) -> dict:
