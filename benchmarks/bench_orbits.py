@@ -89,7 +89,7 @@ def main():
     tv = timeit(lambda: shooting.evaluate(sys, u, N), 5)
     print(f"dense J @ Z: {1e3 * td:.1f} ms per period; sparse {1e3 * tv:.1f} ms ({td / tv:.1f}x faster)")
     # continuation from the Hopf point
-    st = branch.Settings(ds=0.1, ds_max=2.0, v_min_kmh=hopf.v_cr_kmh - 200, v_max_kmh=hopf.v_cr_kmh + 100,
+    st = branch.OrbitSettings(ds=0.1, ds_max=2.0, v_min_kmh=hopf.v_cr_kmh - 200, v_max_kmh=hopf.v_cr_kmh + 100,
                          max_points=args.points, amp_max_m=0.025)
     p0 = start.hopf_start(sys, hopf.v_cr_kmh / 3.6, hopf.omega, hopf.phi[:, 0], hopf.x_eq, 5e-4)
     t = time.perf_counter()

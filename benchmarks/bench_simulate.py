@@ -31,7 +31,7 @@ import handwritten_rhs as hw  # noqa: E402
 
 from railhunt import config, dofs, linear, params  # noqa: E402
 from railhunt.model import load, symbolic  # noqa: E402
-from railhunt.simulate import Settings, perturbed_state, rk4, run_to_cycle  # noqa: E402
+from railhunt.simulate import CycleSettings, perturbed_state, rk4, run_to_cycle  # noqa: E402
 from railhunt.simulate.ramp import RampSettings, speed_ramp  # noqa: E402
 
 
@@ -127,7 +127,7 @@ def bench_rk4(creep, p, dt, sim_s):
 
 def bench_ramp(p, cfg, quick):
     m = load("linear")
-    s = Settings.from_config(cfg["simulate"])
+    s = CycleSettings.from_config(cfg["simulate"])
     rs = RampSettings.from_config(cfg["ramp"])
     rate = rs.rate_kmh_per_s * (10 if quick else 1)
     v0 = 377.0 + rs.start_above_kmh

@@ -17,7 +17,7 @@ from railhunt import config, params
 from railhunt.io import read_json
 from railhunt.model import load
 from railhunt.paths import case_dir
-from railhunt.simulate import Settings
+from railhunt.simulate import CycleSettings
 from railhunt.simulate.ramp import RampSettings, run_ramp
 
 
@@ -27,7 +27,7 @@ def main(argv=None):
     ap.add_argument("--creep", action="append")
     a = ap.parse_args(argv)
     cfg = config.load()
-    base = Settings.from_config(cfg["simulate"])
+    base = CycleSettings.from_config(cfg["simulate"])
     rs0 = RampSettings.from_config(cfg["ramp"])
     variants = {
         "config": (base, rs0),

@@ -22,7 +22,7 @@ def bautin(mu):
     return ModalSystem(np.array([mu + 1j, mu - 1j]), np.c_[phi, phi.conj()], np.c_[chi, chi.conj()], 1.0, f)
 
 
-SETTINGS = branches.Settings(
+SETTINGS = branches.BranchSettings(
     v_range_kmh=(-0.5, 0.3), n_phase=16, a_min_m=1e-3, a_scale_m=0.1, lam_scale_kmh=0.1, hopf_seed_m=0.02,
     seed_speeds_kmh=(-0.1,), seed_a1_m=(1.0, 0.3), ds=0.05, ds_min=1e-7, ds_max=0.3, max_steps=400, tol=1e-9,
     xtol=1e-6, dedup_tol=1e-4, fold_tol_kmh=1e-6, diagnostics_order=2,

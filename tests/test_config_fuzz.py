@@ -153,7 +153,7 @@ def stage_settings(cfg: dict, path: tuple | None = None) -> None:
     """
     from railhunt import branches, study, validate
     from railhunt.orbits.run import continuation_settings
-    from railhunt.simulate import Settings
+    from railhunt.simulate import CycleSettings
     from railhunt.simulate.ramp import RampSettings
     from railhunt.simulate.runs import resolve_speed
     from railhunt.simulate.section import needs_linear
@@ -161,10 +161,10 @@ def stage_settings(cfg: dict, path: tuple | None = None) -> None:
     lin = cfg["linear"]["rootlocus_kmh"]
     assert params.speed_grid(lin).size >= 2
     assert params.speed_grid(cfg["expansion"]["modes_kmh"]).size >= 2
-    sim = Settings.from_config({k: v for k, v in cfg["simulate"].items() if k not in ("runs", "figure04")})
+    sim = CycleSettings.from_config({k: v for k, v in cfg["simulate"].items() if k not in ("runs", "figure04")})
     assert sim.dt > 0
     RampSettings.from_config(cfg["ramp"])
-    branches.Settings.from_config({k: v for k, v in cfg["branches"].items() if k != "orders"}, cfg["expansion"])
+    branches.BranchSettings.from_config({k: v for k, v in cfg["branches"].items() if k != "orders"}, cfg["expansion"])
     validate.ValidateSettings.from_config(cfg["validate"])
     for v_cr in (lin["start"] + 1e-6, lin["stop"]):  # v_cr lies on the root-locus grid
         st_ = continuation_settings(cfg["orbits"], v_cr)

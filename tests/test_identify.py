@@ -112,9 +112,9 @@ def test_space_refuses_bad_groups(cfg, free, match):
 def test_settings_refuse_an_unpublished_target(cfg):
     bad = dict(cfg["identify"], targets=["v_cr/III/linear"])
     with pytest.raises(ConfigError, match="not a published linear critical speed"):
-        stage.Settings.from_config(bad)
+        stage.IdentifySettings.from_config(bad)
     with pytest.raises(ConfigError, match="also a fit target"):
-        stage.Settings.from_config(dict(cfg["identify"], predictions=["v_cr/I/linear"]))
+        stage.IdentifySettings.from_config(dict(cfg["identify"], predictions=["v_cr/I/linear"]))
 
 
 # --------------------------------------------------------------------------- the vehicle
@@ -136,7 +136,7 @@ def test_fast_critical_speed_says_when_there_is_no_crossing(model_linear, p_I):
 
 def test_speed_gradient_matches_differences(model_linear, cfg):
     """d v_cr / d u by eigenvalue perturbation against central differences of the root itself."""
-    st = stage.Settings.from_config(cfg["identify"])
+    st = stage.IdentifySettings.from_config(cfg["identify"])
     sp = stage.space_of(st, cfg["parameters"])
     res = vehicle.SpeedTargets({"linear": model_linear}, cfg["parameters"], cfg["cases"], sp,
                                stage.targets(st), SpeedWindow(tol_kmh=1e-8))

@@ -33,7 +33,7 @@ def _amplitude_start(vsys, hopf, A):
 def through_fold(vsys, hopf):
     """From an unstable flange-contact cycle near the fold, through the fold, up the stable branch."""
     pt = _amplitude_start(vsys, hopf, 9.34e-3)
-    st = branch.Settings(ds=0.05, ds_max=1.0, v_min_kmh=250.0, v_max_kmh=hopf.v_cr_kmh + 25.0, max_points=120)
+    st = branch.OrbitSettings(ds=0.05, ds_max=1.0, v_min_kmh=250.0, v_max_kmh=hopf.v_cr_kmh + 25.0, max_points=120)
     return branch.follow(vsys, pt, st, "test")
 
 
@@ -138,7 +138,7 @@ def test_floquet_multipliers_agree_with_direct_simulation(vsys, hopf, through_fo
 @pytest.mark.slow
 def test_newton_converges_through_flange_contact_onset(vsys, hopf):
     pt = _amplitude_start(vsys, hopf, 8.9e-3)
-    st = branch.Settings(ds=0.05, ds_max=0.5, v_min_kmh=300.0, v_max_kmh=400.0, max_points=25)
+    st = branch.OrbitSettings(ds=0.05, ds_max=0.5, v_min_kmh=300.0, v_max_kmh=400.0, max_points=25)
     br = branch.follow(vsys, pt, st, "grazing")
     graz = [q for q in br.points if q.kind == "grazing"]
     assert graz and graz[0].info["located"] and graz[0].info["contact"] == "w11"
@@ -168,7 +168,7 @@ def test_a_spent_budget_ends_the_branch_and_states_the_outcome(vsys, hopf, model
     from railhunt.stagelog import Watch
 
     pt = _amplitude_start(vsys, hopf, 9.34e-3)
-    st = branch.Settings(ds=0.05, ds_max=1.0, v_min_kmh=250.0, v_max_kmh=hopf.v_cr_kmh + 25.0, max_points=120)
+    st = branch.OrbitSettings(ds=0.05, ds_max=1.0, v_min_kmh=250.0, v_max_kmh=hopf.v_cr_kmh + 25.0, max_points=120)
     with Watch(None, budget_s=1e-9, stage="orbits") as w:
         br = branch.follow(vsys, pt, st, "test", watch=w)
     assert br.end_reason == "budget" and len(br.points) == 1

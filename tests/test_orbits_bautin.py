@@ -12,7 +12,7 @@ from railhunt.orbits.table import read_csv, write_csv
 def _branch(beta, omega, steps=200):
     sys = bautin.system(beta, omega, steps)
     pt = start.hopf_start(sys, 0.0, omega, np.array([1.0, -1.0j]), np.zeros(2), 0.1 * np.sqrt(beta))
-    st = branch.Settings(ds=0.05, ds_max=0.2, v_min_kmh=-10.0, v_max_kmh=0.3 * beta**2 * 3.6,
+    st = branch.OrbitSettings(ds=0.05, ds_max=0.2, v_min_kmh=-10.0, v_max_kmh=0.3 * beta**2 * 3.6,
                          amp_max_m=1.2 * np.sqrt(beta), max_points=200)
     return sys, branch.follow(sys, pt, st, "bautin")
 

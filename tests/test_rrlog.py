@@ -7,7 +7,7 @@ from railhunt import dofs
 from railhunt.io import read_json
 from railhunt import rrlog
 from railhunt.rrlog import read_rrd, write_simulation_rrd
-from railhunt.simulate import Settings
+from railhunt.simulate import CycleSettings
 from railhunt.simulate.runs import resolve_speed, simulate_run, write_outputs
 
 
@@ -15,7 +15,7 @@ from railhunt.simulate.runs import resolve_speed, simulate_run, write_outputs
 def written(model_linear, p_I, tmp_path_factory):
     d = tmp_path_factory.mktemp("sim")
     spec = {"speed_kmh": "hopf", "offset_kmh": 23.0, "initial": {"kind": "perturb", "y_w11": 0.01}}
-    res, info = simulate_run(model_linear, p_I, spec, Settings(t_max_s=30.0, chunk_s=3.0, n_out_cycles=3),
+    res, info = simulate_run(model_linear, p_I, spec, CycleSettings(t_max_s=30.0, chunk_s=3.0, n_out_cycles=3),
                              v_cr_kmh=377.0)
     paths = {k: d / f"run.{k}" for k in ("npz", "rrd", "json")}
     write_outputs(res, info, npz=paths["npz"], rrd=paths["rrd"], summary=paths["json"],
@@ -79,7 +79,7 @@ def test_rrd_blueprint_shows_every_phase_plane_with_units(written):
 @pytest.mark.slow
 def test_a_run_that_decays_logs_no_limit_cycle(model_linear, p_I, tmp_path):
     spec = {"speed_kmh": 200.0, "initial": {"kind": "perturb", "y_w11": 1e-3}}
-    res, info = simulate_run(model_linear, p_I, spec, Settings(t_max_s=30.0, chunk_s=3.0, n_out_cycles=3))
+    res, info = simulate_run(model_linear, p_I, spec, CycleSettings(t_max_s=30.0, chunk_s=3.0, n_out_cycles=3))
     assert res.status == "equilibrium"
     paths = {k: tmp_path / f"run.{k}" for k in ("npz", "rrd", "json")}
     write_outputs(res, info, npz=paths["npz"], rrd=paths["rrd"], summary=paths["json"],

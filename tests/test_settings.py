@@ -8,8 +8,9 @@ import pytest
 
 from railhunt import branches, config, settings, validate
 from railhunt.crosscheck.driver import AutoSettings
+from railhunt.identify.stage import IdentifySettings
 from railhunt.params import ConfigError
-from railhunt.simulate.limitcycle import Settings
+from railhunt.simulate.limitcycle import CycleSettings
 from railhunt.simulate.section import integration_section
 from railhunt.simulate.ramp import RampSettings
 
@@ -22,10 +23,10 @@ def shipped():
 def _from_shipped(cfg):
     """Each stage's settings class and the instance the pipeline builds from the shipped config."""
     return [
-        (Settings, Settings.from_config(integration_section(cfg["simulate"]))),
+        (CycleSettings, CycleSettings.from_config(integration_section(cfg["simulate"]))),
         (RampSettings, RampSettings.from_config(cfg["ramp"])),
         (validate.ValidateSettings, validate.ValidateSettings.from_config(cfg["validate"])),
-        (branches.Settings, branches.Settings.from_config(cfg["branches"], cfg["expansion"])),
+        (branches.BranchSettings, branches.BranchSettings.from_config(cfg["branches"], cfg["expansion"])),
         (AutoSettings, AutoSettings.from_config(cfg["crosscheck"]["auto"])),
     ]
 
@@ -53,9 +54,10 @@ def test_every_config_key_reaches_a_field(shipped):
 @pytest.mark.parametrize("build, section, key, where", [
     (RampSettings.from_config, "ramp", "rate_kmh_per_sec", "ramp"),
     (validate.ValidateSettings.from_config, "validate", "stay_tol", "validate"),
-    (lambda s: branches.Settings.from_config(s), "branches", "max_step", "branches"),
+    (lambda s: branches.BranchSettings.from_config(s), "branches", "max_step", "branches"),
     (lambda s: AutoSettings.from_config(s), ("crosscheck", "auto"), "ntst_", "crosscheck.auto"),
-    (lambda s: Settings.from_config(integration_section(s)), "simulate", "dt", "simulate"),
+    (lambda s: CycleSettings.from_config(integration_section(s)), "simulate", "dt", "simulate"),
+    (IdentifySettings.from_config, "identify", "n_start", "identify"),
 ])
 def test_unknown_key_is_one_line_naming_it(shipped, build, section, key, where):
     sec = shipped
@@ -65,10 +67,17 @@ def test_unknown_key_is_one_line_naming_it(shipped, build, section, key, where):
         build({**sec, key: 1})
 
 
+def test_missing_key_is_one_line_naming_it(shipped):
+    """A class without defaults (the identification's) names the missing key by its config name."""
+    sec = {k: v for k, v in shipped["identify"].items() if k not in ("window_kmh", "seed")}
+    with pytest.raises(ConfigError, match=r"^identify: missing setting\(s\) seed, window_kmh$"):
+        IdentifySettings.from_config(sec)
+
+
 def test_unknown_cycle_key_names_the_subsection(shipped):
     sim = integration_section(shipped["simulate"])
     with pytest.raises(ConfigError, match=r"^simulate\.cycle\.t_max = 1: unknown setting"):
-        Settings.from_config({**sim, "cycle": {**sim["cycle"], "t_max": 1}})
+        CycleSettings.from_config({**sim, "cycle": {**sim["cycle"], "t_max": 1}})
 
 
 def test_from_section_renames_skips_and_freezes_lists():

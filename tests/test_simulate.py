@@ -6,7 +6,7 @@ import pytest
 from railhunt import dofs, linear
 from railhunt.params import P_INDEX, kmh_to_ms
 from railhunt.simulate import (
-    CycleLost, Settings, SimulationError, adaptive, perturbed_state, rk4, run_to_cycle, start_on_cycle,
+    CycleLost, CycleSettings, SimulationError, adaptive, perturbed_state, rk4, run_to_cycle, start_on_cycle,
 )
 from railhunt.simulate.integrate import RECORD_NAMES
 
@@ -78,7 +78,7 @@ def test_small_perturbation_decays_below_and_grows_above_v_cr(model, p_I, hopf, 
     step = 2.0
     v = hopf.v_cr_kmh + side * step
     x0 = perturbed_state(model, p_I, v, {"y_w11": 1e-4})
-    r = run_to_cycle(model, p_I, v, x0, Settings(t_max_s=60.0, chunk_s=60.0))
+    r = run_to_cycle(model, p_I, v, x0, CycleSettings(t_max_s=60.0, chunk_s=60.0))
     assert r.status == "not_converged"  # neither settled nor converged: a slow linear decay/growth
     cyc = r.cycles
     late = cyc.t_start > 15.0  # after the shadow pair (Re = -0.75/s) and the other modes have died out
@@ -95,11 +95,11 @@ def test_small_perturbation_decays_below_and_grows_above_v_cr(model, p_I, hopf, 
 @pytest.fixture(scope="module")
 def cycle_400(model, p_I):
     x0 = perturbed_state(model, p_I, 400.0, {"y_w11": 0.01})
-    return run_to_cycle(model, p_I, 400.0, x0, Settings())
+    return run_to_cycle(model, p_I, 400.0, x0, CycleSettings())
 
 
 def test_limit_cycle_is_periodic_to_tolerance(model, p_I, cycle_400):
-    r, s = cycle_400, Settings()
+    r, s = cycle_400, CycleSettings()
     assert r.status == "cycle"
     assert r.amp_change_rel < s.tol_amp_rel and r.period_change_rel < s.tol_period_rel
     assert r.tail_amp_change_rel < s.tol_amp_rel and r.tail_period_change_rel < s.tol_period_rel
@@ -127,16 +127,16 @@ def test_small_start_settles_where_the_large_cycle_coexists(model_linear, p_I):
     """Case I, linear creep, 340 km/h (between the fold near 312 km/h and v_cr = 377 km/h): bistable."""
     v = 340.0
     small = run_to_cycle(model_linear, p_I, v, perturbed_state(model_linear, p_I, v, {"y_w11": 1e-5}),
-                         Settings(t_max_s=600.0, chunk_s=20.0))
+                         CycleSettings(t_max_s=600.0, chunk_s=20.0))
     assert small.status == "equilibrium"
     assert small.period_s != small.period_s or small.amp_m["w11"] < 1e-6  # no cycle left
-    big, path = start_on_cycle(model_linear, p_I, v, 427.0, 10.0, Settings())
+    big, path = start_on_cycle(model_linear, p_I, v, 427.0, 10.0, CycleSettings())
     assert [round(r.v_kmh, 6) for r in path] == [427.0, 417.333333, 407.666667, 398.0, 388.333333, 378.666667,
                                                   369.0, 359.333333, 349.666667]
     assert big.status == "cycle" and big.y_w11_max_m > 9.1e-3
     # the basin of the large cycle is narrow at 340 km/h: one 87 km/h step from 427 km/h misses it
     with pytest.raises(CycleLost):
-        start_on_cycle(model_linear, p_I, v, 427.0, 100.0, Settings())
+        start_on_cycle(model_linear, p_I, v, 427.0, 100.0, CycleSettings())
 
 
 def test_diverging_run_raises_with_speed_and_time(model_linear, p_I):
@@ -146,7 +146,7 @@ def test_diverging_run_raises_with_speed_and_time(model_linear, p_I):
     x0 = perturbed_state(model_linear, q, 450.0, {"y_w11": 1e-3})
     with pytest.raises(SimulationError, match=r"case I, linear creep: .*left the physical range at V = 450\.00 km/h, "
                                               r"t = \d+\.\d+ s: \|y_w\d\d\| = .* exceeds the limit 0\.0273 m") as e:
-        run_to_cycle(model_linear, q, 450.0, x0, Settings(), label="case I, linear creep")
+        run_to_cycle(model_linear, q, 450.0, x0, CycleSettings(), label="case I, linear creep")
     assert e.value.reason == "y-limit" and e.value.v_kmh == pytest.approx(450.0) and 1.0 < e.value.t < 300.0
 
 
@@ -176,21 +176,21 @@ def test_speed_schedule_inside_the_loop(model_linear, p_I):
 def test_start_on_cycle_reports_a_lost_cycle(model_linear, p_I):
     """Stepping down by 9.77 km/h from 427 km/h: the first speed below the fold (~312 km/h) loses the cycle."""
     with pytest.raises(CycleLost, match=r"cycle was lost at 309\.77 km/h .* from 427\.00 km/h to 300\.00 km/h"):
-        start_on_cycle(model_linear, p_I, 300.0, 427.0, 10.0, Settings())
+        start_on_cycle(model_linear, p_I, 300.0, 427.0, 10.0, CycleSettings())
 
 
 def test_settings_from_config(cfg):
     from railhunt.params import ConfigError
     from railhunt.simulate.section import integration_section
 
-    s = Settings.from_config(integration_section(cfg["simulate"]))
+    s = CycleSettings.from_config(integration_section(cfg["simulate"]))
     assert (s.dt, s.save_every, s.y_limit_delta) == (cfg["simulate"]["dt_s"], cfg["simulate"]["save_every"],
                                                       cfg["simulate"]["y_limit_delta"])
     assert s.tol_amp_rel == cfg["simulate"]["cycle"]["tol_amp_rel"]
     with pytest.raises(ConfigError, match="simulate.cycle.tol_amp = 0.001: unknown setting"):
-        Settings.from_config({"cycle": {"tol_amp": 1e-3}})
+        CycleSettings.from_config({"cycle": {"tol_amp": 1e-3}})
     with pytest.raises(ConfigError, match="simulate.runs = {}: unknown setting"):  # the runs are not settings
-        Settings.from_config({"runs": {}})
+        CycleSettings.from_config({"runs": {}})
 
 
 def test_initial_state_from_file(model_linear, p_I, tmp_path):
@@ -199,11 +199,11 @@ def test_initial_state_from_file(model_linear, p_I, tmp_path):
     x0 = perturbed_state(model_linear, p_I, 400.0, {"y_w11": 3e-3, "d_psi_w22": 0.01})
     np.savez(tmp_path / "start.npz", x0=x0)
     spec = {"speed_kmh": 400.0, "initial": {"kind": "file", "path": "start.npz", "key": "x0"}}
-    res, info = simulate_run(model_linear, p_I, spec, Settings(t_max_s=1.0, chunk_s=1.0, n_out_cycles=1),
+    res, info = simulate_run(model_linear, p_I, spec, CycleSettings(t_max_s=1.0, chunk_s=1.0, n_out_cycles=1),
                              base_dir=tmp_path)
     assert info["initial"]["kind"] == "file" and res.traj.t[0] == 0.0
     assert res.traj["y_w11"][0] == x0[dofs.Y_W11] and res.traj["d_y_w11"][0] == x0[dofs.DY_W11]
     np.savez(tmp_path / "short.npz", x0=x0[:10])
     with pytest.raises(ValueError, match=r"array 'x0' has shape \(10,\); a state is 62 values"):
-        simulate_run(model_linear, p_I, {**spec, "initial": {"kind": "file", "path": "short.npz"}}, Settings(),
+        simulate_run(model_linear, p_I, {**spec, "initial": {"kind": "file", "path": "short.npz"}}, CycleSettings(),
                      base_dir=tmp_path)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from railhunt.io import read_json, write_json
-from railhunt.simulate import Settings, start_on_cycle
+from railhunt.simulate import CycleSettings, start_on_cycle
 from railhunt.simulate.ramp import RampSettings, bisect_nl, run_ramp, speed_ramp
 
 V_START = 330.0  # above the fold (~312 km/h) and below v_cr (377 km/h): start close to keep the test short
@@ -12,14 +12,14 @@ V_START = 330.0  # above the fold (~312 km/h) and below v_cr (377 km/h): start c
 
 @pytest.fixture(scope="module")
 def on_cycle(model_linear, p_I):
-    res, _ = start_on_cycle(model_linear, p_I, V_START, 427.0, 10.0, Settings())
+    res, _ = start_on_cycle(model_linear, p_I, V_START, 427.0, 10.0, CycleSettings())
     assert res.status == "cycle"
     return res
 
 
 @pytest.fixture(scope="module")
 def ramps(model_linear, p_I, on_cycle):
-    return [speed_ramp(model_linear, p_I, on_cycle.x_final, V_START, r, Settings()) for r in (0.05, 0.025)]
+    return [speed_ramp(model_linear, p_I, on_cycle.x_final, V_START, r, CycleSettings()) for r in (0.05, 0.025)]
 
 
 @pytest.mark.slow
@@ -50,7 +50,7 @@ def test_ramp_trace(ramps):
 def test_bisection_brackets_the_fold_above_the_ramp(model_linear, p_I, ramps):
     r2 = ramps[1]
     v_hi, x_hi = r2.state_above(r2.v_nl_kmh + 6.0)
-    b = bisect_nl(model_linear, p_I, r2.v_nl_kmh, v_hi, x_hi, Settings(), 1e-3, 120.0, 0.5)
+    b = bisect_nl(model_linear, p_I, r2.v_nl_kmh, v_hi, x_hi, CycleSettings(), 1e-3, 120.0, 0.5)
     assert b.v_hi_kmh - b.v_lo_kmh <= 0.5
     # the ramp lags behind the fold: the held cycle survives above the slow ramp's collapse speed
     assert r2.v_nl_kmh < b.v_lo_kmh < b.v_hi_kmh < r2.v_nl_kmh + 2.0
@@ -65,7 +65,7 @@ def test_bisection_brackets_the_fold_above_the_ramp(model_linear, p_I, ramps):
 def test_run_ramp_output(model_linear, p_I, tmp_path):
     """The stage function at coarse settings: keys, units, JSON-able without NaN."""
     rs = RampSettings(start_above_kmh=20.0, rate_kmh_per_s=2.0, bisect_tol_kmh=2.0, hold_s=60.0)
-    out = run_ramp(model_linear, p_I, 377.0, Settings(), rs)
+    out = run_ramp(model_linear, p_I, 377.0, CycleSettings(), rs)
     data = {k: v for k, v in out.items() if not k.startswith("_")}
     write_json(tmp_path / "ramp.json", data, param_hash="x")
     back = read_json(tmp_path / "ramp.json")
@@ -85,7 +85,7 @@ def test_a_spent_budget_gives_a_stated_outcome(model_linear, p_I):
     from railhunt.stagelog import Watch
 
     with Watch(None, budget_s=1e-9, stage="ramp") as w:
-        out = run_ramp(model_linear, p_I, 377.0, Settings(), RampSettings(), watch=w)
+        out = run_ramp(model_linear, p_I, 377.0, CycleSettings(), RampSettings(), watch=w)
     assert out["status"] == "budget_exhausted" and out["v_nl_kmh"] is None and out["v_nl_bisect_kmh"] is None
     assert out["reason"].startswith("wall-clock budget of 1e-09 s (budget_s.ramp) reached at: converging the large "
                                     "cycle at the ramp start 427.00 km/h; found so far: nothing, 0 bisection holds")

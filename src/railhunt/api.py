@@ -89,11 +89,11 @@ def ramp(model, p: np.ndarray, lin: Mapping, cfg: Mapping) -> dict:
     """The nonlinear critical speed by direct integration: slow speed ramps down from above the hunting
     speed of ``lin``, then constant-speed bisection (:func:`railhunt.simulate.ramp.run_ramp`), with the
     config's ``simulate`` and ``ramp`` settings."""
-    from .simulate import Settings, integration_section
+    from .simulate import CycleSettings, integration_section
     from .simulate.ramp import RampSettings, run_ramp
 
-    out = run_ramp(model, p, float(lin["summary"]["v_cr_kmh"]),
-                   Settings.from_config(integration_section(cfg["simulate"])), RampSettings.from_config(cfg["ramp"]))
+    cycle = CycleSettings.from_config(integration_section(cfg["simulate"]))
+    out = run_ramp(model, p, float(lin["summary"]["v_cr_kmh"]), cycle, RampSettings.from_config(cfg["ramp"]))
     return {k: v for k, v in out.items() if not k.startswith("_")}
 
 

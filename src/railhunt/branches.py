@@ -33,7 +33,7 @@ from .settings import from_section
 
 # --------------------------------------------------------------------------- settings
 @dataclass
-class Settings:
+class BranchSettings:
     """The ``branches`` config section (units in the names; see the config schema)."""
 
     v_range_kmh: tuple = (250.0, 750.0)
@@ -62,7 +62,7 @@ class Settings:
     diagnostics_order: int = 3
 
     @classmethod
-    def from_config(cls, d: dict, expansion: dict | None = None) -> Settings:
+    def from_config(cls, d: dict, expansion: dict | None = None) -> BranchSettings:
         """From the ``branches`` section; the flange width and fine grid of the ``expansion`` section, when
         given, take precedence (the steady problems must regularise the flange as the expansion did)."""
         s = from_section(cls, d, "branches", skip=("orders",))  # the orders are the workflow's
@@ -131,7 +131,7 @@ def _joins(sp_) -> bool:
             and isinstance(sp_.info.get("branch"), (int, np.integer)))
 
 
-def trace(problems: dict, seeds, lam_range, settings: Settings, log=None, watch=None) -> Traced:
+def trace(problems: dict, seeds, lam_range, settings: BranchSettings, log=None, watch=None) -> Traced:
     """Follow the branches through the seeds, in the charts ``problems[pivot]`` (SteadyProblem).
 
     Each seed ``(pivot, u_guess, lam, label)`` is corrected by Newton at its lam; a
@@ -154,7 +154,7 @@ def trace(problems: dict, seeds, lam_range, settings: Settings, log=None, watch=
     def known(pivot):
         return [view(p, pivot, settings.a_min_m) for p in out.pieces]
 
-    def duplicate_of(u, lam, pivot):
+    def duplicate(u, lam, pivot):
         for p in out.pieces:
             v = convert(u, pivot, p.pivot)
             if v[0] <= settings.a_min_m:
@@ -201,43 +201,13 @@ def trace(problems: dict, seeds, lam_range, settings: Settings, log=None, watch=
                                  n_points=len(nb), stop=nb.info.get("stop")))
         extend(p2, "forward", depth + 1)
 
-    seeds = list(seeds)
     from .stagelog import progress
 
-    for k, (pivot, u_guess, lam, label) in enumerate(progress(seeds, "branches: seeds")):
-        entry = dict(seed=k, label=label, chart=pivot, lam=float(lam), u_guess=np.asarray(u_guess).tolist(),
-                     status=None, branch=None, message="")
-        out.seed_log.append(entry)
-        if watch is not None:
-            watch.note(f"seed {k + 1} of {len(seeds)} ({label}) at {lam:.2f} km/h")
-            if watch.over():
-                entry.update(status="budget", message=watch.reason())
-                continue
-        if not lo <= lam <= hi:
-            entry.update(status="outside_lam_range")
-            continue
-        pr = cproblems[pivot]
-        try:
-            u, _ = ct.newton(pr, u_guess, float(lam), tol=settings.tol, xtol=settings.xtol)
-        except ContinuationError as e:
-            entry.update(status="newton_failed", message=str(e))
-            continue
-        except (ValueError, FloatingPointError, np.linalg.LinAlgError) as e:
-            entry.update(status="newton_failed", message=f"{type(e).__name__}: {e}")
-            continue
-        if not pr.is_valid(u, lam):
-            entry.update(status="outside_domain", message=f"u = {u.tolist()}")
-            continue
-        dup = duplicate_of(u, lam, pivot)
-        if dup is not None:
-            entry.update(status="duplicate", branch=dup)
-            continue
-        t0 = time.perf_counter()
-        try:
-            br = ct.follow_both(pr, u, float(lam), (lo, hi), known=known(pivot), **fkw)
-        except ContinuationError as e:
-            entry.update(status="follow_failed", message=str(e))
-            continue
+    def duplicate_of(seed, u, lam):
+        return duplicate(u, lam, seed.info["chart"])
+
+    def add(seed, br, entry):
+        nonlocal next_id
         # a piece that runs onto known pieces is part of the same curve: take (merge) their numbers
         joined = sorted({out.pieces[sp_.info["branch"]].id for sp_ in br.special if _joins(sp_)})
         if joined:
@@ -247,15 +217,21 @@ def trace(problems: dict, seeds, lam_range, settings: Settings, log=None, watch=
                     q.id = bid
         else:
             bid, next_id = next_id, next_id + 1
-        piece = Piece(br, pivot, bid)
+        piece = Piece(br, seed.info["chart"], bid)
         out.pieces.append(piece)
-        entry.update(status="new", branch=piece.id, n_points=len(br), stop=br.info.get("stop"),
-                     time_s=round(time.perf_counter() - t0, 3))
         if log is not None:
-            log.info("seed %d (%s) at %.2f: new branch %d, %d points, stop %s (%.1f s)", k, label, lam, piece.id,
-                     len(br), br.info.get("stop"), time.perf_counter() - t0)
+            log.info("seed %d (%s) at %.2f: new branch %d, %d points, stop %s (%.1f s)", entry["seed"],
+                     seed.info["label"], seed.lam, bid, len(br), br.info.get("stop"), entry["time_s"])
         for end in ("backward", "forward"):
             extend(piece, end, 0)
+        return piece.id
+
+    loop_seeds = [ct.Seed(cproblems[pivot], u_guess, lam,
+                          dict(label=label, chart=pivot, u_guess=np.asarray(u_guess).tolist()))
+                  for pivot, u_guess, lam, label in seeds]
+    out.seed_log = ct.seed_loop(progress(loop_seeds, "branches: seeds"), lam_range, duplicate_of=duplicate_of,
+                                known=lambda seed: known(seed.info["chart"]), add=add, tol=settings.tol,
+                                xtol=settings.xtol, follow_kw=fkw, watch=watch)
     return out
 
 
@@ -283,7 +259,7 @@ def _hopf_seed_one(sp, v_hopf, a_seed, tol, xtol, w0=None):
     return np.array([a_seed]), float(w[0])
 
 
-def hopf_start(sp: steady.SteadyProblem, v_hopf: float, settings: Settings, flange: float) -> tuple:
+def hopf_start(sp: steady.SteadyProblem, v_hopf: float, settings: BranchSettings, flange: float) -> tuple:
     """A start for the branch from a Hopf point at which Newton at fixed speed is well posed.
 
     The seed of :func:`hopf_seed` (amplitude fixed, speed solved for) is tried at
@@ -354,7 +330,7 @@ def hopf_start(sp: steady.SteadyProblem, v_hopf: float, settings: Settings, flan
                             + "; ".join(f"a={x['a']:.3g}: {x['status']}" for x in log))
 
 
-def grid_seeds(settings: Settings) -> list:
+def grid_seeds(settings: BranchSettings) -> list:
     """Seeds (pivot, u, v, label) on the grid of a1, a2, theta-hat at the seed speeds."""
     th = np.linspace(-np.pi, np.pi, settings.seed_n_theta, endpoint=False)
     out = []
@@ -379,7 +355,7 @@ def equilibrium_hopf_speeds(modes, v_range, pair: int, n: int = 101) -> list[flo
 
 
 # --------------------------------------------------------------------------- analysis
-def _rows_of(traced: Traced, problems: dict, settings: Settings, flange: float) -> list[dict]:
+def _rows_of(traced: Traced, problems: dict, settings: BranchSettings, flange: float) -> list[dict]:
     rows = []
     for k, p in enumerate(traced.pieces):
         sp = problems[p.pivot]
@@ -544,7 +520,7 @@ def series_summary(rows: list[dict], flange: float) -> dict:
 
 
 # --------------------------------------------------------------------------- the vehicle stage
-def steady_problems(systems, order: int, settings: Settings, monitor_index: int = dofs.Y_W11) -> dict:
+def steady_problems(systems, order: int, settings: BranchSettings, monitor_index: int = dofs.Y_W11) -> dict:
     """The steady-state problems of the k-th approximation in each chart ({pivot: SteadyProblem}).
 
     The monitor is max |x_monitor| over the phase, equilibrium value included (y_max of the tables).
@@ -577,7 +553,7 @@ def outcome(an: dict, traced: Traced, v_range, flange: float, watch=None) -> tup
                     f"{an['v_nl_branch']})"
 
 
-def run(systems, modes, order: int, settings: Settings, flange: float, v_cr: float, log=None,
+def run(systems, modes, order: int, settings: BranchSettings, flange: float, v_cr: float, log=None,
         monitor_index: int = dofs.Y_W11, watch=None) -> tuple[list, dict]:
     """All branches of the k-th approximation for one case and creep law.
 

@@ -57,12 +57,12 @@ def run_point(model, p, grid_kmh, linear_settings: dict, sim_settings=None, ramp
     out["v_cr_kmh"] = res["summary"]["v_cr_kmh"]
     out["f_hopf_hz"] = res["summary"]["f_hopf_hz"]
     if sim_settings is not None:
-        from .simulate import Settings, SimulationError
+        from .simulate import CycleSettings, SimulationError
         from .simulate.limitcycle import CycleLost
         from .simulate.ramp import RampSettings, run_ramp
 
         try:
-            r = run_ramp(model, p, out["v_cr_kmh"], Settings.from_config(sim_settings),
+            r = run_ramp(model, p, out["v_cr_kmh"], CycleSettings.from_config(sim_settings),
                          RampSettings.from_config(ramp_settings), log=log)
         except (CycleLost, SimulationError) as e:
             out.update(status="failed", stage="ramp", reason=str(e))

@@ -27,7 +27,7 @@ from . import dofs
 from .params import sample_speeds
 from .settings import from_section
 from .multiscale import steady
-from .simulate import Settings, SimulationError, run_to_cycle
+from .simulate import CycleSettings, SimulationError, run_to_cycle
 
 WHEELSETS = dofs.WHEELSETS
 
@@ -163,7 +163,7 @@ CRITERION = (
 )
 
 
-def check(model, p, pt: dict, x0: np.ndarray, amps0: dict, sim: Settings, vs: ValidateSettings, c=None,
+def check(model, p, pt: dict, x0: np.ndarray, amps0: dict, sim: CycleSettings, vs: ValidateSettings, c=None,
           neighbours: list[dict] = (), sysm=None) -> dict:
     """Integrate the full model from ``x0`` at the point's speed and classify: stays, leaves, indistinguishable.
 
@@ -211,7 +211,7 @@ def check(model, p, pt: dict, x0: np.ndarray, amps0: dict, sim: Settings, vs: Va
     return out
 
 
-def stability_check(model, p, rows, problems, sim: Settings, vs: ValidateSettings, v_range, log=None,
+def stability_check(model, p, rows, problems, sim: CycleSettings, vs: ValidateSettings, v_range, log=None,
                     watch=None) -> dict:
     """Every branch crossing of the sample speeds, integrated from its reconstruction; the fraction that held.
 
@@ -285,7 +285,7 @@ def _match(pt: dict, candidates: list[dict], tol_rel: float = 0.25):
 
 
 def table1(model, p, rows_by_order: dict, problems_by_order: dict, speeds: list[tuple[str, float]],
-           sim: Settings, vs: ValidateSettings, log=None) -> list[dict]:
+           sim: CycleSettings, vs: ValidateSettings, log=None) -> list[dict]:
     """Rows of Table 1: every stable cycle of the first and second approximations at each speed.
 
     ``speeds``: (label, v_kmh). For each stable cycle of the second approximation the matching first-order

@@ -16,7 +16,7 @@ clock = StageClock()
 case, creep, order = sm.wildcards.case, sm.wildcards.creep, int(sm.wildcards.order)
 p = params.vector(sm.params.parameters)
 ex = dict(sm.params.expansion)
-st = branches.Settings.from_config(dict(sm.params.settings), ex)
+st = branches.BranchSettings.from_config(dict(sm.params.settings), ex)
 ph = params.param_hash(p, creep, order)
 with stage_log(sm.log[0], "branches", case=case, creep=creep, order=order, param_hash=ph,
                settings=st.__dict__, expansion=ex) as log:

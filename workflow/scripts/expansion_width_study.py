@@ -32,7 +32,7 @@ def main(case, creep, order, widths):
     for w in widths:
         ex["flange_width_m"] = w
         systems, modes = stage.systems_from_table(m, p, table, ex)
-        st = branches.Settings.from_config(cfg["branches"])
+        st = branches.BranchSettings.from_config(cfg["branches"])
         st.flange_width_m = w
         rows, s = branches.run(systems, modes, order, st, float(p[P_INDEX["delta"]]), h.v_cr_kmh)
         ys = {}

@@ -28,7 +28,7 @@ with stage_log(sm.log[0], "identify_summary", param_hash=ph, frozen=sorted(sm.pa
                           np.asarray(sm.params.grid_kmh), log)
     log.info("%d of %d starts converged, %d distinct verified solutions", res["n_converged"], res["n_starts"],
              res["n_distinct_verified"])
-    space = stage.space_of(stage.Settings.from_config(cfg["identify"]), cfg["parameters"])
+    space = stage.space_of(stage.IdentifySettings.from_config(cfg["identify"]), cfg["parameters"])
     out = Path(sm.output.overlays)
     out.mkdir(parents=True, exist_ok=True)
     for name, sol in zip(cfg["identify"]["runs"], stage.run_order(res, len(cfg["identify"]["runs"]))):

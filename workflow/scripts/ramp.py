@@ -4,7 +4,7 @@ from pathlib import Path
 from railhunt import params
 from railhunt.io import read_json, write_json
 from railhunt.model import compiled
-from railhunt.simulate import Settings
+from railhunt.simulate import CycleSettings
 from railhunt.simulate.ramp import RampSettings, run_ramp
 from railhunt.stagelog import StageClock, Watch, stage_log
 
@@ -18,7 +18,7 @@ with stage_log(sm.log[0], "ramp", case=case, creep=creep, param_hash=ph, setting
     model = compiled.load(creep, Path(sm.input.manifest).parent)
     v_cr = read_json(sm.input.linear)["v_cr_kmh"]
     with Watch(log, sm.params.budget_s, stage="ramp") as watch:
-        out = run_ramp(model, p, v_cr, Settings.from_config(settings_cfg), RampSettings.from_config(ramp_cfg),
+        out = run_ramp(model, p, v_cr, CycleSettings.from_config(settings_cfg), RampSettings.from_config(ramp_cfg),
                        label=f"case {case}, {creep} creep", log=log.info, watch=watch, clock=clock)
     if out["status"] == "found":
         log.info("v_nl = %.3f km/h at %g km/h/s (%.3f at half rate, difference %.3f); bisection %.3f km/h",

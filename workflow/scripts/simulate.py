@@ -4,7 +4,7 @@ from pathlib import Path
 from railhunt import params
 from railhunt.io import read_json
 from railhunt.model import compiled
-from railhunt.simulate import Settings
+from railhunt.simulate import CycleSettings
 from railhunt.simulate.runs import outcome_reason, simulate_run, write_outputs
 from railhunt.stagelog import stage_log
 
@@ -17,7 +17,7 @@ with stage_log(sm.log[0], "simulate", case=case, creep=creep, run=name, param_ha
                settings=settings_cfg) as log:
     model = compiled.load(creep, Path(sm.input.manifest).parent)
     v_cr = read_json(sm.input.linear[0])["v_cr_kmh"] if len(sm.input.linear) else None
-    settings = Settings.from_config(settings_cfg)
+    settings = CycleSettings.from_config(settings_cfg)
     label = f"case {case}, {creep} creep, run {name}"
     res, info = simulate_run(model, p, spec, settings, v_cr_kmh=v_cr,
                              start_above_kmh=settings_cfg["start_above_kmh"],

@@ -7,7 +7,7 @@ from pathlib import Path
 from railhunt import branches, params, validate
 from railhunt.io import atomic_write_text, read_json
 from railhunt.model import compiled
-from railhunt.simulate import Settings
+from railhunt.simulate import CycleSettings
 from railhunt.stagelog import stage_log
 from railhunt.tables import read_branches
 
@@ -16,9 +16,9 @@ t1 = sm.params.settings["table1"]
 case, creep = t1["case"], t1["creep"]
 p = params.vector(sm.params.parameters)
 vs = validate.ValidateSettings.from_config(dict(sm.params.settings))
-sim = Settings.from_config(dict(sm.params.simulate))
+sim = CycleSettings.from_config(dict(sm.params.simulate))
 ex = dict(sm.params.expansion)
-bst = branches.Settings.from_config(dict(sm.params.branches), ex)
+bst = branches.BranchSettings.from_config(dict(sm.params.branches), ex)
 ph = params.param_hash(p, creep, t1, sm.params.simulate)
 with stage_log(sm.log[0], "table1", case=case, creep=creep, param_hash=ph, table1=t1) as log:
     model = compiled.load(creep, Path(sm.input.manifest).parent)

@@ -6,7 +6,7 @@ import numpy as np
 from railhunt import branches, params, validate
 from railhunt.io import read_json, write_json, write_npz
 from railhunt.model import compiled
-from railhunt.simulate import Settings
+from railhunt.simulate import CycleSettings
 from railhunt.stagelog import Watch, stage_log
 from railhunt.tables import read_branches
 
@@ -14,9 +14,9 @@ sm = snakemake  # noqa: F821
 case, creep = sm.wildcards.case, sm.wildcards.creep
 p = params.vector(sm.params.parameters)
 vs = validate.ValidateSettings.from_config(dict(sm.params.settings))
-sim = Settings.from_config(dict(sm.params.simulate))
+sim = CycleSettings.from_config(dict(sm.params.simulate))
 ex = dict(sm.params.expansion)
-bst = branches.Settings.from_config(dict(sm.params.branches), ex)
+bst = branches.BranchSettings.from_config(dict(sm.params.branches), ex)
 ph = params.param_hash(p, creep, vs.__dict__, sm.params.simulate)
 with stage_log(sm.log[0], "validate", case=case, creep=creep, param_hash=ph, settings=vs.__dict__) as log:
     model = compiled.load(creep, Path(sm.input.manifest).parent)

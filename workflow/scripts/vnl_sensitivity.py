@@ -5,7 +5,7 @@ import numpy as np
 
 from railhunt import params
 from railhunt.identify import sensitivity
-from railhunt.identify.stage import Settings, sensitivity_space
+from railhunt.identify.stage import IdentifySettings, sensitivity_space
 from railhunt.io import write_json
 from railhunt.model import compiled
 from railhunt.stagelog import stage_log
@@ -18,7 +18,7 @@ ph = params.param_hash(params.vector(params.resolve(pars, sm.params.case)), cree
                        sm.params.simulate, sm.params.ramp)
 with stage_log(sm.log[0], "vnl_sensitivity", case=case, creep=creep, param_hash=ph) as log:
     model = compiled.load(creep, Path(sm.input.manifest).parent)
-    space = sensitivity_space(Settings.from_config(ident), ident, pars)
+    space = sensitivity_space(IdentifySettings.from_config(ident), ident, pars)
     res = sensitivity.run(model, pars, sm.params.case, space, float(ident["sensitivity"]["step_of_range"]),
                           np.asarray(sm.params.grid_kmh), dict(sm.params.linear), dict(sm.params.simulate),
                           dict(sm.params.ramp), log=log.info)

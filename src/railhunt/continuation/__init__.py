@@ -11,7 +11,17 @@ Lyapunov's indirect method (Appendix B, Eq. (B.4)). See docs/continuation.md.
 from .analysis import branches_table, coexisting_counts, hopf_criticality, max_coexisting, special_points_table
 from .branch import POINT_TYPES, Branch, SpecialPoint
 from .follow import follow
-from .multi import BranchList, distance_to_branch, find_branches, follow_both, merge_halves, on_branch, seed_grid
+from .multi import (
+    BranchList,
+    Seed,
+    distance_to_branch,
+    find_branches,
+    follow_both,
+    merge_halves,
+    on_branch,
+    seed_grid,
+    seed_loop,
+)
 from .newton import newton
 from .problem import ContinuationError, Problem, wrap_angle
 
@@ -19,5 +29,5 @@ __all__ = [
     "Problem", "newton", "follow", "find_branches", "Branch", "SpecialPoint", "ContinuationError",
     "coexisting_counts", "branches_table", "hopf_criticality", "max_coexisting", "special_points_table",
     "BranchList", "distance_to_branch", "on_branch", "follow_both", "merge_halves", "seed_grid", "wrap_angle",
-    "POINT_TYPES",
+    "POINT_TYPES", "Seed", "seed_loop",
 ]

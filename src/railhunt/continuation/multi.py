@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import itertools
 import logging
+import time
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -130,9 +132,87 @@ def seed_grid(axes, lams) -> list[tuple[np.ndarray, float]]:
     return [(np.array(u, dtype=float), float(lam)) for lam in lams for u in itertools.product(*axes)]
 
 
+@dataclass
+class Seed:
+    """One starting guess of :func:`seed_loop`: ``u_guess`` at ``lam`` for ``problem``; ``info`` is copied into the
+    seed's log entry (a label, a chart, ...)."""
+
+    problem: Problem
+    u_guess: np.ndarray
+    lam: float
+    info: dict = field(default_factory=dict)
+
+
+# a seed whose Newton iteration fails for one of these is recorded, not fatal
+SEED_ERRORS = (ContinuationError, ValueError, FloatingPointError, np.linalg.LinAlgError)
+
+
+def seed_loop(seeds, lam_range, *, duplicate_of, known, add, tol: float, xtol: float, follow_kw: dict,
+              on_seed_failure: str = "record", watch=None) -> list[dict]:
+    """The seed loop of every branch set: correct each seed, drop duplicates, follow the new ones both ways.
+
+    For each :class:`Seed`, in order: stop if ``watch`` (:class:`railhunt.stagelog.Watch`) has spent its budget
+    (``budget``); skip it if its lam is outside ``lam_range`` (``outside_lam_range``); correct it by ``newton``
+    at its lam (``newton_failed``); skip a solution outside the problem's domain (``outside_domain``) or one for
+    which ``duplicate_of(seed, u, lam)`` names a branch found before (``duplicate``); otherwise follow the branch
+    through it in both directions (:func:`follow_both` with ``known=known(seed)``, ``follow_failed``) and hand
+    it to ``add(seed, branch, entry)``, which stores it and returns its number (``new``). With
+    ``on_seed_failure="raise"`` a failed Newton or follow raises instead of being recorded.
+
+    Returns the log: one dict per seed (``seed``, the seed's ``info``, ``lam``, ``status``, ``branch``,
+    ``message``; for a new branch also ``n_points``, ``stop`` and the wall time ``time_s``); nothing is skipped
+    silently.
+    """
+    if on_seed_failure not in ("record", "raise"):
+        raise ValueError(f"on_seed_failure must be 'record' or 'raise', got {on_seed_failure!r}")
+    lo, hi = sorted(float(x) for x in lam_range)
+    seed_log: list[dict] = []
+    for k, seed in enumerate(seeds):
+        lam = float(seed.lam)
+        entry = dict(seed=k, **seed.info, lam=lam, status=None, branch=None, message="")
+        seed_log.append(entry)
+        if watch is not None:
+            watch.note(f"seed {k + 1} ({seed.info.get('label', '')}) at {lam:.2f}")
+            if watch.over():
+                entry.update(status="budget", message=watch.reason())
+                continue
+        if not lo <= lam <= hi:
+            entry.update(status="outside_lam_range", message=f"lam = {lam} outside [{lo}, {hi}]")
+            continue
+        try:
+            u, _ = newton(seed.problem, seed.u_guess, lam, tol=tol, xtol=xtol)
+        except SEED_ERRORS as e:
+            if on_seed_failure == "raise":
+                raise
+            msg = str(e) if isinstance(e, ContinuationError) else f"{type(e).__name__}: {e}"
+            entry.update(status="newton_failed", message=msg)
+            log.info("seed %d: %s", k, msg)
+            continue
+        if not seed.problem.is_valid(u, lam):
+            entry.update(status="outside_domain", message=f"solution u = {u.tolist()} at lam = {lam} is not valid")
+            continue
+        dup = duplicate_of(seed, u, lam)
+        if dup is not None:
+            entry.update(status="duplicate", branch=dup)
+            continue
+        t0 = time.perf_counter()
+        try:
+            br = follow_both(seed.problem, u, lam, (lo, hi), known=known(seed), **follow_kw)
+        except ContinuationError as e:
+            if on_seed_failure == "raise":
+                raise
+            entry.update(status="follow_failed", message=str(e))
+            continue
+        entry.update(n_points=len(br), stop=br.info.get("stop"), time_s=round(time.perf_counter() - t0, 3))
+        entry.update(status="new", branch=add(seed, br, entry))
+        log.info("seed %d at lam = %g: new branch %s with %d points (%s)", k, lam, entry["branch"], len(br),
+                 br.info.get("stop"))
+    return seed_log
+
+
 def find_branches(problem: Problem, seeds, lam_range, dedup_tol: float = 1e-5, *,
                   on_seed_failure: str = "record", **follow_kw) -> BranchList:
-    """All branches reached from a set of seeds, without duplicates.
+    """All branches reached from a set of seeds, without duplicates (:func:`seed_loop` on one problem).
 
     Each seed (u_guess, lam) is corrected by ``newton`` at its lam; a solution that
     already lies on a found branch (``on_branch``, periodic components mod 2 pi)
@@ -150,7 +230,7 @@ def find_branches(problem: Problem, seeds, lam_range, dedup_tol: float = 1e-5, *
         Scaled distance below which a seed's solution counts as on a branch.
     on_seed_failure : {"record", "raise"}
         A seed whose Newton iteration fails is logged in ``seed_log`` (default)
-        or raises its ContinuationError.
+        or raises its error.
     **follow_kw
         Passed to ``follow`` (ds, ds_max, tol, ...).
 
@@ -159,43 +239,18 @@ def find_branches(problem: Problem, seeds, lam_range, dedup_tol: float = 1e-5, *
     BranchList
         The branches in order of discovery, with ``seed_log``.
     """
-    if on_seed_failure not in ("record", "raise"):
-        raise ValueError(f"on_seed_failure must be 'record' or 'raise', got {on_seed_failure!r}")
-    lo, hi = sorted(float(x) for x in lam_range)
     tol = follow_kw.get("tol", 1e-10)
     xtol = follow_kw.get("xtol", 1e-9)
     out = BranchList()
-    for k, (u_guess, lam) in enumerate(seeds):
-        lam = float(lam)
-        entry = dict(seed=k, lam=lam, status=None, branch=None, message="")
-        out.seed_log.append(entry)
-        if not lo <= lam <= hi:
-            entry.update(status="outside_lam_range", message=f"lam = {lam} outside [{lo}, {hi}]")
-            continue
-        try:
-            u, _ = newton(problem, u_guess, lam, tol=tol, xtol=xtol)
-        except ContinuationError as e:
-            if on_seed_failure == "raise":
-                raise
-            entry.update(status="newton_failed", message=str(e))
-            log.info("seed %d: %s", k, e)
-            continue
-        if not problem.is_valid(u, lam):
-            entry.update(status="outside_domain", message=f"solution u = {u.tolist()} at lam = {lam} is not valid")
-            continue
-        dup = next((j for j, br in enumerate(out) if on_branch(problem, br, u, lam, dedup_tol, tol, xtol)), None)
-        if dup is not None:
-            entry.update(status="duplicate", branch=dup)
-            continue
-        try:
-            br = follow_both(problem, u, lam, (lo, hi), known=list(out), **follow_kw)
-        except ContinuationError as e:
-            if on_seed_failure == "raise":
-                raise
-            entry.update(status="follow_failed", message=str(e))
-            continue
+
+    def duplicate_of(seed, u, lam):
+        return next((j for j, br in enumerate(out) if on_branch(problem, br, u, lam, dedup_tol, tol, xtol)), None)
+
+    def add(seed, br, entry):
         out.append(br)
-        entry.update(status="new", branch=len(out) - 1)
-        log.info("seed %d at lam = %g: new branch %d with %d points (%s)", k, lam, len(out) - 1, len(br),
-                 br.info.get("stop"))
+        return len(out) - 1
+
+    out.seed_log = seed_loop((Seed(problem, u, lam) for u, lam in seeds), lam_range, duplicate_of=duplicate_of,
+                             known=lambda seed: list(out), add=add, tol=tol, xtol=xtol, follow_kw=follow_kw,
+                             on_seed_failure=on_seed_failure)
     return out

@@ -18,6 +18,7 @@ import numpy as np
 
 from .. import linear, published
 from ..params import ConfigError
+from ..settings import from_section
 from . import fit as F
 from .space import FitSpace
 from .speeds import NoCrossing, SpeedWindow
@@ -28,7 +29,7 @@ SOURCE = "ident"
 
 
 @dataclass(frozen=True)
-class Settings:
+class IdentifySettings:
     """The config's ``identify`` section."""
 
     targets: tuple[str, ...]
@@ -45,13 +46,13 @@ class Settings:
     homotopy_steps: int
 
     @classmethod
-    def from_config(cls, section: Mapping) -> Settings:
-        w = section["window_kmh"]
-        s = cls(targets=tuple(section["targets"]), predictions=tuple(section["predictions"]), free=section["free"],
-                n_starts=int(section["n_starts"]), chunks=int(section["chunks"]), seed=int(section["seed"]),
-                tol_kmh=float(section["tol_kmh"]), max_nfev=int(section["max_nfev"]),
-                window=SpeedWindow(w["start"], w["stop"], w["step"]), distinct_rms=float(section["distinct_rms"]),
-                runs=tuple(section["runs"]), homotopy_steps=int(section["homotopy_steps"]))
+    def from_config(cls, section: Mapping) -> IdentifySettings:
+        """From the ``identify`` section (strict; ``report`` and ``sensitivity`` are the workflow's)."""
+        sec = dict(section)
+        if isinstance(sec.get("window_kmh"), Mapping):
+            w = sec["window_kmh"]
+            sec["window_kmh"] = SpeedWindow(w["start"], w["stop"], w["step"])
+        s = from_section(cls, sec, "identify", rename={"window_kmh": "window"}, skip=("report", "sensitivity"))
         for where, keys in (("targets", s.targets), ("predictions", s.predictions)):
             for k in keys:
                 _target(k, f"identify.{where}")
@@ -72,15 +73,15 @@ def _target(key: str, where: str) -> Target:
     return Target(parts[1], parts[2], float(published.value(key)))
 
 
-def targets(settings: Settings) -> list[Target]:
+def targets(settings: IdentifySettings) -> list[Target]:
     return [_target(k, "identify.targets") for k in settings.targets]
 
 
-def space_of(settings: Settings, parameters: Mapping) -> FitSpace:
+def space_of(settings: IdentifySettings, parameters: Mapping) -> FitSpace:
     return FitSpace.from_config(settings.free, parameters)
 
 
-def sensitivity_space(settings: Settings, section: Mapping, parameters: Mapping) -> FitSpace:
+def sensitivity_space(settings: IdentifySettings, section: Mapping, parameters: Mapping) -> FitSpace:
     """The free groups plus the parameters that only the nonlinear behaviour sees (``identify.sensitivity.extra``),
     restricted to ``identify.sensitivity.only`` where that is given."""
     groups = {**settings.free, **section["sensitivity"]["extra"]}
@@ -94,12 +95,12 @@ def sensitivity_space(settings: Settings, section: Mapping, parameters: Mapping)
     return FitSpace.from_config(groups, parameters)
 
 
-def start_points(settings: Settings, space: FitSpace, parameters: Mapping) -> np.ndarray:
+def start_points(settings: IdentifySettings, space: FitSpace, parameters: Mapping) -> np.ndarray:
     """All start points: the baseline first (clipped into the cube), then a scrambled Sobol' sequence."""
     return F.starts(space.dim, settings.n_starts, settings.seed, first=space.unit_of(parameters))
 
 
-def chunk_indices(settings: Settings, chunk: int) -> list[int]:
+def chunk_indices(settings: IdentifySettings, chunk: int) -> list[int]:
     if not 0 <= chunk < settings.chunks:
         raise ConfigError(f"identify: chunk {chunk} outside 0..{settings.chunks - 1}")
     return list(range(chunk, settings.n_starts, settings.chunks))
@@ -115,7 +116,7 @@ def solution_record(s: F.Solution, space: FitSpace) -> dict:
 
 def fit_chunk(models: Mapping, cfg: Mapping, chunk: int, log=None) -> list[dict]:
     """Solve from the start points of one chunk; one record per start (converged or not, with the reason)."""
-    st = Settings.from_config(cfg["identify"])
+    st = IdentifySettings.from_config(cfg["identify"])
     space = space_of(st, cfg["parameters"])
     U0 = start_points(st, space, cfg["parameters"])
     out = []
@@ -135,7 +136,7 @@ def fit_chunk(models: Mapping, cfg: Mapping, chunk: int, log=None) -> list[dict]
     return out
 
 
-def solve_homotopy(res: SpeedTargets, u0: np.ndarray, st: Settings, start: int) -> F.Solution:
+def solve_homotopy(res: SpeedTargets, u0: np.ndarray, st: IdentifySettings, start: int) -> F.Solution:
     """Solve for the targets from ``u0`` along a homotopy: the goal moves from the start's own speeds to the
     targets in ``homotopy_steps`` equal steps, each solved from the last.
 
@@ -185,7 +186,7 @@ def summarise(models: Mapping, cfg: Mapping, records: list[dict], frozen: Mappin
 
     ``frozen`` maps a run name to the ``parameters`` section of its overlay (``config/identified/<name>.yaml``).
     """
-    st = Settings.from_config(cfg["identify"])
+    st = IdentifySettings.from_config(cfg["identify"])
     space = space_of(st, cfg["parameters"])
     tg = targets(st)
     lin = cfg["linear"]

@@ -19,7 +19,7 @@ few simulations; this package computes the limit cycles of the full nonlinear mo
 #: the package's public names and the submodule of each, imported on first use: reading an orbits table
 #: (:mod:`.table`) then does not load the compiled integrator (numba), which costs a figure job seconds
 _EXPORTS = {
-    "branch": ("OrbitBranch", "OrbitPoint", "Settings", "detect", "follow", "make_point"),
+    "branch": ("OrbitBranch", "OrbitPoint", "OrbitSettings", "detect", "follow", "make_point"),
     "shooting": ("Cycle", "Floquet", "ShootingError", "correct", "evaluate", "floquet", "residual"),
     "start": ("NoCycle", "SimulatedCycle", "hopf_start", "shoot_at_speed", "simulate_cycle"),
     "system": ("OrbitSystem", "vehicle_system"),

@@ -91,7 +91,7 @@ class OrbitBranch:
 
 
 @dataclass
-class Settings:
+class OrbitSettings:
     """Continuation settings (from the config's ``orbits`` section, :func:`.run.continuation_settings`).
 
     Arclengths ``ds*`` are in scaled units; ``tol`` is the Newton tolerance on the scaled
@@ -127,7 +127,7 @@ def make_point(system: OrbitSystem, cyc: sh.Cycle, r_orient: np.ndarray, kind: s
                       contacts=sh.contact_max(system, cyc), kind=kind, info=dict(info))
 
 
-def chart_point(system, a: OrbitPoint, b: OrbitPoint, r: np.ndarray, sigma: float, st: Settings,
+def chart_point(system, a: OrbitPoint, b: OrbitPoint, r: np.ndarray, sigma: float, st: OrbitSettings,
                 accept_tol: float | None = None) -> OrbitPoint:
     """The cycle with ``r . u = sigma`` between a and b (predictor: the secant), tangent oriented from a to b."""
     sa, sb = float(r @ a.u), float(r @ b.u)
@@ -168,7 +168,7 @@ def _tracked_modulus(mu_ref: complex):
     return g
 
 
-def detect(system: OrbitSystem, a: OrbitPoint, b: OrbitPoint, st: Settings, r: np.ndarray | None = None,
+def detect(system: OrbitSystem, a: OrbitPoint, b: OrbitPoint, st: OrbitSettings, r: np.ndarray | None = None,
            log=None, watch=None) -> list[OrbitPoint]:
     """Special points between consecutive points a and b, located and in arclength order.
 
@@ -251,7 +251,7 @@ def detect(system: OrbitSystem, a: OrbitPoint, b: OrbitPoint, st: Settings, r: n
 
 
 # --------------------------------------------------------------------------- continuation
-def _amplitude_step(system: OrbitSystem, a: OrbitPoint, st: Settings, log=None):
+def _amplitude_step(system: OrbitSystem, a: OrbitPoint, st: OrbitSettings, log=None):
     """Past a corner of the branch: a step on the amplitude chart ``u[amp] = u_a[amp] +- dA``.
 
     Grazing contact bends a branch within micrometres of amplitude (the map is C^1
@@ -277,7 +277,7 @@ def _amplitude_step(system: OrbitSystem, a: OrbitPoint, st: Settings, log=None):
     return None
 
 
-def follow(system: OrbitSystem, start: OrbitPoint, st: Settings, name: str, log=None, stop=None,
+def follow(system: OrbitSystem, start: OrbitPoint, st: OrbitSettings, name: str, log=None, stop=None,
            watch=None) -> OrbitBranch:
     """Continue from ``start`` along ``start.tau`` until a speed/amplitude bound, a failure or ``max_points``.
 

@@ -17,7 +17,7 @@ import numpy as np
 from ..stagelog import Watch
 from . import shooting as sh
 from . import start as st_
-from .branch import OrbitBranch, OrbitPoint, Settings, detect, follow, make_point
+from .branch import OrbitBranch, OrbitPoint, OrbitSettings, detect, follow, make_point
 from .system import OrbitSystem, vehicle_system
 
 #: the columns of orbits.csv, in order
@@ -26,11 +26,11 @@ COLUMNS = ("v_kmh", "period_s", "y_max_m", "stable", "max_abs_multiplier", "poin
 N_MU = 6
 
 
-def continuation_settings(settings: dict, v_cr_kmh: float) -> Settings:
-    """:class:`Settings` from the config's ``orbits`` section (speed window relative to v_cr)."""
+def continuation_settings(settings: dict, v_cr_kmh: float) -> OrbitSettings:
+    """:class:`OrbitSettings` from the config's ``orbits`` section (speed window relative to v_cr)."""
     c = dict(settings["continuation"])
     lo, hi = settings["speed_window_kmh"]
-    return Settings(
+    return OrbitSettings(
         ds=c["ds"], ds_min=c["ds_min"], ds_max=c["ds_max"], max_points=c["max_points"], max_turn=c["max_turn"],
         tol=c["tol"], max_iter=c["max_iter"], neutral_tol=settings["neutral_tol"],
         v_min_kmh=v_cr_kmh + lo, v_max_kmh=v_cr_kmh + hi,
@@ -54,7 +54,7 @@ def _row(pt: OrbitPoint, branch: str, neutral_tol: float) -> dict:
     }
 
 
-def _on_branch(system: OrbitSystem, pt: OrbitPoint, br: OrbitBranch, st: Settings, tol: float = 1e-6):
+def _on_branch(system: OrbitSystem, pt: OrbitPoint, br: OrbitBranch, st: OrbitSettings, tol: float = 1e-6):
     """Whether the cycle ``pt`` lies on branch ``br``: corrected at pt's speed from the nearest segment.
 
     Returns ``(joined, distance)`` with distance the scaled max-norm gap between ``pt``
@@ -132,7 +132,7 @@ def _special(pt: OrbitPoint, branch: str) -> dict:
     }
 
 
-def relocate_fold(system: OrbitSystem, br: OrbitBranch, fold: OrbitPoint, st: Settings, dt_factor: float = 0.5):
+def relocate_fold(system: OrbitSystem, br: OrbitBranch, fold: OrbitPoint, st: OrbitSettings, dt_factor: float = 0.5):
     """The fold of ``br`` recomputed with the RK4 step scaled by ``dt_factor`` (a discretisation check).
 
     The fold's neighbours on the branch are re-corrected at their speeds with the finer
@@ -196,7 +196,7 @@ class _Skipped(Exception):
     """A part of the stage not run because the budget is spent."""
 
 
-def outcome(v_nl, branches: dict, st: Settings, watch: Watch, n_points: int) -> tuple[str, str]:
+def outcome(v_nl, branches: dict, st: OrbitSettings, watch: Watch, n_points: int) -> tuple[str, str]:
     """``status`` and ``reason`` of the stage's v_nl: ``found``, ``not_found`` or ``budget_exhausted``."""
     ends = "; ".join(f"branch {name} ended by {br.end_reason}" for name, br in branches.items())
     if watch.exhausted_at is not None:

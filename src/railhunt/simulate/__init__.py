@@ -5,7 +5,7 @@
 _EXPORTS = {
     "cycles": ("Cycles", "find_cycles", "upward_crossings"),
     "integrate": ("SimulationError", "Trajectory", "adaptive", "rk4", "y_limit_m"),
-    "limitcycle": ("CycleLost", "CycleResult", "Settings", "perturbed_state", "run_to_cycle", "start_on_cycle"),
+    "limitcycle": ("CycleLost", "CycleResult", "CycleSettings", "perturbed_state", "run_to_cycle", "start_on_cycle"),
     "section": ("integration_section",),
     "spectrum": ("Spectrum", "spectrum_db"),
 }

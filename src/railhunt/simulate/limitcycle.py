@@ -38,7 +38,7 @@ _ALL = np.arange(dofs.N_STATES, dtype=np.int64)
 
 
 @dataclass(frozen=True)
-class Settings:
+class CycleSettings:
     """Integration and convergence settings (config section ``simulate``; units in the names).
 
     ``dt`` RK4 step (s); ``save_every`` record stride (steps); ``y_limit_delta``
@@ -65,8 +65,8 @@ class Settings:
     n_out_cycles: int = 16
 
     @classmethod
-    def from_config(cls, section: dict) -> Settings:
-        """Settings from the integration part of the config's ``simulate`` section (:func:`integration_section`:
+    def from_config(cls, section: dict) -> CycleSettings:
+        """CycleSettings from the integration part of the config's ``simulate`` section (:func:`integration_section`:
         keys ``dt_s``, ``save_every``, ``y_limit_delta`` and the ``cycle`` subsection)."""
         top = from_section(cls, {k: v for k, v in section.items() if k != "cycle"}, "simulate",
                            rename={"dt_s": "dt"}, skip=STAGE_KEYS)
@@ -156,7 +156,7 @@ def _nan_json(x: float) -> float | None:
     return None if x is None or not np.isfinite(x) else float(x)
 
 
-def run_to_cycle(model, p, v_kmh: float, x0, settings: Settings = Settings(), *, c=None, x_eq=None,
+def run_to_cycle(model, p, v_kmh: float, x0, settings: CycleSettings = CycleSettings(), *, c=None, x_eq=None,
                  settle_amp: float | None = None, settle_status: str = "equilibrium", label: str = "",
                  t_max_s: float | None = None) -> CycleResult:
     """Integrate at constant speed ``v_kmh`` from ``x0`` until a limit cycle converges or the motion settles.
@@ -262,7 +262,7 @@ class CycleLost(RuntimeError):
     """The large cycle collapsed while stepping the speed down to the target."""
 
 
-def start_on_cycle(model, p, v_target_kmh: float, v_start_kmh: float, step_kmh: float, settings: Settings,
+def start_on_cycle(model, p, v_target_kmh: float, v_start_kmh: float, step_kmh: float, settings: CycleSettings,
                    x0=None, *, c=None, label: str = "", perturb_m: float = 0.01,
                    min_amp_m: float = 1e-3, raise_on_loss: bool = True) -> tuple[CycleResult, list]:
     """Reach the large hunting cycle at ``v_target_kmh`` from above.

@@ -35,7 +35,7 @@ from . import cycles as cy
 from .integrate import Trajectory, rk4, y_limit_m
 from ..settings import from_section
 from ..stagelog import BudgetExhausted
-from .limitcycle import CycleLost, Settings, _concat, perturbed_state, run_to_cycle
+from .limitcycle import CycleLost, CycleSettings, _concat, perturbed_state, run_to_cycle
 
 
 @dataclass(frozen=True)
@@ -112,7 +112,7 @@ class _CycleTracker:
                 self.col_max[b].append(float(np.max(np.abs(tr[name][i0:i1] - ref))) if i1 > i0 else np.nan)
 
 
-def speed_ramp(model, p, x_start, v_start_kmh: float, rate_kmh_per_s: float, settings: Settings,
+def speed_ramp(model, p, x_start, v_start_kmh: float, rate_kmh_per_s: float, settings: CycleSettings,
                collapse_amp_m: float = 1e-3, v_floor_kmh: float = 100.0, *, c=None, label: str = "",
                watch=None) -> RampResult:
     """Lower the speed from ``v_start_kmh`` at ``rate_kmh_per_s`` until the cycle collapses.
@@ -185,7 +185,7 @@ def speed_ramp(model, p, x_start, v_start_kmh: float, rate_kmh_per_s: float, set
                       amp_all_m=amp_all, snapshots=snapshots)
 
 
-def hold(model, p, v_kmh: float, x0, settings: Settings, collapse_amp_m: float, hold_s: float, *, c=None,
+def hold(model, p, v_kmh: float, x0, settings: CycleSettings, collapse_amp_m: float, hold_s: float, *, c=None,
          label: str = ""):
     """Hold the speed constant from ``x0``: ``"cycle"`` (survives), ``"collapsed"`` or ``"not_converged"``.
 
@@ -209,7 +209,7 @@ class BisectResult:
         return self.v_hi_kmh
 
 
-def bisect_nl(model, p, v_lo_kmh: float, v_hi_kmh: float, x_hi, settings: Settings, collapse_amp_m: float,
+def bisect_nl(model, p, v_lo_kmh: float, v_hi_kmh: float, x_hi, settings: CycleSettings, collapse_amp_m: float,
               hold_s: float, tol_kmh: float, *, margin_kmh: float = 10.0, v_floor_kmh: float = 100.0, c=None,
               label: str = "", log=None, max_jump_kmh: float = 10.0, watch=None, tests: list | None = None
               ) -> BisectResult:
@@ -285,7 +285,7 @@ def bisect_nl(model, p, v_lo_kmh: float, v_hi_kmh: float, x_hi, settings: Settin
     return BisectResult(v_lo_kmh=lo, v_hi_kmh=hi, y_w11_amp_hi_m=amp_hi, tests=tests)
 
 
-def run_ramp(model, p, v_cr_kmh: float, settings: Settings, rs: RampSettings, *, label: str = "", log=None,
+def run_ramp(model, p, v_cr_kmh: float, settings: CycleSettings, rs: RampSettings, *, label: str = "", log=None,
              watch=None, clock=None) -> dict:
     """The whole ramp stage for one case and creep law (the content of ``ramp.json``).
 

@@ -19,7 +19,7 @@ import numpy as np
 from .. import dofs
 from ..initial_state import read_state_file
 from ..io import write_json, write_npz
-from .limitcycle import CycleResult, Settings, perturbed_state, run_to_cycle, start_on_cycle
+from .limitcycle import CycleResult, CycleSettings, perturbed_state, run_to_cycle, start_on_cycle
 
 
 def resolve_speed(spec: dict, v_cr_kmh: float | None) -> float:
@@ -32,7 +32,7 @@ def resolve_speed(spec: dict, v_cr_kmh: float | None) -> float:
     return float(v) + float(spec.get("offset_kmh", 0.0))
 
 
-def simulate_run(model, p, spec: dict, settings: Settings, *, v_cr_kmh: float | None = None,
+def simulate_run(model, p, spec: dict, settings: CycleSettings, *, v_cr_kmh: float | None = None,
                  start_above_kmh: float = 50.0, step_down_kmh: float = 10.0, label: str = "",
                  base_dir: Path | str = ".") -> tuple[CycleResult, dict]:
     """Run one named simulation; returns the result at the run's speed and a JSON-able description of how it started."""
@@ -62,7 +62,7 @@ def simulate_run(model, p, spec: dict, settings: Settings, *, v_cr_kmh: float | 
     return res, info
 
 
-def outcome_reason(res: CycleResult, info: dict, settings: Settings) -> str:
+def outcome_reason(res: CycleResult, info: dict, settings: CycleSettings) -> str:
     """What a run's ``status`` means for this run, in words (the run's JSON carries it as ``reason``)."""
     lost = info.get("cycle_lost_at_kmh")
     how = f"; the large cycle was lost at {lost:.2f} km/h on the way down" if lost is not None else ""

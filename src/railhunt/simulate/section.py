@@ -13,7 +13,7 @@ STAGE_KEYS = ("start_above_kmh", "step_down_kmh", "rrd_every")
 
 def integration_section(simulate: dict) -> dict:
     """The integration settings of the config's ``simulate`` section (all but the named runs and the
-    Fig. 4 choice): what the simulate and ramp stages pass to :meth:`.limitcycle.Settings.from_config`."""
+    Fig. 4 choice): what the simulate and ramp stages pass to :meth:`.limitcycle.CycleSettings.from_config`."""
     return {k: v for k, v in simulate.items() if k not in NOT_SETTINGS}
 
 
