@@ -66,8 +66,8 @@ def test_run_ramp_output(model_linear, p_I, tmp_path):
     """The stage function at coarse settings: keys, units, JSON-able without NaN."""
     rs = RampSettings(start_above_kmh=20.0, rate_kmh_per_s=2.0, bisect_tol_kmh=2.0, hold_s=60.0)
     out = run_ramp(model_linear, p_I, 377.0, CycleSettings(), rs)
-    data = {k: v for k, v in out.items() if not k.startswith("_")}
-    write_json(tmp_path / "ramp.json", data, param_hash="x")
+    assert len(out.ramps) == 2 and out.start.status == "cycle"
+    write_json(tmp_path / "ramp.json", out.to_json(), param_hash="x")
     back = read_json(tmp_path / "ramp.json")
     assert back["rate_kmh_per_s"] == 2.0 and back["v_start_kmh"] == 397.0
     assert back["rate_halving_diff_kmh"] == pytest.approx(back["v_nl_kmh"] - back["v_nl_half_rate_kmh"])

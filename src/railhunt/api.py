@@ -94,7 +94,7 @@ def ramp(model, p: np.ndarray, lin: Mapping, cfg: Mapping) -> dict:
 
     cycle = CycleSettings.from_config(integration_section(cfg["simulate"]))
     out = run_ramp(model, p, float(lin["summary"]["v_cr_kmh"]), cycle, RampSettings.from_config(cfg["ramp"]))
-    return {k: v for k, v in out.items() if not k.startswith("_")}
+    return out.to_json()
 
 
 def _quiet(stage: str) -> logging.Logger:

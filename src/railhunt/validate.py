@@ -164,31 +164,31 @@ CRITERION = (
 
 
 def check(model, p, pt: dict, x0: np.ndarray, amps0: dict, sim: CycleSettings, vs: ValidateSettings, c=None,
-          neighbours: list[dict] = (), sysm=None) -> dict:
+          neighbours: list[dict] = (), sysm=None) -> tuple[dict, object]:
     """Integrate the full model from ``x0`` at the point's speed and classify: stays, leaves, indistinguishable.
 
-    The criterion is :data:`CRITERION` (also written into validation.json).
+    The criterion is :data:`CRITERION` (also written into validation.json). Returns the verdict (a JSON-able
+    dict) and the simulation (:class:`railhunt.simulate.limitcycle.CycleResult`; None if it diverged).
     """
     try:
         r = run_to_cycle(model, p, pt["v_kmh"], x0, sim, c=c, t_max_s=vs.check_s,
                          label=f"validation at {pt['v_kmh']:.2f} km/h")
     except SimulationError as e:
         return {"status": "diverged", "error": str(e), "verdict": "leaves", "stays": False,
-                "held": not pt["stable"]}
+                "held": not pt["stable"]}, None
     final = {ws: float(r.amp_m[ws]) for ws in WHEELSETS}
     ref = max(amps0.values())
     dev = max(abs(final[ws] - amps0[ws]) for ws in WHEELSETS) / ref if ref > 0 else math.inf
     out = {"status": r.status, "t_end_s": float(r.t_end), "amp_start_m": amps0, "amp_final_m": final,
            "rel_change": float(dev),
            "y_max_sim_m": float(r.amp_m["w11"] + abs(r.y_ref)) if np.isfinite(r.amp_m["w11"]) else None,
-           "period_s": float(r.period_s) if r.period_s is not None and np.isfinite(r.period_s) else None,
-           "_result": r}
+           "period_s": float(r.period_s) if r.period_s is not None and np.isfinite(r.period_s) else None}
     # the amplitude criterion: amplitudes within stay_tol_rel of the start, not settled
     stays_amp = r.status != "equilibrium" and dev <= vs.stay_tol_rel
     if sysm is None:
         out.update(verdict="stays" if stays_amp else "leaves", stays=bool(stays_amp),
                    held=bool(stays_amp == pt["stable"]))
-        return out
+        return out, r
     A_sim = modal_amplitudes(sysm, sysm.info["x_eq"], r.tail_t, r.tail_x, r.period_s)
     A0 = amplitudes_of(pt)
     cands = [("equilibrium", np.zeros(2, complex), True)] + [
@@ -208,11 +208,23 @@ def check(model, p, pt: dict, x0: np.ndarray, amps0: dict, sim: CycleSettings, v
                stays_amplitude=bool(stays_amp), held_amplitude=bool(stays_amp == pt["stable"]),
                distance_to_start_rel=d_start / scale,
                nearest_other=cands[k][0], distance_to_nearest_other_rel=d_other[k] / scale)
-    return out
+    return out, r
+
+
+@dataclass
+class StabilityCheck:
+    """Result of :func:`stability_check`: ``summary`` (JSON, :meth:`to_json`) and, per checked point, the
+    simulated (t, y_w11, dy_w11) (None where the integration diverged)."""
+
+    summary: dict
+    trajectories: list
+
+    def to_json(self) -> dict:
+        return dict(self.summary)
 
 
 def stability_check(model, p, rows, problems, sim: CycleSettings, vs: ValidateSettings, v_range, log=None,
-                    watch=None) -> dict:
+                    watch=None) -> StabilityCheck:
     """Every branch crossing of the sample speeds, integrated from its reconstruction; the fraction that held.
 
     ``status``: ``complete``, ``no_points`` (no branch crosses a sampled speed) or ``budget_exhausted``
@@ -236,8 +248,7 @@ def stability_check(model, p, rows, problems, sim: CycleSettings, vs: ValidateSe
                     break
             x0, amps0 = initial_state(problems, pt, vs.order)
             sysm = problems[pt["chart"]].expansion(pt["v_kmh"], vs.order).sys  # cached: built by initial_state
-            res = check(model, p, pt, x0, amps0, sim, vs, c=c, neighbours=here, sysm=sysm)
-            r = res.pop("_result", None)
+            res, r = check(model, p, pt, x0, amps0, sim, vs, c=c, neighbours=here, sysm=sysm)
             traj.append(None if r is None else (r.traj.t, r.traj["y_w11"], r.traj["d_y_w11"]))
             pt.update(res)
             points.append(pt)
@@ -255,9 +266,8 @@ def stability_check(model, p, rows, problems, sim: CycleSettings, vs: ValidateSe
                                        f"{vs.sample_step_kmh:g} km/h in {v_range[0]:g}-{v_range[1]:g})")
     else:
         status, reason = "complete", f"every branch point at the {speeds.size} sampled speeds checked"
-    return {
+    return StabilityCheck({
         "status": status, "reason": reason,
-        "_trajectories": traj,
         "points": points, "n_points": len(points), "n_judged": len(judged),
         "n_indistinguishable": len(points) - len(judged), "n_held": sum(q["held"] for q in judged),
         "fraction_held": frac(judged), "fraction_held_stable": frac(st), "fraction_held_unstable": frac(un),
@@ -265,7 +275,58 @@ def stability_check(model, p, rows, problems, sim: CycleSettings, vs: ValidateSe
         "fraction_held_amplitude_criterion": (sum(q["held_amplitude"] for q in points if "held_amplitude" in q)
                                               / len(points)) if points else None,
         "criterion": CRITERION,
-    }
+    }, traj)
+
+
+@dataclass
+class Validation:
+    """Result of :func:`run`: ``summary`` (validation.json, :meth:`to_json`) and ``arrays`` (the example
+    trajectories of Figs. 5 and 6 and the approximations' cycles at the hunting speed for Fig. 4)."""
+
+    summary: dict
+    arrays: dict
+
+    def to_json(self) -> dict:
+        return dict(self.summary)
+
+
+def run(model, p, problems_k: dict, rows_k: dict, sim: CycleSettings, vs: ValidateSettings, v_range, v_cr: float,
+        ramp: dict, bifurcations: dict, n_examples: int = 3, hopf_spectrum=None, log=None, watch=None) -> Validation:
+    """The validate stage for one case and creep law.
+
+    ``problems_k``, ``rows_k``, ``bifurcations``: per order k, the steady problems, the branch table and the
+    bifurcation summary; ``ramp``: the ramp stage's summary; ``hopf_spectrum``: optional (f_hz, db, freq_hz) of
+    the simulation at the Hopf point. Runs :func:`stability_check` at order ``vs.order`` (``watch``: its budget),
+    picks the examples, reconstructs each order's largest stable cycle just below ``v_cr`` and gathers the
+    nonlinear critical speeds of the approximations and the ramp.
+    """
+    chk = stability_check(model, p, rows_k[vs.order], problems_k[vs.order], sim, vs, v_range,
+                          log=log.info if log else None, watch=watch)
+    summary = chk.to_json()
+    if log and summary["status"] != "complete":
+        log.warning("stability check %s: %s", summary["status"], summary["reason"])
+    ex_idx = pick_examples(summary["points"], n_examples)
+    arrays = {}
+    for kind, idx in ex_idx.items():
+        for n, i in enumerate(idx):
+            if chk.trajectories[i] is not None:
+                t, y, dy = chk.trajectories[i]
+                arrays[f"{kind}{n}_t"], arrays[f"{kind}{n}_y"], arrays[f"{kind}{n}_dy"] = t, y, dy
+    arrays["approx_v_kmh"] = v_cr
+    for k in rows_k:
+        cur = cycle_curve(problems_k[k], rows_k[k], v_cr - 1e-6, k, vs.newton_tol)
+        if cur is not None:
+            arrays[f"approx{k}_y"], arrays[f"approx{k}_dy"] = cur[0], cur[1]
+    v_nl = {"ramp_kmh": ramp["v_nl_kmh"], "ramp_bisect_kmh": ramp["v_nl_bisect_kmh"]}
+    for k in rows_k:
+        v_nl[f"order{k}_kmh"] = bifurcations[k]["v_nl_kmh"]
+    out = {"order": vs.order, "stability": summary, "examples": ex_idx, "v_nl": v_nl}
+    if hopf_spectrum is not None:
+        f_hz, db, freq = hopf_spectrum
+        out["fundamental_above_harmonics_db"] = spectrum_margin_db(f_hz, db, freq)
+    if log:
+        log.info("stability held at %s of %d points; v_nl %s", summary["fraction_held"], summary["n_points"], v_nl)
+    return Validation(out, arrays)
 
 
 # --------------------------------------------------------------------------- Table 1

@@ -26,7 +26,6 @@ with stage_log(sm.log[0], "ramp", case=case, creep=creep, param_hash=ph, setting
                  out["v_nl_bisect_kmh"])
     else:
         log.warning("v_nl %s: %s", out["status"], out["reason"])
-    data = {k: v for k, v in out.items() if not k.startswith("_")}
-    write_json(sm.output[0], {"case": case, "creep": creep, **data, "settings": settings_cfg, "ramp": ramp_cfg},
-               param_hash=ph)
+    write_json(sm.output[0], {"case": case, "creep": creep, **out.to_json(), "settings": settings_cfg,
+                              "ramp": ramp_cfg}, param_hash=ph)
     clock.write(sm.output.cpu)

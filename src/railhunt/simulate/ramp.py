@@ -285,9 +285,27 @@ def bisect_nl(model, p, v_lo_kmh: float, v_hi_kmh: float, x_hi, settings: CycleS
     return BisectResult(v_lo_kmh=lo, v_hi_kmh=hi, y_w11_amp_hi_m=amp_hi, tests=tests)
 
 
+@dataclass
+class RampOutcome:
+    """What :func:`run_ramp` found: ``summary`` (the content of ``ramp.json``, :meth:`to_json`) and the
+    simulations behind it (the start cycle, the two ramps), for a caller that wants their trajectories.
+
+    ``outcome[key]`` reads the summary."""
+
+    summary: dict
+    start: object = None  # limitcycle.CycleResult of the ramp start
+    ramps: list = field(default_factory=list)  # RampResult at rate and rate / 2
+
+    def __getitem__(self, key):
+        return self.summary[key]
+
+    def to_json(self) -> dict:
+        return dict(self.summary)
+
+
 def run_ramp(model, p, v_cr_kmh: float, settings: CycleSettings, rs: RampSettings, *, label: str = "", log=None,
-             watch=None, clock=None) -> dict:
-    """The whole ramp stage for one case and creep law (the content of ``ramp.json``).
+             watch=None, clock=None) -> RampOutcome:
+    """The whole ramp stage for one case and creep law (its summary is the content of ``ramp.json``).
 
     1. Converge the large cycle at ``v_cr + start_above_kmh`` from the equilibrium
        with ``y_w11 += perturb_m`` (an unconverged start within ``t_max_s`` is
@@ -312,7 +330,8 @@ def run_ramp(model, p, v_cr_kmh: float, settings: CycleSettings, rs: RampSetting
            "rate_halving_diff_kmh": None, "v_nl_bisect_kmh": None, "bisect_bracket_kmh": None,
            "bisect_tol_kmh": rs.bisect_tol_kmh, "bisect_unresolved": [], "bisect_tests": [],
            "y_w11_amp_at_v_nl_bisect_m": None, "collapse_amp_m": rs.collapse_amp_m, "start_cycle": None,
-           "trace": None, "trace_half_rate": None, "_ramps": [], "_start": None}
+           "trace": None, "trace_half_rate": None}
+    res = RampOutcome(out)
     tests: list = []
     try:
         if watch is not None:
@@ -320,7 +339,7 @@ def run_ramp(model, p, v_cr_kmh: float, settings: CycleSettings, rs: RampSetting
             watch.check()
         x0 = perturbed_state(model, p, v0, {"y_w11": rs.perturb_m}, c)
         start = run_to_cycle(model, p, v0, x0, settings, c=c, label=label)
-        out["start_cycle"], out["_start"] = start.summary(), start
+        out["start_cycle"], res.start = start.summary(), start
         if start.lost(rs.collapse_amp_m):
             raise _Outcome("no_large_cycle", f"no large cycle at the ramp start {v0:.2f} km/h "
                                              f"(status {start.status}, amplitude {start.amp_m['w11']:.3g} m, "
@@ -332,8 +351,8 @@ def run_ramp(model, p, v_cr_kmh: float, settings: CycleSettings, rs: RampSetting
             log(f"ramp at {rate:g} km/h/s: collapse at {r.v_nl_kmh:.3f} km/h")
             out[key] = r.v_nl_kmh
             out["trace" if key == "v_nl_kmh" else "trace_half_rate"] = r.trace()
-            out["_ramps"].append(r)
-        r1, r2 = out["_ramps"]
+            res.ramps.append(r)
+        r1, r2 = res.ramps
         out["rate_halving_diff_kmh"] = r1.v_nl_kmh - r2.v_nl_kmh
         # bisection bracket: the slow ramp's collapse speed (below the fold) and a speed above it, on the cycle
         v_lo = r2.v_nl_kmh
@@ -365,7 +384,7 @@ def run_ramp(model, p, v_cr_kmh: float, settings: CycleSettings, rs: RampSetting
         out["v_survives_down_to_kmh"] = min(surv)
     out["bisect_tests"] = tests
     out["bisect_unresolved"] = [tt["v_kmh"] for tt in tests if tt["unresolved"]]
-    return out
+    return res
 
 
 class _Outcome(Exception):
