@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import json
 
 import pytest
@@ -56,8 +55,9 @@ def test_simulations_are_recorded_for_rerun(smoke_dir):
 
 
 def test_table1_and_report(smoke_dir):
-    t1 = [r for r in csv.DictReader(line for line in open(smoke_dir / "results/smoke/II/heuristic/table1.csv")
-                                    if not line.startswith("#"))]
+    table = tables.read_csv(smoke_dir / "results/smoke/II/heuristic/table1.csv")
+    t1 = table.rows
+    assert table.meta["param_hash"] and table.meta["table"].startswith("case II, heuristic creep; v_cr ")
     assert {r["speed"] for r in t1} >= {"paper 525.5", "paper 550"}
     md = (smoke_dir / "results/smoke/report.md").read_text()
     assert "| linear critical (hunting) speed, Case I, linear creep (km/h) |" in md

@@ -4,13 +4,12 @@ where one can be started (tests/slurm_cluster.py), and the profile's resources c
 from __future__ import annotations
 
 import copy
-import csv
 import os
 import re
 
 import pytest
 
-from railhunt import config, paths, study
+from railhunt import config, paths, study, tables
 from railhunt.params import ConfigError
 
 from . import slurm_cluster
@@ -81,7 +80,7 @@ def test_smoke_study_runs_a_2x2_grid(smoke_linear_dir, tmp_path):
     n_slurm = _run_study(smoke_linear_dir, tmp_path)
     assert n_slurm in (None, 5)  # through SLURM: four grid points and the gather, each a SLURM job
     table = smoke_linear_dir / "results/smoke/study/I_linear/study.csv"
-    rows = list(csv.DictReader(open(table)))
+    rows = tables.read_csv(table).rows
     assert len(rows) == 4 and all(r["status"] == "ok" for r in rows)
     by = {(float(r["conicity"]), float(r["C_sx"])): r for r in rows}
     assert float(by[(0.025, 200e3)]["v_cr_kmh"]) == pytest.approx(377.0, abs=0.5)  # the calibrated point

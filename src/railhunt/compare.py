@@ -7,7 +7,6 @@ holds. A speed where the approximation has no stable cycle is recorded as "not f
 
 from __future__ import annotations
 
-import math
 
 from .validate import crossings
 
@@ -37,7 +36,7 @@ def approximation_errors(orbit_rows: list[dict], branch_rows: dict, min_y_m: flo
             base = {"v_kmh": v, "order": k, "branch": branch, "segment": seg, "y_max_exact_m": y}
             cands = crossings(rows, v, stable=True)
             if not cands:
-                out.append({**base, "y_max_approx_m": math.nan, "rel_error": math.nan,
+                out.append({**base, "y_max_approx_m": None, "rel_error": None,
                             "note": "no stable cycle of this approximation"})
                 continue
             q = min(cands, key=lambda c: abs(c["y_max_m"] - y))
@@ -50,9 +49,9 @@ def summary(errors: list[dict]) -> dict:
     out = {}
     for k in sorted({e["order"] for e in errors}):
         es = [e for e in errors if e["order"] == k]
-        vals = sorted(abs(e["rel_error"]) for e in es if math.isfinite(e["rel_error"]))
+        vals = sorted(abs(e["rel_error"]) for e in es if e["rel_error"] is not None)
         out[f"order{k}"] = {
-            "n": len(es), "not_found": sum(not math.isfinite(e["rel_error"]) for e in es),
+            "n": len(es), "not_found": sum(e["rel_error"] is None for e in es),
             "median_abs_rel_error": vals[len(vals) // 2] if vals else None,
             "max_abs_rel_error": vals[-1] if vals else None,
         }

@@ -10,7 +10,6 @@ never dropped.
 from __future__ import annotations
 
 import copy
-import math
 
 from . import config as rh_config
 from . import params
@@ -84,7 +83,7 @@ def gather(study: dict, points: dict) -> list[dict]:
             pt = points[(i, j)]
             rows.append({
                 "i": i, "j": j, study["x"]["key"]: xv, study["y"]["key"]: yv,
-                "v_cr_kmh": pt.get("v_cr_kmh", math.nan), "v_nl_kmh": pt.get("v_nl_kmh", math.nan),
+                "v_cr_kmh": pt.get("v_cr_kmh"), "v_nl_kmh": pt.get("v_nl_kmh"),  # None: not computed (status)
                 "status": pt["status"], "reason": pt.get("reason", ""),
             })
     return rows

@@ -22,8 +22,9 @@ from . import __version__
 from .io import atomic_write_text
 
 
-def write_csv(path, rows: list[dict], columns, param_hash: str | None = None) -> None:
-    """Write ``rows`` (dicts) with the given ``columns`` atomically.
+def write_csv(path, rows: list[dict], columns, param_hash: str | None = None,
+              meta: Mapping[str, str] | None = None) -> None:
+    """Write ``rows`` (dicts) with the given ``columns`` atomically; ``meta``: further ``# key: value`` lines.
 
     ``None`` is written as an empty cell; a non-finite float is refused (nothing unflagged reaches a table).
     """
@@ -31,6 +32,10 @@ def write_csv(path, rows: list[dict], columns, param_hash: str | None = None) ->
     buf.write(f"# railhunt_version: {__version__}\n")
     if param_hash is not None:
         buf.write(f"# param_hash: {param_hash}\n")
+    for k, v in (meta or {}).items():
+        if "\n" in f"{k}{v}" or ":" in k:
+            raise ValueError(f"{path}: meta {k!r}: a key without ':' and one-line values only")
+        buf.write(f"# {k}: {v}\n")
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(columns)
     for i, r in enumerate(rows):

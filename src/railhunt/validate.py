@@ -376,7 +376,7 @@ def table1(model, p, rows_by_order: dict, problems_by_order: dict, speeds: list[
                 y_sim = float(r.amp_m["w11"] + abs(r.y_ref)) if r.status != "equilibrium" else 0.0
                 status = r.status
             except SimulationError as e:
-                y_sim, status = math.nan, f"diverged: {e}"
+                y_sim, status = None, f"diverged: {e}"  # an empty cell; sim_status says why
             row = {"speed": label, "v_kmh": float(v), "cycle": n, "sim_status": status, "y_max_sim_m": y_sim,
                    "branch_order2": q2["branch"] if q2 else "", "branch_order1": q1["branch"] if q1 else ""}
             for k, q in ((1, q1), (2, q2)):
@@ -387,11 +387,12 @@ def table1(model, p, rows_by_order: dict, problems_by_order: dict, speeds: list[
                     row[f"note_{key}"] = "not found by this approximation"
                 else:
                     row[f"y_max_{key}_m"] = q["y_max_m"]
-                    row[f"err_{key}_pct"] = 100.0 * (q["y_max_m"] - y_sim) / y_sim if y_sim else math.nan
+                    # no error relative to no cycle (diverged, or settled to the equilibrium): an empty cell
+                    row[f"err_{key}_pct"] = 100.0 * (q["y_max_m"] - y_sim) / y_sim if y_sim else None
                     row[f"note_{key}"] = "" if q.get("refined", False) else "Newton failed: interpolated state"
             out.append(row)
             if log:
-                log(f"Table 1 {label} {v:.2f} km/h cycle {n}: sim {y_sim:.5g} m ({status}), order 1 "
+                log(f"Table 1 {label} {v:.2f} km/h cycle {n}: sim {y_sim} m ({status}), order 1 "
                     f"{row['y_max_first_m']}, order 2 {row['y_max_second_m']}")
         if not pairs:
             out.append({"speed": label, "v_kmh": float(v), "cycle": 0, "sim_status": "no stable cycle predicted",

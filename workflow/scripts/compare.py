@@ -1,14 +1,11 @@
-"""Issue 7 comparison (thin wrapper): exact cycles against the approximations and the ramp."""
-import csv
-import io
-
+"""Stage `compare`: exact cycles against the approximations and the ramp (thin wrapper)."""
 from railhunt import compare
 from railhunt.figures import save
 from railhunt.figures.compare import exact_vs_approximations
-from railhunt.io import atomic_write_text, read_json, write_json
+from railhunt.io import read_json, write_json
 from railhunt.orbits.table import read_csv as read_orbits
 from railhunt.stagelog import stage_log
-from railhunt.tables import read_branches
+from railhunt.tables import read_branches, write_csv
 
 sm = snakemake  # noqa: F821
 case, creep = sm.wildcards.case, sm.wildcards.creep
@@ -18,11 +15,7 @@ with stage_log(sm.log[0], "compare", case=case, creep=creep):
     orb_rows = [dict(zip(orb, vals)) for vals in zip(*orb.values())]
     br = {k: read_branches(f) for k, f in zip(sm.params.orders, sm.input.branches)}
     errs = compare.approximation_errors(orb_rows, br, min_y_m=1e-4)
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=list(compare.COLUMNS), lineterminator="\n")
-    w.writeheader()
-    w.writerows(errs)
-    atomic_write_text(sm.output.csv, buf.getvalue())
+    write_csv(sm.output.csv, errs, compare.COLUMNS)
     write_json(sm.output.json, {"case": case, "creep": creep, "summary": compare.summary(errs)})
     ramp = read_json(sm.input.ramp)
     fig = exact_vs_approximations(orb_rows, br, ramp.get("trace"), errs, title=f"Case {case}, {creep} creep",

@@ -3,12 +3,11 @@ from pathlib import Path
 
 import numpy as np
 
+from railhunt import stagerun
 from railhunt.identify import stage
 from railhunt.io import atomic_write_text, read_json, write_json
-from railhunt.tables import write_csv
 from railhunt.model import compiled
-from railhunt.params import param_hash, resolve, vector
-from railhunt.stagelog import stage_log
+from railhunt.tables import write_csv
 
 sm = snakemake  # noqa: F821
 
@@ -19,9 +18,8 @@ def _col(key: str) -> str:
 
 
 cfg = sm.params.cfg
-ph = param_hash(vector(resolve(cfg["parameters"], cfg["cases"]["I"])), cfg["identify"], cfg["cases"], cfg["linear"],
-                sm.params.frozen)
-with stage_log(sm.log[0], "identify_summary", param_hash=ph, frozen=sorted(sm.params.frozen)) as log:
+with stagerun.start(sm, "identify_summary", frozen=sorted(sm.params.frozen)) as st:
+    log, ph = st.log, st.hash
     models = {c: compiled.load(c, Path(m).parent) for c, m in zip(("linear", "heuristic"), sm.input.manifests)}
     records = [r for f in sm.input.chunks for r in read_json(f)["records"]]
     res = stage.summarise(models, cfg, sorted(records, key=lambda r: r["start"]), sm.params.frozen,

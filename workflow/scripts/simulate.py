@@ -1,25 +1,18 @@
 """Stage `simulate`: one named run of the full nonlinear model -> .npz, .rrd, .json (thin wrapper)."""
-from pathlib import Path
-
-from railhunt import params
+from railhunt import stagerun
 from railhunt.io import read_json
-from railhunt.model import compiled
 from railhunt.simulate import CycleSettings
 from railhunt.simulate.runs import outcome_reason, simulate_run, write_outputs
-from railhunt.stagelog import stage_log
 
 sm = snakemake  # noqa: F821
 case, creep, name = sm.wildcards.case, sm.wildcards.creep, sm.wildcards.name
-p = params.vector(sm.params.parameters)
 settings_cfg, spec = dict(sm.params.settings), dict(sm.params.spec)
-ph = params.param_hash(p, creep, spec, settings_cfg)
-with stage_log(sm.log[0], "simulate", case=case, creep=creep, run=name, param_hash=ph, spec=spec,
-               settings=settings_cfg) as log:
-    model = compiled.load(creep, Path(sm.input.manifest).parent)
+with stagerun.start(sm, "simulate", spec=spec, settings=settings_cfg) as st:
+    log = st.log
     v_cr = read_json(sm.input.linear[0])["v_cr_kmh"] if len(sm.input.linear) else None
     settings = CycleSettings.from_config(settings_cfg)
     label = f"case {case}, {creep} creep, run {name}"
-    res, info = simulate_run(model, p, spec, settings, v_cr_kmh=v_cr,
+    res, info = simulate_run(st.model(), st.p, spec, settings, v_cr_kmh=v_cr,
                              start_above_kmh=settings_cfg["start_above_kmh"],
                              step_down_kmh=settings_cfg["step_down_kmh"], label=label)
     for step in info["path"]:
@@ -32,4 +25,4 @@ with stage_log(sm.log[0], "simulate", case=case, creep=creep, run=name, param_ha
              res.period_change_rel or float("nan"))
     write_outputs(res, info, npz=sm.output.npz, rrd=sm.output.rrd, summary=sm.output.summary,
                   meta={"case": case, "creep": creep, "name": name, "spec": spec, "settings": settings_cfg},
-                  param_hash=ph, rrd_every=settings_cfg["rrd_every"], reason=outcome_reason(res, info, settings))
+                  param_hash=st.hash, rrd_every=settings_cfg["rrd_every"], reason=outcome_reason(res, info, settings))

@@ -1,12 +1,11 @@
 """Gather the parameter study into study.csv and the map figure (thin wrapper)."""
-import csv
-import io
 import re
 
 from railhunt import study
 from railhunt.figures import save
 from railhunt.figures.study import study_map
-from railhunt.io import atomic_write_text, read_json
+from railhunt.io import read_json
+from railhunt.tables import write_csv
 
 sm = snakemake  # noqa: F821
 st = sm.params.study
@@ -15,11 +14,7 @@ for f in sm.input.points:
     i, j = map(int, re.search(r"point_(\d+)_(\d+)\.json$", f).groups())
     points[(i, j)] = read_json(f)
 rows = study.gather(st, points)
-buf = io.StringIO()
-w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
-w.writeheader()
-w.writerows(rows)
-atomic_write_text(sm.output.table, buf.getvalue())
+write_csv(sm.output.table, rows, list(rows[0]))
 variant = "" if sm.params.variant == "default" else f", model variant {sm.params.variant}"
 fig = study_map(rows, st["x"]["key"], st["y"]["key"], title=f"Case {st['case']}, {st['creep']} creep{variant}")
 save(fig, sm.output.pdf)

@@ -1,27 +1,18 @@
 """Stage `table1`: the paper's Table 1 for our model (thin wrapper)."""
-import csv
-import io
-from pathlib import Path
-
-
-from railhunt import branches, params, validate
-from railhunt.io import atomic_write_text, read_json
-from railhunt.model import compiled
+from railhunt import branches, stagerun, validate
+from railhunt.io import read_json
 from railhunt.simulate import CycleSettings
-from railhunt.stagelog import stage_log
-from railhunt.tables import read_branches
+from railhunt.tables import read_branches, write_csv
 
 sm = snakemake  # noqa: F821
 t1 = sm.params.settings["table1"]
 case, creep = t1["case"], t1["creep"]
-p = params.vector(sm.params.parameters)
 vs = validate.ValidateSettings.from_config(dict(sm.params.settings))
 sim = CycleSettings.from_config(dict(sm.params.simulate))
 ex = dict(sm.params.expansion)
 bst = branches.BranchSettings.from_config(dict(sm.params.branches), ex)
-ph = params.param_hash(p, creep, t1, sm.params.simulate)
-with stage_log(sm.log[0], "table1", case=case, creep=creep, param_hash=ph, table1=t1) as log:
-    model = compiled.load(creep, Path(sm.input.manifest).parent)
+with stagerun.start(sm, "table1", case=case, creep=creep, table1=t1) as st:
+    log, model, p = st.log, st.model(creep), st.p
     problems = validate.problems_by_order(model, p, sm.input.modes, ex, bst, (1, 2))
     rows = {1: read_branches(sm.input.csv1), 2: read_branches(sm.input.csv2)}
     v_cr = read_json(sm.input.linear)["v_cr_kmh"]
@@ -38,9 +29,5 @@ with stage_log(sm.log[0], "table1", case=case, creep=creep, param_hash=ph, table
                    f"({bif2.get('status')}: {bif2.get('reason')})")
         log.warning(omitted[2:])
     table = validate.table1(model, p, rows, problems, speeds, sim, vs, log=log.info)
-    buf = io.StringIO()
-    buf.write(f"# param_hash {ph}; case {case}, {creep} creep; v_cr {v_cr:.3f} km/h, v_nl (order 2) {v_nl}{omitted}\n")
-    w = csv.DictWriter(buf, fieldnames=list(validate.TABLE1_COLUMNS), lineterminator="\n", extrasaction="ignore")
-    w.writeheader()
-    w.writerows(table)
-    atomic_write_text(sm.output[0], buf.getvalue())
+    note = f"case {case}, {creep} creep; v_cr {v_cr:.3f} km/h, v_nl (order 2) {v_nl}{omitted}"
+    write_csv(sm.output[0], table, validate.TABLE1_COLUMNS, param_hash=st.hash, meta={"table": note})

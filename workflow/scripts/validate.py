@@ -1,25 +1,20 @@
 """Stage `validate`: branch points integrated directly; v_nl of the approximations against the ramp."""
-from pathlib import Path
-
 import numpy as np
 
-from railhunt import branches, params, validate
+from railhunt import branches, stagerun, validate
 from railhunt.io import read_json, write_json, write_npz
-from railhunt.model import compiled
 from railhunt.simulate import CycleSettings
-from railhunt.stagelog import Watch, stage_log
+from railhunt.stagelog import Watch
 from railhunt.tables import read_branches
 
 sm = snakemake  # noqa: F821
 case, creep = sm.wildcards.case, sm.wildcards.creep
-p = params.vector(sm.params.parameters)
 vs = validate.ValidateSettings.from_config(dict(sm.params.settings))
 sim = CycleSettings.from_config(dict(sm.params.simulate))
 ex = dict(sm.params.expansion)
 bst = branches.BranchSettings.from_config(dict(sm.params.branches), ex)
-ph = params.param_hash(p, creep, vs.__dict__, sm.params.simulate)
-with stage_log(sm.log[0], "validate", case=case, creep=creep, param_hash=ph, settings=vs.__dict__) as log:
-    model = compiled.load(creep, Path(sm.input.manifest).parent)
+with stagerun.start(sm, "validate", settings=vs.__dict__) as st:
+    log, ph, model, p = st.log, st.hash, st.model(), st.p
     orders = list(sm.params.branches["orders"])
     problems_k = validate.problems_by_order(model, p, sm.input.modes, ex, bst, orders)
     rows_k = {k: read_branches(sm.input[f"csv{k}"]) for k in orders}

@@ -36,7 +36,7 @@ def exact_vs_approximations(orbits, branches: dict, ramp_trace: dict | None, err
         for n, seg in enumerate(dict.fromkeys(e.get("segment", 0) for e in es)):
             ss = [e for e in es if e.get("segment", 0) == seg]
             v = np.array([e["v_kmh"] for e in ss])
-            r = np.array([e["rel_error"] for e in ss]) * 100
+            r = np.array([np.nan if e["rel_error"] is None else e["rel_error"] for e in ss]) * 100
             bx.plot(v, r, ".-", color=f"C{k - 1}", ms=3, lw=0.8, label=f"approximation {k}" if n == 0 else None)
             miss = ~np.isfinite(r)
             if miss.any():

@@ -15,7 +15,7 @@ def study_map(rows: list[dict], xkey: str, ykey: str, title: str = ""):
     for ax, key, name in zip(axes, ("v_cr_kmh", "v_nl_kmh"), ("linear critical speed", "nonlinear critical speed")):
         Z = np.full((len(ys), len(xs)), np.nan)
         for r in rows:
-            Z[ys.index(r[ykey]), xs.index(r[xkey])] = r[key]
+            Z[ys.index(r[ykey]), xs.index(r[xkey])] = np.nan if r[key] is None else r[key]
         if np.isfinite(Z).any():
             m = ax.pcolormesh(_edges(xs), _edges(ys), np.ma.masked_invalid(Z), shading="flat", cmap="viridis")
             fig.colorbar(m, ax=ax, label=f"{name} (km/h)")
@@ -23,7 +23,7 @@ def study_map(rows: list[dict], xkey: str, ykey: str, title: str = ""):
                 for xi, xv in enumerate(xs):
                     if np.isfinite(Z[yi, xi]):
                         ax.text(xv, yv, f"{Z[yi, xi]:.0f}", ha="center", va="center", fontsize=7, color="w")
-        bad = [(r[xkey], r[ykey]) for r in rows if r["status"] != "ok" or not np.isfinite(r[key])]
+        bad = [(r[xkey], r[ykey]) for r in rows if r["status"] != "ok" or r[key] is None or not np.isfinite(r[key])]
         if bad:
             ax.plot(*zip(*bad), "rx", ms=8, label="failed")
             ax.legend(loc="upper right")

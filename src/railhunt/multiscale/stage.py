@@ -14,6 +14,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .. import dofs
@@ -141,3 +143,79 @@ def approximation_series(systems, v_kmh: float, a1: float, t_end: float, dt: flo
 def symbolic_report(order: int = 3) -> str:
     """The derived equations as text (stage log and docs)."""
     return symbolic.report(order)
+
+
+@dataclass
+class ExpansionStage:
+    """Result of :func:`run`: ``summary`` (expansion.json, :meth:`to_json`), ``modes`` (the tracked principal
+    pairs, modes.npz) and ``series`` (the Fig. 3 series, approx_vcr.npz; ``{"status": "skipped"}`` without the
+    diagnostics)."""
+
+    summary: dict
+    modes: dict
+    series: dict
+
+    def to_json(self) -> dict:
+        return dict(self.summary)
+
+
+def run(model, p, linear_modes: dict, v_cr_linear_kmh: float, settings: dict, v_range_kmh, diagnostics: bool,
+        watch, log, clock=None) -> ExpansionStage:
+    """The expansion stage for one case and creep law.
+
+    Tracks the principal pairs from the linear stage's Hopf pair (``linear_modes``: ``v_cr_kmh``, ``phi``) over
+    ``settings["modes_kmh"]`` (what the branches need; ``clock`` times it as phase ``"modes"``) and checks their
+    interpolation. With ``diagnostics`` also the convergence study and the growth-rate check (skipped, and said
+    so, once ``watch``'s budget is spent) and the Fig. 3 series (beyond the budget the stage stops there,
+    naming it); without (an identified vehicle's run) only the tracking.
+    """
+    import contextlib
+
+    from ..params import speed_grid
+
+    grid = speed_grid(settings["modes_kmh"])  # covers branches.v_range_kmh (railhunt.config checks it)
+    lo, hi = v_range_kmh
+    v_cr = float(linear_modes["v_cr_kmh"])
+    watch.note("deriving the equations of the expansion (sympy)")
+    log.info("derived equations:\n%s", symbolic_report(3))
+    watch.note(f"tracking the principal pairs from {v_cr:.2f} km/h over {grid.size} speeds "
+               f"({grid[0]:g}-{grid[-1]:g} km/h)")
+    with clock.phase("modes") if clock is not None else contextlib.nullcontext():  # the rest is diagnostics
+        table = modes_table(model, p, v_cr, linear_modes["phi"], grid, settings["track_step_kmh"])
+    log.info("tracked principal pairs on %d speeds, smallest MAC between steps %.4f", grid.size, table["mac"].min())
+    systems, modes = systems_from_table(model, p, table, settings)
+    mid = 0.5 * (grid[1:] + grid[:-1])
+    interp = modes.check(mid[:: max(1, mid.size // 12)])
+    log.info("mode interpolation check: %s", interp)
+    common = {"v_cr_kmh": v_cr, "n_speeds": int(grid.size)}
+    tail = {"v_range_kmh": [float(grid[0]), float(grid[-1])], "mac_min": float(table["mac"].min()),
+            "interpolation_check": interp}
+    if not diagnostics:
+        # an identified vehicle's run needs only the tracked modes (its branches); the diagnostics and the
+        # Fig. 3 series belong to the configured run (for some identified vehicles the series alone takes > 20 min)
+        summary = {**common, "status": "tracking_only",
+                   "reason": "identified vehicle's run: the principal modes are tracked for its branches; the "
+                             "convergence study, the growth-rate check and the Fig. 3 series are the configured "
+                             "run's only", **tail, "linear_v_cr_kmh": v_cr_linear_kmh}
+        return ExpansionStage(summary, table, {"status": np.array("skipped")})
+    skipped = []
+    if watch.over():  # the checks are diagnostics: skipped (and said so) once the budget is spent
+        conv = growth = None
+        skipped += ["convergence", "growth_rate_check"]
+    else:
+        watch.note(f"convergence study of the expansion at {v_cr:.2f} km/h (phase grids, flange widths, steps)")
+        conv = convergence_study(model, p, modes, v_cr, settings.get("convergence", {}), settings)
+        log.info("convergence study done (%d states)", len(conv["states"]))
+        growth = [growth_rate_check(systems, v) for v in (v_cr, min(v_cr + 20.0, hi), max(v_cr - 20.0, lo))]
+    f3 = settings["fig3"]
+    watch.note(f"Fig. 3 series: modulation equations of orders 1-3 over {f3['t_end_s']:g} s at {v_cr:.2f} km/h")
+    watch.check()  # Fig. 3 needs the series: beyond the budget the stage stops here, naming it
+    ser = approximation_series(systems, v_cr, f3["a1_m"], f3["t_end_s"], f3["dt_s"], f3["n_phase"],
+                               dt_slow=f3["dt_slow_s"])
+    summary = {**common, "status": "budget_exhausted" if skipped else "complete",
+               "reason": f"{watch.reason()}: skipped {', '.join(skipped)}" if skipped else "every check done",
+               **tail, "growth_rate_check": growth, "convergence": conv,
+               "fig3": {"v_kmh": v_cr, "a1_m": f3["a1_m"], "max_abs_y_m": {
+                   f"order{k}": float(np.abs(ser[f"y_order{k}"]).max()) for k in (1, 2, 3)}},
+               "linear_v_cr_kmh": v_cr_linear_kmh}
+    return ExpansionStage(summary, table, {k: np.asarray(v) for k, v in ser.items()})
