@@ -32,3 +32,11 @@ def test_a_changed_number_and_an_unpaired_file_are_reported(tmp_path, capsys):
     assert rundiff.compare(tmp_path / "a", tmp_path / "b", rtol=1e-5, ignore=()) == 1  # the unpaired file remains
     assert "0 differ" not in capsys.readouterr().out
     assert rundiff.diff({"v": 377.0}, {"v": 377.001}, rtol=1e-5, atol=0.0, ignore=set()) == []
+
+
+def test_missing_values_are_equal_only_when_asked():
+    a, b = {"rows": [["1.0", "nan"]], "x": None}, {"rows": [["1.0", ""]], "x": float("nan")}
+    assert len(rundiff.diff(a, b, 0.0, 0.0, set())) == 2
+    assert rundiff.diff(a, b, 0.0, 0.0, set(), missing_equal=True) == []
+    # a number against a missing value is still a difference
+    assert len(rundiff.diff({"x": 1.0}, {"x": None}, 0.0, 0.0, set(), missing_equal=True)) == 1

@@ -53,3 +53,16 @@ def test_reading_a_table_loads_no_numerical_stage():
             "print(sorted(m for m in ('numba', 'sympy', 'scipy') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_plain_converts_numpy_complex_and_containers():
+    from pathlib import Path
+
+    import numpy as np
+
+    from railhunt.io import plain
+
+    v = plain({"a": np.float64(1.5), "b": (np.int64(2), np.bool_(True)), "c": np.array([1 + 2j, 3.0]),
+               "d": Path("x/y"), "e": None, "f": "s"})
+    assert v == {"a": 1.5, "b": [2, True], "c": [[1.0, 2.0], [3.0, 0.0]], "d": "x/y", "e": None, "f": "s"}
+    assert type(v["a"]) is float and type(v["b"][0]) is int and type(v["b"][1]) is bool

@@ -27,8 +27,19 @@ from scipy.optimize import brentq
 from . import continuation as ct
 from . import dofs
 from .continuation import Branch, ContinuationError
+from .io import plain
 from .multiscale import steady
 from .settings import from_section
+
+
+#: a branch end is at the equilibrium's Hopf point when its larger amplitude is below this many a_min ...
+HOPF_END_AMPLITUDE_A_MIN = 3.0
+#: ... and its speed within this of the Hopf speed (km/h): the ends stop at a_min, a step or two from the point
+HOPF_END_SPEED_KMH = 0.5
+#: "inside the flange clearance": amplitudes below this fraction of it (the linear-creep branch is vertical there)
+INSIDE_CLEARANCE = 0.8
+#: "in flange contact" for the bending side of a vertical branch: amplitudes between 1 and this many clearances
+CONTACT_UP_TO = 1.5
 
 
 # --------------------------------------------------------------------------- settings
@@ -71,11 +82,11 @@ class BranchSettings:
                 setattr(s, k, expansion[k])
         return s
 
-    def follow_kw(self) -> dict:
+    def follow_settings(self) -> ct.FollowSettings:
         # branch points (generic only with symmetries) are not located: each location costs
         # dozens of corrector solves
-        return dict(ds=self.ds, ds_min=self.ds_min, ds_max=self.ds_max, max_steps=self.max_steps, tol=self.tol,
-                    xtol=self.xtol, detect=("fold", "hopf"))
+        return ct.FollowSettings(ds=self.ds, ds_min=self.ds_min, ds_max=self.ds_max, max_steps=self.max_steps,
+                                 tol=self.tol, xtol=self.xtol, detect=("fold", "hopf"))
 
 
 # --------------------------------------------------------------------------- charts
@@ -148,7 +159,7 @@ def trace(problems: dict, seeds, lam_range, settings: BranchSettings, log=None, 
     n_u = len(seeds[0][1]) if seeds else 3
     cproblems = {k: sp.problem(n_u) for k, sp in problems.items()}
     lo, hi = sorted(float(x) for x in lam_range)
-    fkw = dict(settings.follow_kw(), watch=watch)
+    fkw = dict(settings=settings.follow_settings(), watch=watch)
     next_id = 0
 
     def known(pivot):
@@ -400,7 +411,7 @@ def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flang
                     continue  # the critical pair's Hopf branch lives in chart 0, the shadow pair's in chart 1
                 for i in (ok[0], ok[-1]) if len(ok) else ():
                     a = max(br.u[i, 0], other_amplitude(br.u[i]))
-                    if a <= 3 * a_min and abs(br.lam[i] - vh) < 0.5:
+                    if a <= HOPF_END_AMPLITUDE_A_MIN * a_min and abs(br.lam[i] - vh) < HOPF_END_SPEED_KMH:
                         if best is None or abs(br.lam[i] - vh) < abs(best[2] - vh):
                             best = (p, i, float(br.lam[i]))
             entry = dict(kind=kind, v_kmh=float(vh), branch=None, criticality=None)
@@ -415,9 +426,9 @@ def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flang
                 # linear creep: the model is linear inside the flange clearance, the branch is vertical
                 # there (lam constant to rounding) and bends only in flange contact
                 ok = p.branch.ok
-                inside = ok & (amp < 0.8 * flange)
+                inside = ok & (amp < INSIDE_CLEARANCE * flange)
                 if inside.sum() >= 3 and np.abs(p.branch.lam[inside] - vh).max() < fold_tol:
-                    contact_rows = ok & (amp > flange) & (amp < 1.5 * flange)
+                    contact_rows = ok & (amp > flange) & (amp < CONTACT_UP_TO * flange)
                     side = float(np.median(p.branch.lam[contact_rows] - vh)) if contact_rows.any() else 0.0
                     entry.update(criticality="degenerate", criticality_test=crit,
                                  vertical_up_to_m=float(amp[inside].max()),
@@ -438,7 +449,7 @@ def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flang
             r = next(r for r in rows if r["_piece"] is p and r["_index"] == s.index)
             d = dict(kind=s.kind, branch=p.id + 1, v_kmh=float(s.lam), a1=r["a1"], a2=r["a2"], theta=r["theta"],
                      y_max_m=r["y_max_m"], label="")
-            d.update({k: ct.analysis._plain(v) for k, v in s.info.items()})
+            d.update({k: plain(v) for k, v in s.info.items()})
             out["special_points"].append(d)
     # --- folds closer in speed than fold_tol to the next fold on the same branch are noise on a
     #     vertical segment (linear creep inside the clearance, where the branch is vertical to rounding)
@@ -597,8 +608,7 @@ def run(systems, modes, order: int, settings: BranchSettings, flange: float, v_c
     for p in traced.pieces:
         for f in p.branch.failed:
             failed_points.append(dict(branch=p.id + 1, chart=p.pivot,
-                                      **{k: ct.analysis._plain(v) if not isinstance(v, np.ndarray) else v.tolist()
-                                         for k, v in f.items()}))
+                                      **{k: plain(v) for k, v in f.items()}))
     seed_counts = {}
     for e in traced.seed_log:
         seed_counts[e["status"]] = seed_counts.get(e["status"], 0) + 1

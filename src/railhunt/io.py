@@ -61,20 +61,35 @@ def atomic_write_bytes(path, data: bytes) -> None:
     _atomic(Path(path), lambda fh: fh.write(data))
 
 
+def plain(v):
+    """``v`` in plain JSON values, the one sanitiser of every result: numpy scalars and arrays become Python
+    numbers and lists, a complex number ``[re, im]``, a tuple a list, a Path a string; lists, tuples and dicts
+    are converted element by element; anything else is returned unchanged."""
+    if isinstance(v, np.ndarray):
+        return plain(v.tolist())
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    if isinstance(v, np.integer):
+        return int(v)
+    if isinstance(v, (float, np.floating)):
+        return float(v)
+    if isinstance(v, (complex, np.complexfloating)):
+        return [float(v.real), float(v.imag)]
+    if isinstance(v, (list, tuple)):
+        return [plain(x) for x in v]
+    if isinstance(v, dict):
+        return {k: plain(x) for k, x in v.items()}
+    if isinstance(v, Path):
+        return str(v)
+    return v
+
+
 def _jsonable(o):
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    if isinstance(o, (np.floating,)):
-        return float(o)
-    if isinstance(o, (np.integer,)):
-        return int(o)
-    if isinstance(o, (np.bool_,)):
-        return bool(o)
-    if isinstance(o, complex):
-        return [o.real, o.imag]
-    if isinstance(o, Path):
-        return str(o)
-    raise TypeError(f"not JSON-serialisable: {type(o).__name__}")
+    """``json.dumps``'s hook for what it cannot write itself (:func:`plain`); anything else is an error."""
+    out = plain(o)
+    if out is o:
+        raise TypeError(f"not JSON-serialisable: {type(o).__name__}")
+    return out
 
 
 def write_json(path, data: dict, param_hash: str | None = None) -> None:

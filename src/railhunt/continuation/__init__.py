@@ -10,7 +10,7 @@ Lyapunov's indirect method (Appendix B, Eq. (B.4)). See docs/continuation.md.
 
 from .analysis import branches_table, coexisting_counts, hopf_criticality, max_coexisting, special_points_table
 from .branch import POINT_TYPES, Branch, SpecialPoint
-from .follow import follow
+from .follow import FollowSettings, follow
 from .multi import (
     BranchList,
     Seed,
@@ -29,5 +29,5 @@ __all__ = [
     "Problem", "newton", "follow", "find_branches", "Branch", "SpecialPoint", "ContinuationError",
     "coexisting_counts", "branches_table", "hopf_criticality", "max_coexisting", "special_points_table",
     "BranchList", "distance_to_branch", "on_branch", "follow_both", "merge_halves", "seed_grid", "wrap_angle",
-    "POINT_TYPES", "Seed", "seed_loop",
+    "POINT_TYPES", "Seed", "seed_loop", "FollowSettings",
 ]

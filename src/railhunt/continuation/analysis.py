@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..io import plain
 from .branch import Branch
 from .problem import ContinuationError, wrap_angle
 
@@ -111,20 +112,6 @@ def branches_table(branches, *, lam_name: str = "lam", monitor_name: str = "moni
     return rows
 
 
-def _plain(v):
-    if isinstance(v, (np.bool_, bool)):
-        return bool(v)
-    if isinstance(v, (np.integer,)):
-        return int(v)
-    if isinstance(v, (np.floating, float)):
-        return float(v)
-    if isinstance(v, complex):
-        return [v.real, v.imag]
-    if isinstance(v, (tuple, list)):
-        return [_plain(x) for x in v]
-    return v
-
-
 def special_points_table(branches, *, lam_name: str = "lam", monitor_name: str = "monitor",
                          kinds=("fold", "hopf", "branch_point"), wrap_periodic: bool = True,
                          first_index: int = 1) -> list[dict]:
@@ -147,7 +134,7 @@ def special_points_table(branches, *, lam_name: str = "lam", monitor_name: str =
                 d[name] = float(wrap_angle(x)) if (wrap_periodic and j in br.periodic) else x
             d[monitor_name] = float(br.monitor[sp.index])
             d["leading_eig_re"] = float(br.leading_real[sp.index])
-            d.update({key: _plain(val) for key, val in sp.info.items()})
+            d.update({key: plain(val) for key, val in sp.info.items()})
             out.append(d)
     return out
 

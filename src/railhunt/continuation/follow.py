@@ -22,6 +22,7 @@ coordinates, docs/continuation.md):
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -80,11 +81,26 @@ def _known_segments(sc: Scaled, branches) -> list[tuple[np.ndarray, np.ndarray, 
     return out
 
 
-def follow(problem: Problem, u0, lam0: float, lam_range, ds: float = 0.01, ds_min: float = 1e-8,
-           ds_max: float = 0.1, max_steps: int = 2000, direction: int = +1, tol: float = 1e-10, *,
-           xtol: float = 1e-9, max_corr_iter: int = 8, growth: float = 1.5, max_turn: float = 0.5,
-           tangent0=None, known=(), join_tol: float = 1e-5, stab_tol: float = 1e-9,
-           detect=DETECT_ALL, watch=None) -> Branch:
+@dataclass(frozen=True)
+class FollowSettings:
+    """How :func:`follow` steps, corrects and detects: one object passed whole (fields: see ``follow``)."""
+
+    ds: float = 0.01
+    ds_min: float = 1e-8
+    ds_max: float = 0.1
+    max_steps: int = 2000
+    tol: float = 1e-10
+    xtol: float = 1e-9
+    max_corr_iter: int = 8
+    growth: float = 1.5
+    max_turn: float = 0.5
+    join_tol: float = 1e-5
+    stab_tol: float = 1e-9
+    detect: tuple = DETECT_ALL
+
+
+def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSettings | None = None, *,
+           direction: int = +1, tangent0=None, known=(), watch=None, **overrides) -> Branch:
     """Follow the branch of G(u, lam) = 0 through (u0, lam0) by pseudo-arclength continuation.
 
     Parameters
@@ -96,6 +112,9 @@ def follow(problem: Problem, u0, lam0: float, lam_range, ds: float = 0.01, ds_mi
         Start parameter, inside ``lam_range``.
     lam_range : (float, float)
         The branch ends (``"end"``, reason "lam_range") where it leaves this interval.
+    settings : FollowSettings, optional
+        The step, corrector and detection settings below (default ``FollowSettings()``); ``**overrides``
+        replaces single fields (``follow(..., ds=0.05)``); an unknown name is a TypeError.
     ds, ds_min, ds_max : float
         Initial, minimum and maximum step in scaled arclength
         sqrt(|du / u_scale|^2 + (dlam / lam_scale)^2).
@@ -142,7 +161,11 @@ def follow(problem: Problem, u0, lam0: float, lam_range, ds: float = 0.01, ds_mi
     ContinuationError
         The start does not converge, lies outside lam_range or the valid domain.
     """
-    detect = set(detect)
+    fs = replace(settings or FollowSettings(), **overrides)
+    ds, ds_min, ds_max, max_steps, tol, xtol = fs.ds, fs.ds_min, fs.ds_max, fs.max_steps, fs.tol, fs.xtol
+    max_corr_iter, growth, max_turn, join_tol, stab_tol = (fs.max_corr_iter, fs.growth, fs.max_turn, fs.join_tol,
+                                                           fs.stab_tol)
+    detect = set(fs.detect)
     unknown = detect - set(DETECT_ALL)
     if unknown:
         raise ValueError(f"unknown detect entries {sorted(unknown)}; choose from {DETECT_ALL}")

@@ -5,12 +5,12 @@ from __future__ import annotations
 import itertools
 import logging
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
 from .branch import Branch, SpecialPoint
-from .follow import follow
+from .follow import FollowSettings, follow
 from .geometry import same_curve, segment_distance
 from .newton import newton
 from .problem import ContinuationError, Problem, Scaled
@@ -147,6 +147,14 @@ class Seed:
 SEED_ERRORS = (ContinuationError, ValueError, FloatingPointError, np.linalg.LinAlgError)
 
 
+def follow_settings(follow_kw: dict) -> FollowSettings:
+    """The FollowSettings of ``follow`` keyword arguments (``settings`` with single fields replaced); the fields
+    are removed from ``follow_kw``."""
+    names = {f.name for f in fields(FollowSettings)}
+    return replace(follow_kw.pop("settings", None) or FollowSettings(),
+                   **{k: follow_kw.pop(k) for k in list(follow_kw) if k in names})
+
+
 def seed_loop(seeds, lam_range, *, duplicate_of, known, add, tol: float, xtol: float, follow_kw: dict,
               on_seed_failure: str = "record", watch=None) -> list[dict]:
     """The seed loop of every branch set: correct each seed, drop duplicates, follow the new ones both ways.
@@ -232,15 +240,16 @@ def find_branches(problem: Problem, seeds, lam_range, dedup_tol: float = 1e-5, *
         A seed whose Newton iteration fails is logged in ``seed_log`` (default)
         or raises its error.
     **follow_kw
-        Passed to ``follow`` (ds, ds_max, tol, ...).
+        Passed to ``follow``: ``settings`` (a FollowSettings) and/or single fields (ds, ds_max, tol, ...).
 
     Returns
     -------
     BranchList
         The branches in order of discovery, with ``seed_log``.
     """
-    tol = follow_kw.get("tol", 1e-10)
-    xtol = follow_kw.get("xtol", 1e-9)
+    fs = follow_settings(follow_kw)
+    tol, xtol = fs.tol, fs.xtol
+    follow_kw = {**follow_kw, "settings": fs}
     out = BranchList()
 
     def duplicate_of(seed, u, lam):
