@@ -22,12 +22,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from typing import TYPE_CHECKING
+
 from . import continuation as ct
 from . import dofs
 from .params import sample_speeds
 from .settings import from_section
-from .multiscale import steady
-from .simulate import CycleSettings, SimulationError, run_to_cycle
+
+if TYPE_CHECKING:
+    from .simulate import CycleSettings
+
+# the steady states (sympy) and the integrators (numba) are imported where they are used: the table helpers
+# (crossings, pick_examples, relative_speeds, ...) serve the compare and figure jobs, which need neither
 
 WHEELSETS = dofs.WHEELSETS
 
@@ -89,6 +95,8 @@ def crossings(rows: list[dict], v_kmh: float, stable: bool | None = None) -> lis
 def refine(problems: dict, pt: dict, tol: float = 1e-7) -> dict:
     """Newton at the point's speed from the interpolated guess; the result carries the monitor y_max."""
     sp = problems[pt["chart"]]
+    from .multiscale import steady
+
     u0 = steady.polar_to_chart(pt["a1"], pt["a2"], pt["theta"], pt["chart"])
     pr = sp.problem(len(u0))
     out = dict(pt)
@@ -170,6 +178,8 @@ def check(model, p, pt: dict, x0: np.ndarray, amps0: dict, sim: CycleSettings, v
     The criterion is :data:`CRITERION` (also written into validation.json). Returns the verdict (a JSON-able
     dict) and the simulation (:class:`railhunt.simulate.limitcycle.CycleResult`; None if it diverged).
     """
+    from .simulate import SimulationError, run_to_cycle
+
     try:
         r = run_to_cycle(model, p, pt["v_kmh"], x0, sim, c=c, t_max_s=vs.check_s,
                          label=f"validation at {pt['v_kmh']:.2f} km/h")
@@ -354,6 +364,8 @@ def table1(model, p, rows_by_order: dict, problems_by_order: dict, speeds: list[
     other's columns empty ("not found"). The direct integration starts on the second-order reconstruction
     (the first-order one where only order 1 finds the cycle) and runs to convergence.
     """
+    from .simulate import SimulationError, run_to_cycle
+
     c = model.coefficients(p)
     out = []
     for label, v in speeds:
