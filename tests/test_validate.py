@@ -111,7 +111,7 @@ def test_approximation_errors_pair_each_exact_cycle_with_the_nearest_stable_stat
     e1 = [e for e in errs if e["order"] == 1]
     assert [e["v_kmh"] for e in e1] == [310.0, 400.0]
     assert e1[0]["y_max_approx_m"] == pytest.approx(0.005) and e1[0]["rel_error"] == pytest.approx(-0.2 / 5.2)
-    assert math.isnan(e1[1]["rel_error"]) and e1[1]["note"]  # no counterpart at 400 km/h: recorded, not dropped
+    assert e1[1]["rel_error"] is None and e1[1]["note"]  # no counterpart at 400 km/h: recorded, not dropped
     s = compare.summary(errs)
     assert s["order1"]["n"] == 2 and s["order1"]["not_found"] == 1
     assert s["order2"]["median_abs_rel_error"] == pytest.approx(0.011 / 0.0052 - 1)
