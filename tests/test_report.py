@@ -102,3 +102,14 @@ def test_stage_outcomes_explain_every_missing_number(tmp_path):
     _write(run, "II", "linear", "validation", {"stability": {"status": "complete"}})
     assert report.render_outcomes(report.collect(_declared(run), "soft", ("I", "II"), ("linear",)))[-1] == \
         "Every stage found what it looked for."
+
+
+def test_table1_finding_counts_what_each_approximation_finds():
+    """The Table 1 sentence is computed: a cycle the second approximation misses is said, not assumed found."""
+    rows = [{"speed": "paper 525.5", "y_max_first_m": "", "y_max_second_m": "0.01", "err_second_pct": "2.0"},
+            {"speed": "paper 550", "y_max_first_m": "0.012", "y_max_second_m": "", "err_second_pct": ""},
+            {"speed": "relative to 550", "y_max_first_m": "", "y_max_second_m": "", "err_second_pct": ""}]
+    res = {"per_case": {report.PAPER_TABLE1: {"table1": rows}}}
+    (line,) = [s for s in report.findings(res, None, nl=[]) if s.startswith("Table 1")]
+    assert line.startswith("Table 1 (Case II, heuristic creep) at 525.5 and 550 km/h: 2 stable cycles; the first "
+                           "approximation finds 1 of them, the second 1 of them, with errors +2.0 to +2.0 %")

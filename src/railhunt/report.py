@@ -291,7 +291,7 @@ def render_validation(results: dict) -> list[str]:
 def render_table1(rows: list[dict] | None) -> list[str]:
     if not rows:
         return []
-    L = ["## Table 1: maximum lateral displacement, Case II, heuristic creep", "",
+    L = [f"## Table 1: maximum lateral displacement, Case {PAPER_TABLE1[0]}, {PAPER_TABLE1[1]} creep", "",
          "Every stable cycle of the first and second approximations at the paper's speeds and at the speeds that "
          "sit at the same relative place between our nonlinear and linear critical speeds; direct integration "
          "started on the second-order (else first-order) reconstruction. Errors relative to the direct "
@@ -428,8 +428,12 @@ def findings(results: dict, sens: dict | None, parameters: dict | None = None, n
     paper_rows = [r for r in t1 if r["speed"].startswith("paper")]
     if paper_rows:
         e2 = [float(r["err_second_pct"]) for r in paper_rows if r["err_second_pct"] not in ("", None)]
-        n1 = sum(r["y_max_first_m"] in ("", None) for r in paper_rows)
-        out.append(f"Table 1 (Case II, heuristic creep) at 525.5 and 550 km/h: {len(paper_rows)} stable cycles; "
-                   f"the first approximation finds {len(paper_rows) - n1} of them, the second all, with errors "
+        found = {k: sum(r[f"y_max_{k}_m"] not in ("", None) for r in paper_rows) for k in ("first", "second")}
+        n = len(paper_rows)
+        say = {k: "all" if found[k] == n else f"{found[k]} of them" for k in found}
+        case, creep = PAPER_TABLE1
+        speeds = " and ".join(f"{v:g}" for v in published.TABLE1_SPEEDS)
+        out.append(f"Table 1 (Case {case}, {creep} creep) at {speeds} km/h: {n} stable cycles; the first "
+                   f"approximation finds {say['first']}, the second {say['second']}, with errors "
                    + (f"{min(e2):+.1f} to {max(e2):+.1f} %" if e2 else "-") + " against direct integration.")
     return out
