@@ -54,11 +54,12 @@ class DeadBandTerms:
     (19b)-(19c) are exact (``width == 0``: the window, and the crossing sums
     K [sum_{s=+delta} - sum_{s=-delta}] y(theta_c)^2 / |s'(theta_c)| of the
     distributional second derivative) or regularised (``width > 0``: g_w' and g_w''
-    of the Gaussian-convolved dead band on a fine phase grid, supplied by
-    :func:`smoothed_terms` as ``T1`` and ``g2``).
+    of the Gaussian-convolved dead band on a fine phase grid; :func:`smoothed_terms`
+    supplies ``T1`` and the argument ``sf`` on that grid, from which g_w'' is computed on
+    first use: only the third order needs it).
     """
 
-    def __init__(self, db, s0: float, Y: complex, n: int, fine: int, T1=None, g2=None):
+    def __init__(self, db, s0: float, Y: complex, n: int, fine: int, T1=None, sf=None):
         self.db, self.s0, self.Y, self.n = db, s0, Y, n
         self.smooth = db.width > 0
         self.m = fourier.harmonics(n)
@@ -66,12 +67,19 @@ class DeadBandTerms:
         self.active = not self.win.empty
         if self.smooth:
             self.active_d = T1 is not None
-            self.T1, self.g2 = T1, g2
-            self.nf = len(g2) if g2 is not None else fine
+            self.T1, self._sf, self._g2 = T1, sf, None
+            self.nf = len(sf) if sf is not None else fine
         else:
             self.active_d = self.active
             if self.active:
                 self.T1 = db.K * self.win.T
+
+    @property
+    def g2(self) -> np.ndarray:
+        """g_w''(s(theta)) on the fine grid."""
+        if self._g2 is None:
+            self._g2 = fourier.smoothed_curvature(self._sf, self.db.K, self.db.delta, self.db.width)
+        return self._g2
 
     def _fine(self, c: np.ndarray) -> np.ndarray:
         cf = np.zeros(self.nf, dtype=complex)
@@ -110,11 +118,26 @@ class DeadBandTerms:
         return fourier.crossing_sum(self.db.K * sign * y**2, cr, self.n)
 
 
+_FINE_GRIDS: dict = {}
+
+
+def _fine_grid(nf: int, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """e^{i theta} on the nf-point grid and the index of the N-harmonic product matrix into the
+    nf-point coefficients (cached per grid: they are rebuilt at every evaluation otherwise)."""
+    g = _FINE_GRIDS.get((nf, n))
+    if g is None:
+        E = np.exp(1j * fourier.phase_grid(nf))
+        d = np.arange(-(n - 1), n)
+        g = (E, (d % nf)[fourier.toeplitz_index(n)])
+        _FINE_GRIDS[(nf, n)] = g
+    return g
+
+
 def smoothed_terms(db, s0: float, Ys: np.ndarray, n: int, fine: int):
     """Regularised derivative terms of one dead band for several order-0 amplitudes Ys (M,).
 
-    Returns, per amplitude, (T1, g2) with T1 the product matrix of g_w'(s(theta)) on the
-    N harmonics and g2 = g_w''(s(theta)) on the fine grid, or (None, None) where s stays
+    Returns, per amplitude, (T1, sf) with T1 the product matrix of g_w'(s(theta)) on the
+    N harmonics and sf = s(theta) on the fine grid (for g_w''), or (None, None) where s stays
     more than 8 widths inside the clearance (the terms vanish to rounding there).
     """
     out = [(None, None)] * len(Ys)
@@ -127,15 +150,13 @@ def smoothed_terms(db, s0: float, Ys: np.ndarray, n: int, fine: int):
     slope = np.sqrt(np.maximum(np.abs(Ys[near]) ** 2 - (db.delta - abs(s0)) ** 2, 0.0)).max()
     need = 1.5 * 2 * np.pi * max(slope, db.width) / db.width
     nf = int(min(max(2 ** int(np.ceil(np.log2(need))), 2 * n, 256), max(int(fine), 2 * n)))
-    th = fourier.phase_grid(nf)
-    sf = s0 + np.real(Ys[near, None] * np.exp(1j * th)[None, :])
-    _, g1, g2 = fourier.smoothed_dead_band(sf, db.K, db.delta, db.width)
-    G1 = fourier.coefficients(g1)
-    d = np.arange(-(n - 1), n)
-    T = G1[:, d % nf][:, fourier.toeplitz_index(n)]
+    E, ix = _fine_grid(nf, n)
+    sf = s0 + np.real(Ys[near, None] * E[None, :])
+    G1 = fourier.coefficients(fourier.smoothed_slope(sf, db.K, db.delta, db.width))
+    T = G1[:, ix]
     T[:, n // 2, :] = 0.0
     for j, i in enumerate(near):
-        out[i] = (T[j], g2[j])
+        out[i] = (T[j], sf[j])
     return out
 
 

@@ -124,13 +124,26 @@ def contact(s0: float, Y: complex, delta: float) -> Contact:
     return Contact(tuple(intervals), tuple(crossings))
 
 
+_WINDOW_CONSTANTS: dict = {}
+
+
+def _window_constants(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """-i d and -i d 2 pi (d = -(N-1)..N-1, 0 replaced by 1) and the ifftshift index of N points (cached)."""
+    k = _WINDOW_CONSTANTS.get(n)
+    if k is None:
+        d = np.arange(-(n - 1), n)
+        dd = np.where(d == 0, 1, d)[None, :]
+        k = (-1j * dd, -1j * dd * TWO_PI, np.fft.ifftshift(np.arange(n)))
+        _WINDOW_CONSTANTS[n] = k
+    return k
+
+
 def _window_weights(intervals, n: int) -> np.ndarray:
     """w(d) = (1/2 pi) int_I e^{-i d theta} d theta for d = -(N-1)..N-1 (natural order), one row per interval."""
-    d = np.arange(-(n - 1), n)
     st = np.array([iv[0] for iv in intervals])[:, None]
     en = np.array([iv[1] for iv in intervals])[:, None]
-    dd = np.where(d == 0, 1, d)[None, :]
-    w = (np.exp(-1j * dd * en) - np.exp(-1j * dd * st)) / (-1j * dd * TWO_PI)
+    mid, den, _ = _window_constants(n)
+    w = (np.exp(mid * en) - np.exp(mid * st)) / den
     w[:, n - 1] = ((en - st) / TWO_PI)[:, 0]
     return w
 
@@ -147,7 +160,7 @@ class Window:
             parts = _window_weights(geo.intervals, n)
             self.w = parts.sum(axis=0)
             ws = (np.array([iv[2] for iv in geo.intervals])[:, None] * parts).sum(axis=0)
-            self.signed = np.fft.ifftshift(ws[n // 2 - 1 : n // 2 - 1 + n])  # d = m = -N/2 .. N/2-1
+            self.signed = ws[n // 2 - 1 + _window_constants(n)[2]]  # d = m = -N/2 .. N/2-1, FFT order
 
     @property
     def T(self) -> np.ndarray:
@@ -228,3 +241,30 @@ def smoothed_dead_band(s: np.ndarray, K: float, delta: float, width: float):
         g1[near] += K * P
         g2[near] += sgn * K * ph / width
     return g, g1, g2
+
+
+def _near_flanks(s: np.ndarray, delta: float, width: float):
+    """(x, sign, mask) of both flanks of the smoothed dead band: x = (+/-s - delta)/width, and the points
+    within 9 widths of the flank (as in :func:`smoothed_dead_band`)."""
+    for x, sgn in (((s - delta) / width, 1.0), ((-s - delta) / width, -1.0)):
+        yield x, sgn, x > -9.0
+
+
+def smoothed_slope(s: np.ndarray, K: float, delta: float, width: float) -> np.ndarray:
+    """g_w' of :func:`smoothed_dead_band` alone (the same arithmetic, without g_w and g_w'')."""
+    from scipy.special import ndtr
+
+    g1 = np.zeros_like(s)
+    for x, _, near in _near_flanks(s, delta, width):
+        g1[near] += K * ndtr(x[near])
+    return g1
+
+
+def smoothed_curvature(s: np.ndarray, K: float, delta: float, width: float) -> np.ndarray:
+    """g_w'' of :func:`smoothed_dead_band` alone (the same arithmetic, without g_w and g_w')."""
+    g2 = np.zeros_like(s)
+    for x, sgn, near in _near_flanks(s, delta, width):
+        xn = x[near]
+        ph = np.exp(-0.5 * xn * xn) / np.sqrt(TWO_PI)
+        g2[near] += sgn * K * ph / width
+    return g2
