@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import fourier, symbolic
+from . import fourier, kernels, symbolic
 from .system import ModalSystem
 
 
@@ -55,24 +55,33 @@ class DeadBandTerms:
     K [sum_{s=+delta} - sum_{s=-delta}] y(theta_c)^2 / |s'(theta_c)| of the
     distributional second derivative) or regularised (``width > 0``: g_w' and g_w''
     of the Gaussian-convolved dead band on a fine phase grid; :func:`smoothed_terms`
-    supplies ``T1`` and the argument ``sf`` on that grid, from which g_w'' is computed on
-    first use: only the third order needs it).
+    supplies the coefficients ``G1`` of g_w' on that grid and the argument ``sf`` there,
+    from which g_w'' is computed on first use: only the third order needs it).
     """
 
-    def __init__(self, db, s0: float, Y: complex, n: int, fine: int, T1=None, sf=None):
+    def __init__(self, db, s0: float, Y: complex, n: int, fine: int, G1=None, sf=None):
         self.db, self.s0, self.Y, self.n = db, s0, Y, n
         self.smooth = db.width > 0
         self.m = fourier.harmonics(n)
         self.win = fourier.Window(fourier.contact(s0, Y, db.delta), n)
         self.active = not self.win.empty
+        self._T1 = None
         if self.smooth:
-            self.active_d = T1 is not None
-            self.T1, self._sf, self._g2 = T1, sf, None
+            self.active_d = G1 is not None
+            self._G1, self._sf, self._g2 = G1, sf, None
             self.nf = len(sf) if sf is not None else fine
         else:
             self.active_d = self.active
             if self.active:
-                self.T1 = db.K * self.win.T
+                self._T1 = db.K * self.win.T
+
+    @property
+    def T1(self) -> np.ndarray:
+        """The product matrix of g'(s(theta)) on the N harmonics (smoothed: built on first use)."""
+        if self._T1 is None and self.smooth and self.active_d:
+            self._T1 = self._G1[_fine_grid(self.nf, self.n)[1]]
+            self._T1[self.n // 2, :] = 0.0
+        return self._T1
 
     @property
     def g2(self) -> np.ndarray:
@@ -101,6 +110,8 @@ class DeadBandTerms:
         """Coefficients of g'(s(theta)) y(theta) for y = sum_k c_k e^{ik theta} (band-limited product)."""
         if not self.active_d:
             return np.zeros(self.n, dtype=complex)
+        if self.smooth:  # T1 c without building T1
+            return kernels.toeplitz_apply(self._G1, _fine_grid(self.nf, self.n)[1], c, self.n // 2)
         return np.einsum("mk,k->m", self.T1, c)  # no BLAS: tiny products, no thread contention
 
     def second(self, c: np.ndarray) -> np.ndarray:
@@ -136,9 +147,9 @@ def _fine_grid(nf: int, n: int) -> tuple[np.ndarray, np.ndarray]:
 def smoothed_terms(db, s0: float, Ys: np.ndarray, n: int, fine: int):
     """Regularised derivative terms of one dead band for several order-0 amplitudes Ys (M,).
 
-    Returns, per amplitude, (T1, sf) with T1 the product matrix of g_w'(s(theta)) on the
-    N harmonics and sf = s(theta) on the fine grid (for g_w''), or (None, None) where s stays
-    more than 8 widths inside the clearance (the terms vanish to rounding there).
+    Returns, per amplitude, (G1, sf) with G1 the Fourier coefficients of g_w'(s(theta)) and
+    sf = s(theta) on the fine grid (for g_w''), or (None, None) where s stays more than 8 widths
+    inside the clearance (the terms vanish to rounding there).
     """
     out = [(None, None)] * len(Ys)
     near = np.flatnonzero(abs(s0) + np.abs(Ys) > db.delta - 8.0 * db.width)
@@ -150,13 +161,11 @@ def smoothed_terms(db, s0: float, Ys: np.ndarray, n: int, fine: int):
     slope = np.sqrt(np.maximum(np.abs(Ys[near]) ** 2 - (db.delta - abs(s0)) ** 2, 0.0)).max()
     need = 1.5 * 2 * np.pi * max(slope, db.width) / db.width
     nf = int(min(max(2 ** int(np.ceil(np.log2(need))), 2 * n, 256), max(int(fine), 2 * n)))
-    E, ix = _fine_grid(nf, n)
+    E, _ = _fine_grid(nf, n)
     sf = s0 + np.real(Ys[near, None] * E[None, :])
     G1 = fourier.coefficients(fourier.smoothed_slope(sf, db.K, db.delta, db.width))
-    T = G1[:, ix]
-    T[:, n // 2, :] = 0.0
     for j, i in enumerate(near):
-        out[i] = (T[j], sf[j])
+        out[i] = (G1[j], sf[j])
     return out
 
 
@@ -215,7 +224,7 @@ class Expansion:
 
     def _physical(self, xi: np.ndarray) -> np.ndarray:
         """Rows (B*N, n) of the physical perturbation of modal series xi (B, P, N)."""
-        return 2.0 * np.real(np.einsum("kp,bpn->bnk", self._phi_sel, xi)).reshape(-1, self.sys.n_states)
+        return kernels.physical(self._phi_sel, np.asarray(xi, dtype=complex))
 
     def _jac_product(self, x0: np.ndarray, X: np.ndarray, xi: np.ndarray, dbt) -> np.ndarray:
         """Fourier coefficients of D F(xi^(0))[xi] (the b = +1 rows), xi given by X / xi (B, P, N).

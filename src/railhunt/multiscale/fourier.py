@@ -22,6 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .kernels import toeplitz_apply
+
 TWO_PI = 2.0 * np.pi
 
 
@@ -173,6 +175,8 @@ class Window:
         """Fourier coefficients of 1_I(theta) g(theta) for g = sum_k c_k e^{ik theta} (FFT order, exact)."""
         if self.empty:
             return np.zeros(self.n, dtype=complex)
+        if self._T is None and c.dtype == np.complex128:  # T c without building T
+            return toeplitz_apply(self.w, toeplitz_index(self.n), c, self.n // 2)
         return np.einsum("mk,k->m", self.T, c)
 
 

@@ -28,12 +28,14 @@ from collections.abc import Callable
 
 import numpy as np
 
-from . import fourier
+from . import fourier, kernels
 
 
 def _project(F: np.ndarray, chiT: np.ndarray) -> np.ndarray:
-    """chi_p^T f for rows f of F: (N, n) -> (N, P). einsum, not BLAS: these products are tiny and a
+    """chi_p^T f for rows f of F: (N, n) -> (N, P). Not BLAS: these products are tiny and a
     multithreaded BLAS on a busy machine costs milliseconds per call."""
+    if F.dtype == np.float64 and chiT.dtype == np.complex128 and F.ndim == 2:
+        return kernels.project(F, chiT)
     return np.einsum("nk,pk->np", F, chiT)
 
 
