@@ -45,3 +45,26 @@ def test_window_apply_without_the_matrix(rng):
     c = _complex(rng, n)
     fast = win.apply(c)
     assert np.array_equal(fast, np.einsum("mk,k->m", win.T, c))
+
+
+def _window_weights_numpy(intervals, n):
+    """The transform of the contact window in numpy complex arithmetic (the reference of the kernel)."""
+    d = np.arange(-(n - 1), n)
+    st = np.array([iv[0] for iv in intervals])[:, None]
+    en = np.array([iv[1] for iv in intervals])[:, None]
+    dd = np.where(d == 0, 1, d)[None, :]
+    w = (np.exp(-1j * dd * en) - np.exp(-1j * dd * st)) / (-1j * dd * 2 * np.pi)
+    w[:, n - 1] = ((en - st) / (2 * np.pi))[:, 0]
+    return w
+
+
+def test_window_weights_are_the_complex_arithmetic(rng):
+    for _ in range(300):
+        k = int(rng.integers(1, 3))
+        st = rng.uniform(-4.0, 4.0, size=k)
+        en = st + rng.uniform(0.0, 2 * np.pi, size=k)
+        ivs = [(a, b, 1) for a, b in zip(st, en)]
+        assert np.array_equal(kernels.window_weights(st, en, 64), _window_weights_numpy(ivs, 64))
+    ivs = [(0.0, 2 * np.pi, 1)]
+    assert np.array_equal(kernels.window_weights(np.array([0.0]), np.array([2 * np.pi]), 64),
+                          _window_weights_numpy(ivs, 64))

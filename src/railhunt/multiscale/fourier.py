@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .kernels import toeplitz_apply
+from .kernels import toeplitz_apply, window_weights
 
 TWO_PI = 2.0 * np.pi
 
@@ -126,28 +126,22 @@ def contact(s0: float, Y: complex, delta: float) -> Contact:
     return Contact(tuple(intervals), tuple(crossings))
 
 
-_WINDOW_CONSTANTS: dict = {}
+_SHIFT: dict = {}
 
 
-def _window_constants(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """-i d and -i d 2 pi (d = -(N-1)..N-1, 0 replaced by 1) and the ifftshift index of N points (cached)."""
-    k = _WINDOW_CONSTANTS.get(n)
+def _ifftshift_index(n: int) -> np.ndarray:
+    """The ifftshift permutation of N points (cached)."""
+    k = _SHIFT.get(n)
     if k is None:
-        d = np.arange(-(n - 1), n)
-        dd = np.where(d == 0, 1, d)[None, :]
-        k = (-1j * dd, -1j * dd * TWO_PI, np.fft.ifftshift(np.arange(n)))
-        _WINDOW_CONSTANTS[n] = k
+        k = _SHIFT[n] = np.fft.ifftshift(np.arange(n))
     return k
 
 
 def _window_weights(intervals, n: int) -> np.ndarray:
     """w(d) = (1/2 pi) int_I e^{-i d theta} d theta for d = -(N-1)..N-1 (natural order), one row per interval."""
-    st = np.array([iv[0] for iv in intervals])[:, None]
-    en = np.array([iv[1] for iv in intervals])[:, None]
-    mid, den, _ = _window_constants(n)
-    w = (np.exp(mid * en) - np.exp(mid * st)) / den
-    w[:, n - 1] = ((en - st) / TWO_PI)[:, 0]
-    return w
+    st = np.array([float(iv[0]) for iv in intervals])
+    en = np.array([float(iv[1]) for iv in intervals])
+    return window_weights(st, en, n)
 
 
 class Window:
@@ -162,7 +156,7 @@ class Window:
             parts = _window_weights(geo.intervals, n)
             self.w = parts.sum(axis=0)
             ws = (np.array([iv[2] for iv in geo.intervals])[:, None] * parts).sum(axis=0)
-            self.signed = ws[n // 2 - 1 + _window_constants(n)[2]]  # d = m = -N/2 .. N/2-1, FFT order
+            self.signed = ws[n // 2 - 1 + _ifftshift_index(n)]  # d = m = -N/2 .. N/2-1, FFT order
 
     @property
     def T(self) -> np.ndarray:

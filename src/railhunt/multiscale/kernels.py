@@ -68,3 +68,29 @@ def toeplitz_apply(g, index, c, zero_row):
             im += t.real * x.imag + t.imag * x.real
         out[m] = complex(re, im)
     return out
+
+
+@njit(cache=True)
+def window_weights(st, en, n):
+    """``fourier._window_weights`` without its complex temporaries: w(d) = (e^{-i d en} - e^{-i d st}) / (-i d 2 pi).
+
+    numpy evaluates e^{z} of the purely imaginary z = -i d en as (cos, sin) of d en (glibc cexp at a zero real
+    part), and the quotient by the purely imaginary -i 2 pi d as the product with 1 / (-2 pi d) (its complex
+    division, |imag| > |real| branch); this is that arithmetic, term by term.
+    """
+    L = 2 * n - 1
+    out = np.empty((st.size, L), dtype=np.complex128)
+    two_pi = 2.0 * np.pi
+    for i in range(st.size):
+        for j in range(L):
+            d = j - (n - 1)
+            if d == 0:
+                out[i, j] = (en[i] - st[i]) / two_pi
+                continue
+            md = -float(d)
+            ye, ys = md * en[i], md * st[i]
+            re = np.cos(ye) - np.cos(ys)
+            im = np.sin(ye) - np.sin(ys)
+            scl = 1.0 / (md * two_pi)
+            out[i, j] = complex(im * scl, -re * scl)
+    return out
