@@ -129,6 +129,20 @@ class DeadBandTerms:
         return fourier.crossing_sum(self.db.K * sign * y**2, cr, self.n)
 
 
+def _smoothed_seconds(items) -> np.ndarray:
+    """:meth:`DeadBandTerms.second` of smoothed dead bands on one fine grid, items (b, terms, c), in one transform
+    each way."""
+    t0 = items[0][1]
+    nf, n, m = t0.nf, t0.n, t0.m
+    cf = np.zeros((len(items), nf), dtype=complex)
+    cf[:, m % nf] = np.array([c for _, _, c in items])
+    y = np.real(fourier.synthesize(cf))
+    g2 = np.array([t.g2 for _, t, _ in items])
+    out = fourier.coefficients(g2 * y ** 2)[:, m % nf]
+    out[:, n // 2] = 0.0
+    return out
+
+
 _FINE_GRIDS: dict = {}
 
 
@@ -241,14 +255,35 @@ class Expansion:
                     out[b] += np.outer(proj, t.jvp(self._signal(cphi, X[b])))
         return out
 
-    def _second(self, x0: np.ndarray, X1: np.ndarray, x1: np.ndarray, dbt) -> np.ndarray:
-        """Fourier coefficients of D^2 F(xi^(0))[xi^(1), xi^(1)] (without the 1/2), (B, P, N)."""
+    def _second(self, x0: np.ndarray, X1: np.ndarray, x1: np.ndarray, dbt, fx0=None) -> np.ndarray:
+        """Fourier coefficients of D^2 F(xi^(0))[xi^(1), xi^(1)] (without the 1/2), (B, P, N); ``fx0``: f_s(x0)."""
         B = X1.shape[0]
-        out = fourier.coefficients(self.sys.second_difference(x0, x1).reshape(B, self.n, -1).transpose(0, 2, 1))
+        d2 = self.sys.second_difference(x0, x1, fx0)
+        out = fourier.coefficients(d2.reshape(B, self.n, -1).transpose(0, 2, 1))
+        sec = self._deadband_seconds(X1, dbt)
         for b in range(B):
-            for proj, cphi, t in zip(self.sys._db_proj, self.sys._db_phi, dbt[b]):
+            for d, proj in enumerate(self.sys._db_proj):
+                if (b, d) in sec:
+                    out[b] += np.outer(proj, sec[b, d])
+        return out
+
+    def _deadband_seconds(self, X1: np.ndarray, dbt) -> dict:
+        """{(b, d): coefficients of g_d''(s) y_d^2} for the active dead bands of the batch; the smoothed ones of
+        a dead band share its fine grid and are transformed together (the same transforms row by row)."""
+        out = {}
+        for d, cphi in enumerate(self.sys._db_phi):
+            smooth = []
+            for b in range(X1.shape[0]):
+                t = dbt[b][d]
                 if t.active_d:
-                    out[b] += np.outer(proj, t.second(self._signal(cphi, X1[b])))
+                    c = self._signal(cphi, X1[b])
+                    if t.smooth:
+                        smooth.append((b, t, c))
+                    else:
+                        out[b, d] = t.second(c)
+            if smooth:
+                for (b, _, _), v in zip(smooth, _smoothed_seconds(smooth)):
+                    out[b, d] = v
         return out
 
     def _harmonic(self, n: int, store: dict) -> np.ndarray:
@@ -277,12 +312,13 @@ class Expansion:
         store: dict = {}
         X, xi = [X0], [xi0]
         S = np.zeros((B, order, P), dtype=complex)
-        x1 = None
+        x1 = fx0 = None  # fx0: f_s(x0), evaluated for F^(1) and reused by D^2 F
         for k in range(1, order + 1):
             Pk = np.zeros((B, P, n), dtype=complex)
             for c, dorder, js in self._forcing[k - 1]:
                 if dorder == 0:  # F^(1) = F(xi^(0)) (Eq. 19a)
-                    g = sysm.forcing_smooth(x0).reshape(B, n, P).transpose(0, 2, 1) + self._lamk * xi0
+                    fx0 = np.asarray(sysm.f_smooth(x0))
+                    g = sysm.forcing_smooth(x0, fx0).reshape(B, n, P).transpose(0, 2, 1) + self._lamk * xi0
                     term = fourier.coefficients(g)
                     for b in range(B):
                         for proj, t in zip(sysm._db_proj, contacts[b]):
@@ -294,7 +330,7 @@ class Expansion:
                 elif dorder == 2 and js == (1, 1):  # D^2 F[xi^(1), xi^(1)] (Eq. 19c)
                     if x1 is None:
                         x1 = self._physical(xi[1])
-                    term = self._second(x0, X[1], x1, contacts)
+                    term = self._second(x0, X[1], x1, contacts, fx0)
                 else:  # pragma: no cover - order > 3
                     raise NotImplementedError(f"forcing term D^{dorder}F{js} (order > 3)")
                 Pk += c * term

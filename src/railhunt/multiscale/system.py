@@ -147,9 +147,9 @@ class ModalSystem:
         return 2.0 * np.real(np.einsum("kp,pn->nk", self.phi[:, self.sel], xi_sel))
 
     # ------------------------------------------------------------------ smooth part
-    def forcing_smooth(self, X: np.ndarray) -> np.ndarray:
-        """chi_p^T f_s(x) for the b = +1 modes at rows of X: (N, P) complex (Eq. 11)."""
-        return _project(np.asarray(self.f_smooth(X)), self.chi_sel_T)
+    def forcing_smooth(self, X: np.ndarray, fX: np.ndarray | None = None) -> np.ndarray:
+        """chi_p^T f_s(x) for the b = +1 modes at rows of X: (N, P) complex (Eq. 11); ``fX``: f_s(X) if at hand."""
+        return _project(np.asarray(self.f_smooth(X) if fX is None else fX), self.chi_sel_T)
 
     def modal_jacobian(self, X: np.ndarray) -> np.ndarray:
         """chi_p^T (d f_s/dx)(x) phi_r for b = +1 modes p and all modes r: (N, P, 2P)."""
@@ -181,18 +181,19 @@ class ModalSystem:
         d = np.asarray(self.f_smooth(X + h * Y)) - np.asarray(self.f_smooth(X - h * Y))
         return _project(d / (2 * h), self.chi_sel_T)
 
-    def second_difference(self, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
+    def second_difference(self, X: np.ndarray, Y: np.ndarray, fX: np.ndarray | None = None) -> np.ndarray:
         """chi_p^T D^2 f_s(x)[y, y] at rows of X along rows of Y: (N, P) (Eq. 19c).
 
         Central second difference (f(x + h y) - 2 f(x) + f(x - h y)) / h^2 with
         h = fd_step * max|x| / max|y| (truncation O(h^2), exact for quadratic f).
+        ``fX``: f_s(X) if at hand (the expansion has it from F^(1)).
         """
         ys = np.abs(Y).max()
         if ys == 0:
             return np.zeros((X.shape[0], self.n_pairs), dtype=complex)
         h = self.fd_step * max(np.abs(X).max(), ys) / ys
-        d = (np.asarray(self.f_smooth(X + h * Y)) - 2 * np.asarray(self.f_smooth(X))
-             + np.asarray(self.f_smooth(X - h * Y)))
+        f0 = np.asarray(self.f_smooth(X)) if fX is None else fX
+        d = np.asarray(self.f_smooth(X + h * Y)) - 2 * f0 + np.asarray(self.f_smooth(X - h * Y))
         return _project(d / h**2, self.chi_sel_T)
 
     # ------------------------------------------------------------------ full f and the reduced ODE (9)
