@@ -68,3 +68,27 @@ def test_window_weights_are_the_complex_arithmetic(rng):
     ivs = [(0.0, 2 * np.pi, 1)]
     assert np.array_equal(kernels.window_weights(np.array([0.0]), np.array([2 * np.pi]), 64),
                           _window_weights_numpy(ivs, 64))
+
+
+def _contact_numpy(s0, Y, delta):
+    """fourier.contact with numpy scalar functions (the reference of its math-module version)."""
+    r = abs(Y)
+    psi = float(np.angle(Y)) if r > 0 else 0.0
+    out = []
+    for sign in (1, -1):
+        c = (sign * delta - s0) / r
+        if -1.0 < sign * c < 1.0:
+            half = np.arccos(c)
+            se = (-psi - half, -psi + half) if sign > 0 else (-psi + half, -psi + 2 * np.pi - half)
+            out.append((*se, r * np.sqrt(max(1.0 - c * c, 0.0))))
+    return out
+
+
+def test_contact_geometry_is_numpys(rng):
+    for _ in range(2000):
+        Y = complex(*rng.normal(size=2) * 0.01)
+        s0 = float(rng.normal() * 1e-3)
+        geo = fourier.contact(s0, Y, 0.0091)
+        partial = [iv for iv in geo.intervals if iv[:2] != (0.0, 2 * np.pi)]  # full contact has no crossings
+        got = [(iv[0], iv[1], cr[1]) for iv, cr in zip(partial, geo.crossings[::2])]
+        assert got == _contact_numpy(s0, Y, 0.0091)

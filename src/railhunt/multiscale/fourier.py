@@ -18,6 +18,7 @@ distributional treatment.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -102,9 +103,13 @@ class Contact:
 
 
 def contact(s0: float, Y: complex, delta: float) -> Contact:
-    """Exact contact intervals and crossings of the order-0 argument of a dead band."""
+    """Exact contact intervals and crossings of the order-0 argument of a dead band.
+
+    Scalar math (libm, as numpy's scalar arctan2/arccos/sqrt: the same values) rather than numpy
+    scalars, which cost microseconds each: this runs for every dead band of every evaluation.
+    """
     r = abs(Y)
-    psi = float(np.angle(Y)) if r > 0 else 0.0
+    psi = math.atan2(Y.imag, Y.real) if r > 0 else 0.0
     intervals, crossings = [], []
     if r > 0:
         for sign in (1, -1):
@@ -115,13 +120,13 @@ def contact(s0: float, Y: complex, delta: float) -> Contact:
             if sign * c <= -1.0:  # in contact over the whole cycle
                 intervals.append((0.0, TWO_PI, sign))
                 continue
-            half = np.arccos(c)  # in (0, pi)
+            half = math.acos(c)  # in (0, pi)
             if sign > 0:
                 start, end = -psi - half, -psi + half
             else:
                 start, end = -psi + half, -psi + TWO_PI - half
             intervals.append((start, end, sign))
-            slope = r * np.sqrt(max(1.0 - c * c, 0.0))
+            slope = r * math.sqrt(max(1.0 - c * c, 0.0))
             crossings += [(start, slope, sign), (end, slope, sign)]
     return Contact(tuple(intervals), tuple(crossings))
 

@@ -94,3 +94,4 @@ def window_weights(st, en, n):
             scl = 1.0 / (md * two_pi)
             out[i, j] = complex(im * scl, -re * scl)
     return out
+
