@@ -137,6 +137,11 @@ def _smoothed_seconds(items) -> np.ndarray:
     cf = np.zeros((len(items), nf), dtype=complex)
     cf[:, m % nf] = np.array([c for _, _, c in items])
     y = np.real(fourier.synthesize(cf))
+    todo = [t for _, t, _ in items if t._g2 is None]
+    if todo:  # g_w'' of the stack in one pass (elementwise: the same values as one by one)
+        db = t0.db
+        for t, g in zip(todo, fourier.smoothed_curvature(np.array([t._sf for t in todo]), db.K, db.delta, db.width)):
+            t._g2 = g
     g2 = np.array([t.g2 for _, t, _ in items])
     out = fourier.coefficients(g2 * y ** 2)[:, m % nf]
     out[:, n // 2] = 0.0
