@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import fourier, symbolic
+from . import fourier, kernels, symbolic
 from .system import ModalSystem
 
 
@@ -54,24 +54,41 @@ class DeadBandTerms:
     (19b)-(19c) are exact (``width == 0``: the window, and the crossing sums
     K [sum_{s=+delta} - sum_{s=-delta}] y(theta_c)^2 / |s'(theta_c)| of the
     distributional second derivative) or regularised (``width > 0``: g_w' and g_w''
-    of the Gaussian-convolved dead band on a fine phase grid, supplied by
-    :func:`smoothed_terms` as ``T1`` and ``g2``).
+    of the Gaussian-convolved dead band on a fine phase grid; :func:`smoothed_terms`
+    supplies the coefficients ``G1`` of g_w' on that grid and the argument ``sf`` there,
+    from which g_w'' is computed on first use: only the third order needs it).
     """
 
-    def __init__(self, db, s0: float, Y: complex, n: int, fine: int, T1=None, g2=None):
+    def __init__(self, db, s0: float, Y: complex, n: int, fine: int, G1=None, sf=None):
         self.db, self.s0, self.Y, self.n = db, s0, Y, n
         self.smooth = db.width > 0
         self.m = fourier.harmonics(n)
         self.win = fourier.Window(fourier.contact(s0, Y, db.delta), n)
         self.active = not self.win.empty
+        self._T1 = None
         if self.smooth:
-            self.active_d = T1 is not None
-            self.T1, self.g2 = T1, g2
-            self.nf = len(g2) if g2 is not None else fine
+            self.active_d = G1 is not None
+            self._G1, self._sf, self._g2 = G1, sf, None
+            self.nf = len(sf) if sf is not None else fine
         else:
             self.active_d = self.active
             if self.active:
-                self.T1 = db.K * self.win.T
+                self._T1 = db.K * self.win.T
+
+    @property
+    def T1(self) -> np.ndarray:
+        """The product matrix of g'(s(theta)) on the N harmonics (smoothed: built on first use)."""
+        if self._T1 is None and self.smooth and self.active_d:
+            self._T1 = self._G1[_fine_grid(self.nf, self.n)[1]]
+            self._T1[self.n // 2, :] = 0.0
+        return self._T1
+
+    @property
+    def g2(self) -> np.ndarray:
+        """g_w''(s(theta)) on the fine grid."""
+        if self._g2 is None:
+            self._g2 = fourier.smoothed_curvature(self._sf, self.db.K, self.db.delta, self.db.width)
+        return self._g2
 
     def _fine(self, c: np.ndarray) -> np.ndarray:
         cf = np.zeros(self.nf, dtype=complex)
@@ -93,6 +110,8 @@ class DeadBandTerms:
         """Coefficients of g'(s(theta)) y(theta) for y = sum_k c_k e^{ik theta} (band-limited product)."""
         if not self.active_d:
             return np.zeros(self.n, dtype=complex)
+        if self.smooth:  # T1 c without building T1
+            return kernels.toeplitz_apply(self._G1, _fine_grid(self.nf, self.n)[1], c, self.n // 2)
         return np.einsum("mk,k->m", self.T1, c)  # no BLAS: tiny products, no thread contention
 
     def second(self, c: np.ndarray) -> np.ndarray:
@@ -110,12 +129,46 @@ class DeadBandTerms:
         return fourier.crossing_sum(self.db.K * sign * y**2, cr, self.n)
 
 
+def _smoothed_seconds(items) -> np.ndarray:
+    """:meth:`DeadBandTerms.second` of smoothed dead bands on one fine grid, items (b, terms, c), in one transform
+    each way."""
+    t0 = items[0][1]
+    nf, n, m = t0.nf, t0.n, t0.m
+    cf = np.zeros((len(items), nf), dtype=complex)
+    cf[:, m % nf] = np.array([c for _, _, c in items])
+    y = np.real(fourier.synthesize(cf))
+    todo = [t for _, t, _ in items if t._g2 is None]
+    if todo:  # g_w'' of the stack in one pass (elementwise: the same values as one by one)
+        db = t0.db
+        for t, g in zip(todo, fourier.smoothed_curvature(np.array([t._sf for t in todo]), db.K, db.delta, db.width)):
+            t._g2 = g
+    g2 = np.array([t.g2 for _, t, _ in items])
+    out = fourier.coefficients(g2 * y ** 2)[:, m % nf]
+    out[:, n // 2] = 0.0
+    return out
+
+
+_FINE_GRIDS: dict = {}
+
+
+def _fine_grid(nf: int, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """e^{i theta} on the nf-point grid and the index of the N-harmonic product matrix into the
+    nf-point coefficients (cached per grid: they are rebuilt at every evaluation otherwise)."""
+    g = _FINE_GRIDS.get((nf, n))
+    if g is None:
+        E = np.exp(1j * fourier.phase_grid(nf))
+        d = np.arange(-(n - 1), n)
+        g = (E, (d % nf)[fourier.toeplitz_index(n)])
+        _FINE_GRIDS[(nf, n)] = g
+    return g
+
+
 def smoothed_terms(db, s0: float, Ys: np.ndarray, n: int, fine: int):
     """Regularised derivative terms of one dead band for several order-0 amplitudes Ys (M,).
 
-    Returns, per amplitude, (T1, g2) with T1 the product matrix of g_w'(s(theta)) on the
-    N harmonics and g2 = g_w''(s(theta)) on the fine grid, or (None, None) where s stays
-    more than 8 widths inside the clearance (the terms vanish to rounding there).
+    Returns, per amplitude, (G1, sf) with G1 the Fourier coefficients of g_w'(s(theta)) and
+    sf = s(theta) on the fine grid (for g_w''), or (None, None) where s stays more than 8 widths
+    inside the clearance (the terms vanish to rounding there).
     """
     out = [(None, None)] * len(Ys)
     near = np.flatnonzero(abs(s0) + np.abs(Ys) > db.delta - 8.0 * db.width)
@@ -127,15 +180,11 @@ def smoothed_terms(db, s0: float, Ys: np.ndarray, n: int, fine: int):
     slope = np.sqrt(np.maximum(np.abs(Ys[near]) ** 2 - (db.delta - abs(s0)) ** 2, 0.0)).max()
     need = 1.5 * 2 * np.pi * max(slope, db.width) / db.width
     nf = int(min(max(2 ** int(np.ceil(np.log2(need))), 2 * n, 256), max(int(fine), 2 * n)))
-    th = fourier.phase_grid(nf)
-    sf = s0 + np.real(Ys[near, None] * np.exp(1j * th)[None, :])
-    _, g1, g2 = fourier.smoothed_dead_band(sf, db.K, db.delta, db.width)
-    G1 = fourier.coefficients(g1)
-    d = np.arange(-(n - 1), n)
-    T = G1[:, d % nf][:, fourier.toeplitz_index(n)]
-    T[:, n // 2, :] = 0.0
+    E, _ = _fine_grid(nf, n)
+    sf = s0 + np.real(Ys[near, None] * E[None, :])
+    G1 = fourier.coefficients(fourier.smoothed_slope(sf, db.K, db.delta, db.width))
     for j, i in enumerate(near):
-        out[i] = (T[j], g2[j])
+        out[i] = (G1[j], sf[j])
     return out
 
 
@@ -194,7 +243,7 @@ class Expansion:
 
     def _physical(self, xi: np.ndarray) -> np.ndarray:
         """Rows (B*N, n) of the physical perturbation of modal series xi (B, P, N)."""
-        return 2.0 * np.real(np.einsum("kp,bpn->bnk", self._phi_sel, xi)).reshape(-1, self.sys.n_states)
+        return kernels.physical(self._phi_sel, np.asarray(xi, dtype=complex))
 
     def _jac_product(self, x0: np.ndarray, X: np.ndarray, xi: np.ndarray, dbt) -> np.ndarray:
         """Fourier coefficients of D F(xi^(0))[xi] (the b = +1 rows), xi given by X / xi (B, P, N).
@@ -211,14 +260,35 @@ class Expansion:
                     out[b] += np.outer(proj, t.jvp(self._signal(cphi, X[b])))
         return out
 
-    def _second(self, x0: np.ndarray, X1: np.ndarray, x1: np.ndarray, dbt) -> np.ndarray:
-        """Fourier coefficients of D^2 F(xi^(0))[xi^(1), xi^(1)] (without the 1/2), (B, P, N)."""
+    def _second(self, x0: np.ndarray, X1: np.ndarray, x1: np.ndarray, dbt, fx0=None) -> np.ndarray:
+        """Fourier coefficients of D^2 F(xi^(0))[xi^(1), xi^(1)] (without the 1/2), (B, P, N); ``fx0``: f_s(x0)."""
         B = X1.shape[0]
-        out = fourier.coefficients(self.sys.second_difference(x0, x1).reshape(B, self.n, -1).transpose(0, 2, 1))
+        d2 = self.sys.second_difference(x0, x1, fx0)
+        out = fourier.coefficients(d2.reshape(B, self.n, -1).transpose(0, 2, 1))
+        sec = self._deadband_seconds(X1, dbt)
         for b in range(B):
-            for proj, cphi, t in zip(self.sys._db_proj, self.sys._db_phi, dbt[b]):
+            for d, proj in enumerate(self.sys._db_proj):
+                if (b, d) in sec:
+                    out[b] += np.outer(proj, sec[b, d])
+        return out
+
+    def _deadband_seconds(self, X1: np.ndarray, dbt) -> dict:
+        """{(b, d): coefficients of g_d''(s) y_d^2} for the active dead bands of the batch; the smoothed ones of
+        a dead band share its fine grid and are transformed together (the same transforms row by row)."""
+        out = {}
+        for d, cphi in enumerate(self.sys._db_phi):
+            smooth = []
+            for b in range(X1.shape[0]):
+                t = dbt[b][d]
                 if t.active_d:
-                    out[b] += np.outer(proj, t.second(self._signal(cphi, X1[b])))
+                    c = self._signal(cphi, X1[b])
+                    if t.smooth:
+                        smooth.append((b, t, c))
+                    else:
+                        out[b, d] = t.second(c)
+            if smooth:
+                for (b, _, _), v in zip(smooth, _smoothed_seconds(smooth)):
+                    out[b, d] = v
         return out
 
     def _harmonic(self, n: int, store: dict) -> np.ndarray:
@@ -247,12 +317,13 @@ class Expansion:
         store: dict = {}
         X, xi = [X0], [xi0]
         S = np.zeros((B, order, P), dtype=complex)
-        x1 = None
+        x1 = fx0 = None  # fx0: f_s(x0), evaluated for F^(1) and reused by D^2 F
         for k in range(1, order + 1):
             Pk = np.zeros((B, P, n), dtype=complex)
             for c, dorder, js in self._forcing[k - 1]:
                 if dorder == 0:  # F^(1) = F(xi^(0)) (Eq. 19a)
-                    g = sysm.forcing_smooth(x0).reshape(B, n, P).transpose(0, 2, 1) + self._lamk * xi0
+                    fx0 = np.asarray(sysm.f_smooth(x0))
+                    g = sysm.forcing_smooth(x0, fx0).reshape(B, n, P).transpose(0, 2, 1) + self._lamk * xi0
                     term = fourier.coefficients(g)
                     for b in range(B):
                         for proj, t in zip(sysm._db_proj, contacts[b]):
@@ -264,7 +335,7 @@ class Expansion:
                 elif dorder == 2 and js == (1, 1):  # D^2 F[xi^(1), xi^(1)] (Eq. 19c)
                     if x1 is None:
                         x1 = self._physical(xi[1])
-                    term = self._second(x0, X[1], x1, contacts)
+                    term = self._second(x0, X[1], x1, contacts, fx0)
                 else:  # pragma: no cover - order > 3
                     raise NotImplementedError(f"forcing term D^{dorder}F{js} (order > 3)")
                 Pk += c * term

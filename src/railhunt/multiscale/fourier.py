@@ -18,9 +18,12 @@ distributional treatment.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from .kernels import toeplitz_apply, window_weights
 
 TWO_PI = 2.0 * np.pi
 
@@ -100,9 +103,13 @@ class Contact:
 
 
 def contact(s0: float, Y: complex, delta: float) -> Contact:
-    """Exact contact intervals and crossings of the order-0 argument of a dead band."""
+    """Exact contact intervals and crossings of the order-0 argument of a dead band.
+
+    Scalar math (libm, as numpy's scalar arctan2/arccos/sqrt: the same values) rather than numpy
+    scalars, which cost microseconds each: this runs for every dead band of every evaluation.
+    """
     r = abs(Y)
-    psi = float(np.angle(Y)) if r > 0 else 0.0
+    psi = math.atan2(Y.imag, Y.real) if r > 0 else 0.0
     intervals, crossings = [], []
     if r > 0:
         for sign in (1, -1):
@@ -113,26 +120,33 @@ def contact(s0: float, Y: complex, delta: float) -> Contact:
             if sign * c <= -1.0:  # in contact over the whole cycle
                 intervals.append((0.0, TWO_PI, sign))
                 continue
-            half = np.arccos(c)  # in (0, pi)
+            half = math.acos(c)  # in (0, pi)
             if sign > 0:
                 start, end = -psi - half, -psi + half
             else:
                 start, end = -psi + half, -psi + TWO_PI - half
             intervals.append((start, end, sign))
-            slope = r * np.sqrt(max(1.0 - c * c, 0.0))
+            slope = r * math.sqrt(max(1.0 - c * c, 0.0))
             crossings += [(start, slope, sign), (end, slope, sign)]
     return Contact(tuple(intervals), tuple(crossings))
 
 
+_SHIFT: dict = {}
+
+
+def _ifftshift_index(n: int) -> np.ndarray:
+    """The ifftshift permutation of N points (cached)."""
+    k = _SHIFT.get(n)
+    if k is None:
+        k = _SHIFT[n] = np.fft.ifftshift(np.arange(n))
+    return k
+
+
 def _window_weights(intervals, n: int) -> np.ndarray:
     """w(d) = (1/2 pi) int_I e^{-i d theta} d theta for d = -(N-1)..N-1 (natural order), one row per interval."""
-    d = np.arange(-(n - 1), n)
-    st = np.array([iv[0] for iv in intervals])[:, None]
-    en = np.array([iv[1] for iv in intervals])[:, None]
-    dd = np.where(d == 0, 1, d)[None, :]
-    w = (np.exp(-1j * dd * en) - np.exp(-1j * dd * st)) / (-1j * dd * TWO_PI)
-    w[:, n - 1] = ((en - st) / TWO_PI)[:, 0]
-    return w
+    st = np.array([float(iv[0]) for iv in intervals])
+    en = np.array([float(iv[1]) for iv in intervals])
+    return window_weights(st, en, n)
 
 
 class Window:
@@ -147,7 +161,7 @@ class Window:
             parts = _window_weights(geo.intervals, n)
             self.w = parts.sum(axis=0)
             ws = (np.array([iv[2] for iv in geo.intervals])[:, None] * parts).sum(axis=0)
-            self.signed = np.fft.ifftshift(ws[n // 2 - 1 : n // 2 - 1 + n])  # d = m = -N/2 .. N/2-1
+            self.signed = ws[n // 2 - 1 + _ifftshift_index(n)]  # d = m = -N/2 .. N/2-1, FFT order
 
     @property
     def T(self) -> np.ndarray:
@@ -160,6 +174,8 @@ class Window:
         """Fourier coefficients of 1_I(theta) g(theta) for g = sum_k c_k e^{ik theta} (FFT order, exact)."""
         if self.empty:
             return np.zeros(self.n, dtype=complex)
+        if self._T is None and c.dtype == np.complex128:  # T c without building T
+            return toeplitz_apply(self.w, toeplitz_index(self.n), c, self.n // 2)
         return np.einsum("mk,k->m", self.T, c)
 
 
@@ -228,3 +244,30 @@ def smoothed_dead_band(s: np.ndarray, K: float, delta: float, width: float):
         g1[near] += K * P
         g2[near] += sgn * K * ph / width
     return g, g1, g2
+
+
+def _near_flanks(s: np.ndarray, delta: float, width: float):
+    """(x, sign, mask) of both flanks of the smoothed dead band: x = (+/-s - delta)/width, and the points
+    within 9 widths of the flank (as in :func:`smoothed_dead_band`)."""
+    for x, sgn in (((s - delta) / width, 1.0), ((-s - delta) / width, -1.0)):
+        yield x, sgn, x > -9.0
+
+
+def smoothed_slope(s: np.ndarray, K: float, delta: float, width: float) -> np.ndarray:
+    """g_w' of :func:`smoothed_dead_band` alone (the same arithmetic, without g_w and g_w'')."""
+    from scipy.special import ndtr
+
+    g1 = np.zeros_like(s)
+    for x, _, near in _near_flanks(s, delta, width):
+        g1[near] += K * ndtr(x[near])
+    return g1
+
+
+def smoothed_curvature(s: np.ndarray, K: float, delta: float, width: float) -> np.ndarray:
+    """g_w'' of :func:`smoothed_dead_band` alone (the same arithmetic, without g_w and g_w')."""
+    g2 = np.zeros_like(s)
+    for x, sgn, near in _near_flanks(s, delta, width):
+        xn = x[near]
+        ph = np.exp(-0.5 * xn * xn) / np.sqrt(TWO_PI)
+        g2[near] += sgn * K * ph / width
+    return g2
