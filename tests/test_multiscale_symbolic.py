@@ -94,3 +94,31 @@ def test_plan_with_zero_constants():
     np.testing.assert_allclose(p.X[1](m, 1, 2.0, P1), P1 / (1j * 2.0 * (m - 1)))
     report = S.report(2)
     assert "D_2 A" in report and "eps^2" in report
+
+
+def test_the_disk_cache_gives_the_derivation_itself(tmp_path):
+    """The harmonic balance read back from the code cache in another process is the derivation, term for term
+    (srepr identical); an unreadable entry is derived again and rewritten."""
+    import os
+    import subprocess
+    import sys
+
+    import sympy as sp
+
+    from railhunt.multiscale import symbolic as S
+
+    derived = S.harmonic_balance.__wrapped__.__wrapped__(2)
+    code = ("import sympy as sp; from railhunt.multiscale import symbolic as S; hb = S.harmonic_balance(2); "
+            "print(sp.srepr((hb.X, hb.DA, hb.solvability)))")
+    env = {**os.environ, "RAILHUNT_CACHE": str(tmp_path)}
+
+    def run():
+        return subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                              check=True).stdout.strip()
+
+    want = sp.srepr((derived.X, derived.DA, derived.solvability))
+    assert run() == want  # derived, written
+    (entry,) = tmp_path.glob("symbolic-*/harmonic_balance_2.pkl")
+    assert run() == want  # read back
+    entry.write_bytes(b"not a pickle")
+    assert run() == want and entry.read_bytes() != b"not a pickle"

@@ -13,6 +13,15 @@ SCHEMA = REPO / "workflow" / "schemas" / "config.schema.yaml"
 RESULTS = REPO / "results"
 
 
+def cache_dir() -> Path:
+    """The cache of derived and generated code (models, orbit kernels, the derived expansion):
+    ``$RAILHUNT_CACHE``, else ``~/.cache/railhunt``. Every entry is keyed by a hash of what it is made from."""
+    import os
+
+    env = os.environ.get("RAILHUNT_CACHE")
+    return Path(env) if env else Path.home() / ".cache" / "railhunt"
+
+
 def run_dir(run: str, root: Path | str = RESULTS) -> Path:
     """``results/<run>/``."""
     return Path(root) / run

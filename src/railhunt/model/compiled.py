@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import importlib.util
 import json
-import os
 import shutil
 import sys
 from dataclasses import dataclass
@@ -32,8 +31,10 @@ MANIFEST_FILE = "manifest.json"
 
 
 def default_cache_dir() -> Path:
-    env = os.environ.get("RAILHUNT_CACHE")
-    return Path(env) if env else Path.home() / ".cache" / "railhunt"
+    """:func:`railhunt.paths.cache_dir`."""
+    from ..paths import cache_dir
+
+    return cache_dir()
 
 
 @dataclass(frozen=True)

@@ -30,8 +30,13 @@ first harmonic of xi_p, and D_k C = 0), see docs/multiscale.md.
 
 from __future__ import annotations
 
+import functools
+import hashlib
+import pickle
+import sys
 from dataclasses import dataclass
 from functools import cache
+from pathlib import Path
 
 import sympy as sp
 
@@ -151,7 +156,33 @@ class HarmonicBalance:
     solvability: tuple
 
 
-@cache
+def _disk_cached(fn):
+    """``fn(*args)`` (sympy results, picklable) kept in the code cache (:func:`railhunt.paths.cache_dir`) under
+    a key of this file's source, sympy's and Python's versions: the derivation takes seconds, loading it
+    milliseconds, and every expansion, branch and validate job needs it. An entry that cannot be read is
+    derived again and rewritten."""
+
+    @functools.wraps(fn)
+    def wrapper(*args):
+        from ..io import atomic_write_bytes
+        from ..paths import cache_dir
+
+        key = hashlib.sha256(Path(__file__).read_bytes() + f"{sp.__version__} {sys.version}".encode()).hexdigest()
+        path = cache_dir() / f"symbolic-{key[:16]}" / f"{fn.__name__}{'_'.join(map(str, ('',) + args))}.pkl"
+        if path.is_file():
+            try:
+                return pickle.loads(path.read_bytes())
+            except Exception:  # a truncated or foreign file: the derivation below replaces it
+                pass
+        out = fn(*args)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_bytes(path, pickle.dumps(out))
+        return out
+
+    return cache(wrapper)
+
+
+@_disk_cached
 def harmonic_balance(order: int) -> HarmonicBalance:
     """Project the order equations onto e^{i m omega T0} and solve order by order.
 
@@ -215,7 +246,7 @@ class Modulation:
     Dtheta: sp.Expr
 
 
-@cache
+@_disk_cached
 def modulation_equations() -> Modulation:
     """Solve D_n (a/2 e^{i theta}) = S for the real D_n a and D_n theta (Eq. 21b -> 34).
 
