@@ -120,7 +120,7 @@ def cmd_info(args) -> int:
         found = compiled.pipeline_model_dir(creep, paths.RESULTS, options)
         print(f"model hash ({creep} creep): {model_hash(creep, options)}; "
               + (f"pipeline's generated model: {found}" if found else "no pipeline run has it (the cache is used)"))
-    print(f"generated-code cache: {compiled.default_cache_dir()}")
+    print(f"generated-code cache: {paths.cache_dir()}")
     print(f"config: {args.config or paths.DEFAULT_CONFIG}" + (f" + {', '.join(args.overlay)}" if args.overlay else ""))
     print(f"run: {cfg['run']}, cases: {', '.join(cfg['analysis']['cases'])}, "
           f"creep laws: {', '.join(cfg['analysis']['creep_laws'])}")

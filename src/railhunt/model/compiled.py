@@ -21,20 +21,13 @@ from types import ModuleType
 
 import numpy as np
 
-from .. import __version__
+from .. import __version__, paths
 from ..io import atomic_path, atomic_write_text
 from . import codegen
 from .options import ModelOptions, as_options
 
 MODULE_FILE = "generated_model.py"
 MANIFEST_FILE = "manifest.json"
-
-
-def default_cache_dir() -> Path:
-    """:func:`railhunt.paths.cache_dir`."""
-    from ..paths import cache_dir
-
-    return cache_dir()
 
 
 @dataclass(frozen=True)
@@ -116,7 +109,7 @@ def generate(creep: str, directory: Path | str, options: ModelOptions | dict | N
 def install(creep: str, directory: Path | str, options: ModelOptions | dict | None = None, *, say=None) -> Path:
     """Put the compiled model of ``creep`` (and a variant) into ``directory``, taking it from the cache.
 
-    The cache (:func:`default_cache_dir`) is keyed by the model hash, which covers the model source, so
+    The cache (:func:`railhunt.paths.cache_dir`) is keyed by the model hash, which covers the model source, so
     the symbolic derivation and the numba compilation run once per hash on a machine, not once per run
     directory. The module's numba cache files are copied beside it: numba (0.68) checks its cache index
     against a hash of the source file's content, so the copy loads without compiling.
@@ -193,7 +186,7 @@ def load(creep: str, directory: Path | str | None = None, options: ModelOptions 
                 f"(model hash {codegen.model_hash(creep, as_options(options))})")
     if directory is None:
         options = as_options(options)
-        directory = default_cache_dir() / f"model-{codegen.model_hash(creep, options)}" / creep
+        directory = paths.cache_dir() / f"model-{codegen.model_hash(creep, options)}" / creep
         if not (directory / MANIFEST_FILE).exists():
             say(f"generating the {creep}-creep model from its symbolic derivation (first use of model hash "
                 f"{codegen.model_hash(creep, options)}; about 20 s) into {directory} ...")

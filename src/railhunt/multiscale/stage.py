@@ -14,6 +14,7 @@
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -169,8 +170,6 @@ def run(model, p, linear_modes: dict, v_cr_linear_kmh: float, settings: dict, v_
     so, once ``watch``'s budget is spent) and the Fig. 3 series (beyond the budget the stage stops there,
     naming it); without (an identified vehicle's run) only the tracking.
     """
-    import contextlib
-
     from ..params import speed_grid
 
     grid = speed_grid(settings["modes_kmh"])  # covers branches.v_range_kmh (railhunt.config checks it)

@@ -30,9 +30,9 @@ _LOADED: dict = {}
 
 
 def _cache_root() -> Path:
-    from ..model.compiled import default_cache_dir
+    from ..paths import cache_dir
 
-    return default_cache_dir() / "orbits-kernels"
+    return cache_dir() / "orbits-kernels"
 
 
 def kernels(rhs, jac):
