@@ -45,6 +45,26 @@ def atomic_path(path):
         raise
 
 
+@contextlib.contextmanager
+def exclusive(lock_file):
+    """Hold an exclusive advisory lock on ``lock_file`` (created if missing) for the ``with`` block.
+
+    Makes one process do a cached computation while another that needs the same entry waits for it (the
+    tests' session and its background smoke run both load the models on a fresh machine), instead of both
+    doing it and one result overwriting the other.
+    """
+    import fcntl
+
+    lock_file = Path(lock_file)
+    lock_file.parent.mkdir(parents=True, exist_ok=True)
+    with open(lock_file, "a") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
+
+
 def _atomic(path: Path, write) -> None:
     with atomic_path(path) as tmp, open(tmp, "wb") as fh:
         write(fh)

@@ -22,7 +22,7 @@ from types import ModuleType
 import numpy as np
 
 from .. import __version__, paths
-from ..io import atomic_path, atomic_write_text
+from ..io import atomic_path, atomic_write_text, exclusive
 from . import codegen
 from .options import ModelOptions, as_options
 
@@ -184,14 +184,21 @@ def load(creep: str, directory: Path | str | None = None, options: ModelOptions 
         if directory is not None:
             say(f"using the pipeline's generated {creep}-creep model in {directory} "
                 f"(model hash {codegen.model_hash(creep, as_options(options))})")
-    if directory is None:
-        options = as_options(options)
-        directory = paths.cache_dir() / f"model-{codegen.model_hash(creep, options)}" / creep
+    if directory is not None:
+        return _load_from(creep, Path(directory), options, say)
+    options = as_options(options)
+    directory = paths.cache_dir() / f"model-{codegen.model_hash(creep, options)}" / creep
+    # one process generates and compiles a cache entry; another that wants it meanwhile waits for it
+    with exclusive(directory.parent / f"{creep}.lock"):
         if not (directory / MANIFEST_FILE).exists():
             say(f"generating the {creep}-creep model from its symbolic derivation (first use of model hash "
                 f"{codegen.model_hash(creep, options)}; about 20 s) into {directory} ...")
             generate(creep, directory, options)
-    directory = Path(directory)
+        return _load_from(creep, directory, options, say)
+
+
+def _load_from(creep: str, directory: Path, options, say) -> CompiledModel:
+    """The model generated in ``directory``, checked against its manifest; compiled on first use."""
     try:
         manifest = json.loads((directory / MANIFEST_FILE).read_text())
     except FileNotFoundError:

@@ -72,6 +72,14 @@ def kernels(rhs, jac):
     return mod
 
 
+def first_use(kern):
+    """A lock for the first call of the kernels module ``kern`` (where numba compiles it, or loads its cache):
+    one process of a machine compiles, another that starts meanwhile waits and then loads the cache."""
+    from ..io import exclusive
+
+    return exclusive(Path(kern.__file__).with_suffix(".lock"))
+
+
 def sparsity_pattern(jac, c, V, x_ref, scales, n_samples: int = 40, seed: int = 0):
     """CSR pattern (rowptr, col) of the structural non-zeros of ``jac`` near ``x_ref``.
 

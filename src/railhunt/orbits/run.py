@@ -16,6 +16,7 @@ import numpy as np
 
 from ..stagelog import Watch
 from . import shooting as sh
+from .integrator import first_use
 from . import start as st_
 from .branch import OrbitBranch, OrbitPoint, OrbitSettings, detect, follow, make_point
 from .system import OrbitSystem, vehicle_system
@@ -243,7 +244,8 @@ def run_orbits(model, p, modes: dict, settings: dict, log, label: str = "", watc
              v_cr, omega, system.dt_max, system.contact_substeps, st.v_min_kmh, st.v_max_kmh)
     t_compile = time.perf_counter()
     watch.note("compiling (first use of this model) or loading the shooting kernels")
-    sh.residual(system, system.pack(x_eq, 2 * np.pi / omega, v_cr / 3.6), 4)  # compile or load the kernels
+    with first_use(system.kern):  # two jobs of one model compile once: the second waits and loads
+        sh.residual(system, system.pack(x_eq, 2 * np.pi / omega, v_cr / 3.6), 4)
     t_compile = time.perf_counter() - t_compile
 
     # ---- (a) from the Hopf point
