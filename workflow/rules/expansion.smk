@@ -1,8 +1,8 @@
-# Stage `expansion`: principal modes tracked in speed, numerical checks, Fig. 3 series (docs/multiscale.md).
+# Stage `expansion`: principal modes tracked in speed, numerical checks (docs/multiscale.md); the Fig. 3 series.
 
 
 rule expansion:
-    """Principal modes tracked in speed, the expansion's convergence checks and the Fig. 3 series."""
+    """Principal modes tracked in speed and the expansion's convergence checks."""
     input:
         manifest=manifest(),
         linear="results/{run}/{case}/{creep}/linear.json",
@@ -11,7 +11,6 @@ rule expansion:
     output:
         modes="results/{run}/{case}/{creep}/modes.npz",
         summary="results/{run}/{case}/{creep}/expansion.json",
-        approx="results/{run}/{case}/{creep}/approx_vcr.npz",
         cpu="results/{run}/{case}/{creep}/cpu/expansion.tsv",
     params:
         parameters=case_parameters,
@@ -23,6 +22,30 @@ rule expansion:
         "logs/{run}/expansion_{case}_{creep}.log",
     script:
         "../scripts/expansion.py"
+
+
+FIG3_SERIES_KEYS = ("fig3", "fd_step", "jvp_step", "flange_width_m")  # what the series read of `expansion`
+
+
+rule fig3_series:
+    """y_w11(t) of the first three approximations at the hunting speed (Fig. 3), from the tracked modes.
+
+    Its own job, after the expansion and beside the branches (which do not need it); fig03 asks for Case I.
+    """
+    input:
+        manifest=manifest(),
+        modes="results/{run}/{case}/{creep}/modes.npz",
+        code=code_inputs("fig3_series.py"),
+    output:
+        approx="results/{run}/{case}/{creep}/approx_vcr.npz",
+    params:
+        parameters=case_parameters,
+        settings=lambda wc: {k: config["expansion"][k] for k in FIG3_SERIES_KEYS},
+        budget_s=config["budget_s"]["expansion"],
+    log:
+        "logs/{run}/fig3_series_{case}_{creep}.log",
+    script:
+        "../scripts/fig3_series.py"
 
 
 rule fig03:

@@ -1,4 +1,4 @@
-"""Stage `expansion`: tracked principal modes, checks of the expansion, Fig. 3 series (thin wrapper)."""
+"""Stage `expansion`: tracked principal modes and checks of the expansion (thin wrapper)."""
 import numpy as np
 
 from railhunt import stagerun
@@ -14,6 +14,5 @@ with stagerun.start(sm, "expansion", settings=settings) as st, \
     res = stage.run(st.model(), st.p, dict(np.load(sm.input.linear_modes)), read_json(sm.input.linear)["v_cr_kmh"],
                     settings, sm.params.v_range_kmh, bool(sm.params.diagnostics), watch, st.log, st.clock)
     write_npz(sm.output.modes, **res.modes, param_hash=st.hash)
-    write_npz(sm.output.approx, **res.series, param_hash=st.hash)
     write_json(sm.output.summary, {"case": case, "creep": creep, **res.to_json()}, param_hash=st.hash)
     st.clock.write(sm.output.cpu)

@@ -1,4 +1,4 @@
-"""The `expansion` stage: tracked principal modes, numerical checks of the expansion, Fig. 3 series.
+"""The `expansion` stage (tracked principal modes, numerical checks of the expansion) and the Fig. 3 series.
 
 * :func:`modes_table` - the principal pairs on a speed grid (tracked from the Hopf
   modes of the linear stage, y_w11 = 1 normalisation), saved as ``modes.npz`` and
@@ -9,7 +9,8 @@
 * :func:`growth_rate_check` - near the Hopf point the first-order growth rate of a
   small amplitude is Re(lambda_1).
 * :func:`approximation_series` - y_w11(t) of the first, second and third approximations
-  at the hunting speed (Fig. 3), from a given initial amplitude.
+  at the hunting speed (Fig. 3), from a given initial amplitude; :func:`fig3_series` is that
+  stage (rule ``fig3_series``), from ``modes.npz``.
 """
 
 from __future__ import annotations
@@ -148,13 +149,11 @@ def symbolic_report(order: int = 3) -> str:
 
 @dataclass
 class ExpansionStage:
-    """Result of :func:`run`: ``summary`` (expansion.json, :meth:`to_json`), ``modes`` (the tracked principal
-    pairs, modes.npz) and ``series`` (the Fig. 3 series, approx_vcr.npz; ``{"status": "skipped"}`` without the
-    diagnostics)."""
+    """Result of :func:`run`: ``summary`` (expansion.json, :meth:`to_json`) and ``modes`` (the tracked principal
+    pairs, modes.npz)."""
 
     summary: dict
     modes: dict
-    series: dict
 
     def to_json(self) -> dict:
         return dict(self.summary)
@@ -167,8 +166,8 @@ def run(model, p, linear_modes: dict, v_cr_linear_kmh: float, settings: dict, v_
     Tracks the principal pairs from the linear stage's Hopf pair (``linear_modes``: ``v_cr_kmh``, ``phi``) over
     ``settings["modes_kmh"]`` (what the branches need; ``clock`` times it as phase ``"modes"``) and checks their
     interpolation. With ``diagnostics`` also the convergence study and the growth-rate check (skipped, and said
-    so, once ``watch``'s budget is spent) and the Fig. 3 series (beyond the budget the stage stops there,
-    naming it); without (an identified vehicle's run) only the tracking.
+    so, once ``watch``'s budget is spent); without (an identified vehicle's run) only the tracking. The Fig. 3
+    series are :func:`fig3_series`, a stage of their own, so that the branches do not wait for them.
     """
     from ..params import speed_grid
 
@@ -190,31 +189,35 @@ def run(model, p, linear_modes: dict, v_cr_linear_kmh: float, settings: dict, v_
     tail = {"v_range_kmh": [float(grid[0]), float(grid[-1])], "mac_min": float(table["mac"].min()),
             "interpolation_check": interp}
     if not diagnostics:
-        # an identified vehicle's run needs only the tracked modes (its branches); the diagnostics and the
-        # Fig. 3 series belong to the configured run (for some identified vehicles the series alone takes > 20 min)
+        # an identified vehicle's run needs only the tracked modes (its branches); the diagnostics belong to the
+        # configured run
         summary = {**common, "status": "tracking_only",
                    "reason": "identified vehicle's run: the principal modes are tracked for its branches; the "
-                             "convergence study, the growth-rate check and the Fig. 3 series are the configured "
-                             "run's only", **tail, "linear_v_cr_kmh": v_cr_linear_kmh}
-        return ExpansionStage(summary, table, {"status": np.array("skipped")})
-    skipped = []
+                             "convergence study and the growth-rate check are the configured run's only",
+                   **tail, "linear_v_cr_kmh": v_cr_linear_kmh}
+        return ExpansionStage(summary, table)
     if watch.over():  # the checks are diagnostics: skipped (and said so) once the budget is spent
-        conv = growth = None
-        skipped += ["convergence", "growth_rate_check"]
-    else:
-        watch.note(f"convergence study of the expansion at {v_cr:.2f} km/h (phase grids, flange widths, steps)")
-        conv = convergence_study(model, p, modes, v_cr, settings.get("convergence", {}), settings)
-        log.info("convergence study done (%d states)", len(conv["states"]))
-        growth = [growth_rate_check(systems, v) for v in (v_cr, min(v_cr + 20.0, hi), max(v_cr - 20.0, lo))]
+        summary = {**common, "status": "budget_exhausted",
+                   "reason": f"{watch.reason()}: skipped convergence, growth_rate_check", **tail,
+                   "growth_rate_check": None, "convergence": None, "linear_v_cr_kmh": v_cr_linear_kmh}
+        return ExpansionStage(summary, table)
+    watch.note(f"convergence study of the expansion at {v_cr:.2f} km/h (phase grids, flange widths, steps)")
+    conv = convergence_study(model, p, modes, v_cr, settings.get("convergence", {}), settings)
+    log.info("convergence study done (%d states)", len(conv["states"]))
+    growth = [growth_rate_check(systems, v) for v in (v_cr, min(v_cr + 20.0, hi), max(v_cr - 20.0, lo))]
+    summary = {**common, "status": "complete", "reason": "every check done", **tail, "growth_rate_check": growth,
+               "convergence": conv, "linear_v_cr_kmh": v_cr_linear_kmh}
+    return ExpansionStage(summary, table)
+
+
+def fig3_series(model, p, table: dict, settings: dict, watch) -> dict:
+    """The Fig. 3 series (approx_vcr.npz) at the hunting speed of the tracked modes ``table`` (modes.npz):
+    :func:`approximation_series` from ``settings["fig3"]``, with ``max_abs_y_m_order<k>`` of each order."""
+    systems, _ = systems_from_table(model, p, table, settings)
+    v_cr = float(table["v_hopf_kmh"])
     f3 = settings["fig3"]
     watch.note(f"Fig. 3 series: modulation equations of orders 1-3 over {f3['t_end_s']:g} s at {v_cr:.2f} km/h")
-    watch.check()  # Fig. 3 needs the series: beyond the budget the stage stops here, naming it
     ser = approximation_series(systems, v_cr, f3["a1_m"], f3["t_end_s"], f3["dt_s"], f3["n_phase"],
                                dt_slow=f3["dt_slow_s"])
-    summary = {**common, "status": "budget_exhausted" if skipped else "complete",
-               "reason": f"{watch.reason()}: skipped {', '.join(skipped)}" if skipped else "every check done",
-               **tail, "growth_rate_check": growth, "convergence": conv,
-               "fig3": {"v_kmh": v_cr, "a1_m": f3["a1_m"], "max_abs_y_m": {
-                   f"order{k}": float(np.abs(ser[f"y_order{k}"]).max()) for k in (1, 2, 3)}},
-               "linear_v_cr_kmh": v_cr_linear_kmh}
-    return ExpansionStage(summary, table, {k: np.asarray(v) for k, v in ser.items()})
+    ser.update({f"max_abs_y_m_order{k}": float(np.abs(ser[f"y_order{k}"]).max()) for k in (1, 2, 3)})
+    return {k: np.asarray(v) for k, v in ser.items()}
