@@ -52,14 +52,37 @@ def _quiet_numpy():
             yield
 
 
-@pytest.fixture(scope="session")
-def smoke_dir(tmp_path_factory):
-    """A scratch workdir where the smoke overlay has run the whole default DAG (rule all)."""
-    from .workflow_utils import snakemake
+SMOKE_FIXTURES = ("smoke_dir", "smoke_linear_dir")
 
-    d = tmp_path_factory.mktemp("smoke")
-    snakemake(d)
-    return d
+
+def _reads_smoke_run(item) -> bool:
+    return any(f in getattr(item, "fixturenames", ()) for f in SMOKE_FIXTURES)
+
+
+def pytest_collection_modifyitems(config, items):
+    """The tests that read the smoke run go last (stable order otherwise): the run is started in the
+    background when the session starts (``_smoke_run``), and the other tests use the second core meanwhile."""
+    items.sort(key=_reads_smoke_run)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _smoke_run(request, tmp_path_factory):
+    """The smoke overlay's whole default DAG (rule all), started at the session's first test if any selected
+    test reads it; None otherwise."""
+    if not any(map(_reads_smoke_run, request.session.items)):
+        yield None
+        return
+    from .workflow_utils import Background
+
+    run = Background(tmp_path_factory.mktemp("smoke"))
+    yield run
+    run.stop()
+
+
+@pytest.fixture(scope="session")
+def smoke_dir(_smoke_run):
+    """A scratch workdir where the smoke overlay has run the whole default DAG (rule all)."""
+    return _smoke_run.wait()
 
 
 @pytest.fixture(scope="session")

@@ -13,6 +13,15 @@ SMOKE = paths.CONFIG_DIR / "smoke.yaml"
 LINEAR_TARGETS = [f"results/smoke/{c}/{k}/linear.json" for c in ("I", "II") for k in ("linear", "heuristic")]
 
 
+def command(workdir, *args, configfiles=(SMOKE,)) -> list[str]:
+    """The command line ``snakemake -s <repo>/Snakefile -d <workdir> --cores 2 ... --configfile ...``."""
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "-d", str(workdir), "--cores", "2"]
+    cmd += list(args)
+    if configfiles:  # last: --configfile takes every following word
+        cmd += ["--configfile", *map(str, configfiles)]
+    return cmd
+
+
 def snakemake(workdir, *args, configfiles=(SMOKE,), check=True, timeout=1800, env=None):
     """``snakemake -s <repo>/Snakefile -d <workdir> ...``; returns the CompletedProcess (stdout+stderr).
 
@@ -20,16 +29,46 @@ def snakemake(workdir, *args, configfiles=(SMOKE,), check=True, timeout=1800, en
     """
     import os
 
-    cmd = [sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "-d", str(workdir), "--cores", "2"]
-    cmd += list(args)
-    if configfiles:  # last: --configfile takes every following word
-        cmd += ["--configfile", *map(str, configfiles)]
+    cmd = command(workdir, *args, configfiles=configfiles)
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout,
                        env={**os.environ, **env} if env else None)
     r.output = r.stdout + r.stderr
     if check and r.returncode != 0:
         raise AssertionError(f"snakemake failed ({r.returncode}):\n{r.output[-4000:]}")
     return r
+
+
+class Background:
+    """A Snakemake run started now in its own process (output to ``<workdir>.log``), waited for later."""
+
+    def __init__(self, workdir, *args, configfiles=(SMOKE,)):
+        from pathlib import Path
+
+        self.workdir = Path(workdir)
+        self.log = self.workdir.with_name(self.workdir.name + ".log")
+        with open(self.log, "w") as fh:
+            self.proc = subprocess.Popen(command(workdir, *args, configfiles=configfiles), stdout=fh,
+                                         stderr=subprocess.STDOUT, start_new_session=True)
+
+    def wait(self, timeout=1800):
+        """The working directory once the run has finished; AssertionError with the log's tail if it failed."""
+        try:
+            rc = self.proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.stop()
+            raise AssertionError(f"snakemake in {self.workdir} still running after {timeout} s") from None
+        if rc != 0:
+            raise AssertionError(f"snakemake failed ({rc}):\n{self.log.read_text()[-4000:]}")
+        return self.workdir
+
+    def stop(self):
+        """End the run (and the jobs it started) if it is still going."""
+        import os
+        import signal
+
+        if self.proc.poll() is None:
+            os.killpg(self.proc.pid, signal.SIGTERM)
+            self.proc.wait(timeout=60)
 
 
 def scheduled_jobs(output: str) -> list[tuple[str, dict]]:
