@@ -255,3 +255,22 @@ def test_install_copies_the_cached_model_and_its_warm_numba_cache(model_linear, 
     env = {**os.environ, "NUMBA_DEBUG_CACHE": "1"}
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
     assert "data loaded from" in out and "data saved to" not in out, out[-2000:]
+
+
+@pytest.mark.slow
+def test_the_cached_linear_part_is_the_derivation_and_is_shared_by_both_creep_laws(tmp_path, monkeypatch):
+    from railhunt.model.options import ModelOptions
+
+    monkeypatch.setenv("RAILHUNT_CACHE", str(tmp_path))
+    derived = codegen._derive_linear_part(ModelOptions())
+    first = codegen._linear_part(ModelOptions())  # derives and stores
+    (entry,) = (tmp_path / "model-parts").glob("linear_part-*.pkl")
+    calls = []
+    monkeypatch.setattr(codegen, "_derive_linear_part", lambda o: calls.append(o))
+    again = codegen._linear_part(ModelOptions())
+    assert calls == []  # loaded from the cache
+    for a, b, c in zip(derived, first, again):
+        assert a == b == c
+    entry.write_bytes(b"truncated")  # an unreadable entry is derived again
+    codegen._linear_part(ModelOptions())
+    assert len(calls) == 1

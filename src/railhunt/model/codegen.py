@@ -33,12 +33,8 @@ from .options import DEFAULT, ModelOptions, as_options
 GENERATOR_VERSION = "3"
 
 
-def model_hash(creep: str, options: ModelOptions | dict | None = None) -> str:
-    """Hash of everything the generated code depends on: model source, generator, creep law, model options.
-
-    Parameter values do not enter: editing the config never regenerates the model.
-    """
-    options = as_options(options)
+def _source_hash(options: ModelOptions) -> hashlib._Hash:
+    """The hash of the model source, the generator and the model options (the creep law not yet added)."""
     h = hashlib.sha256()
     here = Path(__file__).parent
     for name in ("symbolic.py", "codegen.py", "options.py"):
@@ -46,6 +42,16 @@ def model_hash(creep: str, options: ModelOptions | dict | None = None) -> str:
     h.update((here.parent / "dofs.py").read_bytes())
     h.update(" ".join(MODEL_PARAMS).encode())
     h.update(GENERATOR_VERSION.encode())
+    return h
+
+
+def model_hash(creep: str, options: ModelOptions | dict | None = None) -> str:
+    """Hash of everything the generated code depends on: model source, generator, creep law, model options.
+
+    Parameter values do not enter: editing the config never regenerates the model.
+    """
+    options = as_options(options)
+    h = _source_hash(options)
     h.update(creep.encode())
     h.update(options.key().encode())
     return h.hexdigest()[:16]
@@ -201,6 +207,34 @@ def _alpha_lines(ind: str, want_derivative: bool) -> list[str]:
 
 
 def _linear_part(options: ModelOptions):
+    """:func:`_derive_linear_part`, kept in the code cache (:func:`railhunt.paths.cache_dir`).
+
+    It is most of a model's generation (15 of 19 s) and the same for both creep laws, which are generated in
+    two processes (the pipeline's two model jobs): the first derives and stores it under a key of the model
+    source, the options and sympy's version, the second waits for it (a lock) and loads it. An entry that
+    cannot be read is derived again and rewritten.
+    """
+    import pickle
+
+    from ..io import atomic_write_bytes, exclusive
+    from ..paths import cache_dir
+
+    h = _source_hash(options)
+    h.update(f"linear part {options.key()} sympy {sp.__version__}".encode())
+    path = cache_dir() / "model-parts" / f"linear_part-{h.hexdigest()[:16]}.pkl"
+    with exclusive(path.with_suffix(".lock")):
+        if path.is_file():
+            try:
+                return pickle.loads(path.read_bytes())
+            except Exception:  # a truncated or foreign file: derived again below
+                pass
+        out = _derive_linear_part(options)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_bytes(path, pickle.dumps(out))
+        return out
+
+
+def _derive_linear_part(options: ModelOptions):
     """Sparse -M^-1 K, -M^-1 C and body forces b0 + V^2 b2 (per unit mass; b0 has the curvature inputs)."""
     K, C = S.suspension_matrices(options)
     m = S.mass_diagonal()
