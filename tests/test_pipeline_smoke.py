@@ -24,6 +24,16 @@ def test_every_figure_of_the_paper_is_produced(smoke_dir):
             assert (figs / f"fig{n}.{ext}").stat().st_size > 1000, f"fig{n}.{ext}"
 
 
+def test_the_fig3_series_are_computed_for_the_figure_only(smoke_dir):
+    import numpy as np
+
+    for k in CREEPS:  # fig03 draws Case I; the series are a job of their own, from the tracked modes
+        ser = np.load(smoke_dir / f"results/smoke/I/{k}/approx_vcr.npz")
+        for o in (1, 2, 3):
+            assert float(ser[f"max_abs_y_m_order{o}"]) == np.abs(ser[f"y_order{o}"]).max() > 1e-3
+        assert not (smoke_dir / f"results/smoke/II/{k}/approx_vcr.npz").exists()
+
+
 def test_stage_outputs_for_every_case_and_creep_law(smoke_dir):
     for c in CASES:
         for k in CREEPS:
