@@ -53,6 +53,16 @@ def test_smoke_overlay(cfg):
     assert smoke["linear"]["rootlocus_kmh"]["step"] > cfg["linear"]["rootlocus_kmh"]["step"]
 
 
+def test_the_quick_overlay_leaves_out_order_3_and_the_identification_only(cfg):
+    quick = config.load(overlays=[paths.CONFIG_DIR / "quick.yaml"])
+    assert cfg["branches"]["orders"] == [1, 2, 3] and cfg["identify"]["report"] is True  # the full run's
+    assert quick["branches"]["orders"] == [1, 2] and quick["identify"]["report"] is False
+    for key in set(cfg) - {"branches", "identify"}:
+        assert quick[key] == cfg[key], key
+    assert {k: v for k, v in quick["branches"].items() if k != "orders"} == \
+        {k: v for k, v in cfg["branches"].items() if k != "orders"}
+
+
 def test_defaults_are_filled(cfg):
     raw = config.read_yaml(paths.DEFAULT_CONFIG)
     raw["linear"].pop("tol_kmh", None)
@@ -139,7 +149,8 @@ BAD = [
     (_set(["branches", "v_range_kmh"], [750.0, 250.0]), "branches.v_range_kmh = [750.0, 250.0]: must be increasing"),
     (_set(["branches", "orders"], [1, 2, 2]), "branches.orders = [1, 2, 2]: must not repeat an item"),
     (_set(["branches", "orders"], [2, 3]), "branches.orders = [2, 3]: must include 1 and 2"),
-    (_set(["validate", "order"], 3), "validate.order = 3: not among branches.orders = [1, 2]"),
+    (lambda c: (_set(["branches", "orders"], [1, 2])(c), _set(["validate", "order"], 3)(c)),
+     "validate.order = 3: not among branches.orders = [1, 2]"),
     (_set(["validate", "sample_step_kmh"], 900.0), "validate.sample_step_kmh = 900.0: no multiple of it lies in"),
     (_set(["validate", "table1", "speeds_kmh"], [525.5, 700.0]),
      "validate.table1.speeds_kmh[1] = 700.0: must lie inside validate.table1.paper_range_kmh = [480.0, 641.0]"),
