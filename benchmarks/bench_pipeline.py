@@ -105,10 +105,10 @@ def run_side(name: str, export, args, root: Path) -> dict:
 def table(base: dict, new: dict) -> list[str]:
     """Per rule: jobs, summed job wall and CPU of both sides, and the ratios tree / revision."""
     def fmt(v):
-        return "-" if v is None else f"{v:.1f}"
+        return "-" if v is None else f"{max(v, 0.0):.1f}"  # a job of no measurable length can show -0.0
 
     def ratio(a, b):
-        return "-" if a in (None, 0.0) or b is None else f"{b / a:.2f}"
+        return "-" if a is None or b is None or a < 0.05 or b < 0.05 else f"{b / a:.2f}"
 
     def cpu(r):
         return r["cpu_s"] if r and r["cpu_known"] else None

@@ -46,3 +46,9 @@ def test_the_table_gives_ratios_tree_over_revision():
     assert "| linear | 4 | 40.0 | 10.0 | 0.25 | 30.0 | 15.0 | 0.50 |" in t
     assert "| fig | 1 | 2.0 | 2.0 | 1.00 | - | - | - |" in t
     assert t[-1] == "| invocation (wall) | | 100.0 | 50.0 | 0.50 | | | |"
+
+
+def test_a_job_of_no_measurable_length_shows_zero_and_no_ratio():
+    b = _bench()
+    side = {"wall_s": 1.0, "rules": {"sources": {"jobs": 1, "wall_s": -1e-6, "cpu_s": 0.0, "cpu_known": False}}}
+    assert "| sources | 1 | 0.0 | 0.0 | - | - | - | - |" in b.table(side, side)
