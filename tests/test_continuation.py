@@ -443,3 +443,20 @@ def test_on_branch_of_a_one_point_branch_does_not_raise():
                point_type=np.array(["regular"]), special=[], failed=[])
     assert on_branch(prob, b, [0.0], 0.0)
     assert not on_branch(prob, b, [1.0], 1.0)
+
+
+def test_a_vertical_segment_scattered_about_lam_counts_only_up_to_lam_itself():
+    """A branch leaving a Hopf point vertically (a linear model inside a dead band) has rows that scatter about
+    lam* by rounding: counted up to lam* every wiggle is a solution; from a tolerance below lam* only the
+    branch's real coverage counts (the vehicle's analysis uses lam_max = v_cr - fold_tol)."""
+    from railhunt.continuation import Branch
+
+    wiggle = np.array([0.0, -1e-8, 1e-8, -1e-8, 1e-8, -1e-8, 1e-8])  # vertical: amplitude grows, lam = 0
+    lam = np.concatenate([wiggle, [-0.5, -1.0]])  # then the branch bends to lower lam
+    n = lam.size
+    b = Branch(lam=lam, u=np.linspace(0.0, 1.0, n)[:, None], stable=np.zeros(n, bool),
+               eigenvalues=np.full((n, 1), 1.0 + 0j), monitor=np.linspace(0.0, 1.0, n),
+               point_type=np.array(["regular"] * n), special=[], failed=[])
+    assert max_coexisting([b], lam_max=0.0)["total"] == 7  # just below lam* every segment of the scatter counts
+    far = max_coexisting([b], lam_max=-1e-3)
+    assert far["total"] == 1 and far["lam"] < -1e-3

@@ -501,8 +501,10 @@ def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flang
             for r in rows:
                 if r["branch"] == d["branch"] and r["v_kmh"] == d["v_kmh"] and r["point_type"] == d["kind"]:
                     r["label"] = d["label"]
-    # --- coexisting cycles below v_cr
-    mc = ct.max_coexisting(branches, lam_max=v_cr)
+    # --- coexisting cycles below v_cr, counted from fold_tol below it: inside the flange clearance the model is
+    # linear and the branch leaves A vertically, so nearer v_cr a count sees the scatter of that vertical segment's
+    # rows about v_cr (~1e-8 km/h), not cycles
+    mc = ct.max_coexisting(branches, lam_max=v_cr - fold_tol)
     out["coexisting_below_v_cr"] = dict(total=mc["total"], stable=mc["stable"], unstable=mc["unstable"],
                                         v_kmh=mc["lam"], max_stable=mc["max_stable"],
                                         v_kmh_max_stable=mc["lam_max_stable"])

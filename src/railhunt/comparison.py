@@ -198,7 +198,8 @@ def _cause_hopf(r: Row, base: Mapping) -> str:
 
 def _cause_count(r: Row) -> str:
     s = ("Counted on our second-order branches over 250-750 km/h, every Hopf start and grid seed followed, joined "
-         "pieces merged")
+         "pieces merged, from `branches.fold_tol_kmh` below v_cr: nearer, the branch leaving A vertically "
+         "adds only its rows' scatter about v_cr")
     st = r.identified
     if st and st["n"]:
         s += (f"; the identified vehicles give {_fmt(st['min'])} to {_fmt(st['max'])}: the count depends on the "

@@ -245,7 +245,9 @@ def render_branches(results: dict) -> list[str]:
          "the model is linear inside the flange clearance, so the cubic (first Lyapunov) coefficient vanishes and the "
          "branch leaves A vertically; where it bends once the flange is reached says whether the cycles below v_cr "
          "are there (to lower speeds: subcritical in effect). Special points: the folds B (the nonlinear critical "
-         "speed on branch I), C and D (on branch II), in km/h.", "",
+         "speed on branch I), C and D (on branch II), in km/h. Coexisting: the largest number of steady states at one "
+         "speed at least `branches.fold_tol_kmh` below v_cr (nearer, the vertical segment at A only adds crossings of "
+         "its rows' scatter about v_cr).", "",
          "| case | creep | branches | coexisting below v_cr (stable / unstable) | Hopf point A | special points |",
          "|---|---|---|---|---|---|"]
     for case, creep, b in _per_case(results, "bifurcation_order2"):
