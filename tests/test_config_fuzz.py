@@ -297,13 +297,15 @@ def _mutate(cfg, op):
             target["x_" + arg] = 1.0
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# derandomized, as the per-leaf test: CI runs the same 300 cases every time (a failure is reproducible)
+@settings(max_examples=300, deadline=None, database=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])
 @given(st.lists(mutation, min_size=1, max_size=3))
 def test_random_mutations_are_accepted_or_refused_in_one_line(ops):
     cfg = fresh()
     for op in ops:
         try:
             _mutate(cfg, op)
-        except (KeyError, IndexError, TypeError):
-            pass  # the path vanished under an earlier mutation
+        except (KeyError, IndexError, TypeError, AttributeError):
+            pass  # the path vanished under an earlier mutation (e.g. its parent was set to None)
     check(cfg, None)
