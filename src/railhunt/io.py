@@ -65,6 +65,25 @@ def exclusive(lock_file):
             fcntl.flock(fh, fcntl.LOCK_UN)
 
 
+def cached_pickle(path, compute):
+    """``compute()``, kept as a pickle at ``path`` (an entry of the code cache): read when it is there, else
+    computed and written atomically. One process computes an entry while another that wants it waits (a lock
+    beside it); an entry that cannot be read is computed again and rewritten."""
+    import pickle
+
+    path = Path(path)
+    with exclusive(path.with_suffix(".lock")):
+        if path.is_file():
+            try:
+                return pickle.loads(path.read_bytes())
+            except Exception:  # a truncated or foreign file: computed again below
+                pass
+        out = compute()
+        path.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_bytes(path, pickle.dumps(out))
+        return out
+
+
 def _atomic(path: Path, write) -> None:
     with atomic_path(path) as tmp, open(tmp, "wb") as fh:
         write(fh)

@@ -211,27 +211,15 @@ def _linear_part(options: ModelOptions):
 
     It is most of a model's generation (15 of 19 s) and the same for both creep laws, which are generated in
     two processes (the pipeline's two model jobs): the first derives and stores it under a key of the model
-    source, the options and sympy's version, the second waits for it (a lock) and loads it. An entry that
-    cannot be read is derived again and rewritten.
+    source, the options and sympy's version, the second waits for it and loads it (:func:`railhunt.io.cached_pickle`).
     """
-    import pickle
-
-    from ..io import atomic_write_bytes, exclusive
+    from ..io import cached_pickle
     from ..paths import cache_dir
 
     h = _source_hash(options)
     h.update(f"linear part {options.key()} sympy {sp.__version__}".encode())
     path = cache_dir() / "model-parts" / f"linear_part-{h.hexdigest()[:16]}.pkl"
-    with exclusive(path.with_suffix(".lock")):
-        if path.is_file():
-            try:
-                return pickle.loads(path.read_bytes())
-            except Exception:  # a truncated or foreign file: derived again below
-                pass
-        out = _derive_linear_part(options)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write_bytes(path, pickle.dumps(out))
-        return out
+    return cached_pickle(path, lambda: _derive_linear_part(options))
 
 
 def _derive_linear_part(options: ModelOptions):

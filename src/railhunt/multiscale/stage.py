@@ -196,17 +196,16 @@ def run(model, p, linear_modes: dict, v_cr_linear_kmh: float, settings: dict, v_
                              "convergence study and the growth-rate check are the configured run's only",
                    **tail, "linear_v_cr_kmh": v_cr_linear_kmh}
         return ExpansionStage(summary, table)
-    if watch.over():  # the checks are diagnostics: skipped (and said so) once the budget is spent
-        summary = {**common, "status": "budget_exhausted",
-                   "reason": f"{watch.reason()}: skipped convergence, growth_rate_check", **tail,
-                   "growth_rate_check": None, "convergence": None, "linear_v_cr_kmh": v_cr_linear_kmh}
-        return ExpansionStage(summary, table)
-    watch.note(f"convergence study of the expansion at {v_cr:.2f} km/h (phase grids, flange widths, steps)")
-    conv = convergence_study(model, p, modes, v_cr, settings.get("convergence", {}), settings)
-    log.info("convergence study done (%d states)", len(conv["states"]))
-    growth = [growth_rate_check(systems, v) for v in (v_cr, min(v_cr + 20.0, hi), max(v_cr - 20.0, lo))]
-    summary = {**common, "status": "complete", "reason": "every check done", **tail, "growth_rate_check": growth,
-               "convergence": conv, "linear_v_cr_kmh": v_cr_linear_kmh}
+    over = watch.over()  # the checks are diagnostics: skipped (and said so) once the budget is spent
+    conv = growth = None
+    if not over:
+        watch.note(f"convergence study of the expansion at {v_cr:.2f} km/h (phase grids, flange widths, steps)")
+        conv = convergence_study(model, p, modes, v_cr, settings.get("convergence", {}), settings)
+        log.info("convergence study done (%d states)", len(conv["states"]))
+        growth = [growth_rate_check(systems, v) for v in (v_cr, min(v_cr + 20.0, hi), max(v_cr - 20.0, lo))]
+    summary = {**common, "status": "budget_exhausted" if over else "complete",
+               "reason": f"{watch.reason()}: skipped convergence, growth_rate_check" if over else "every check done",
+               **tail, "growth_rate_check": growth, "convergence": conv, "linear_v_cr_kmh": v_cr_linear_kmh}
     return ExpansionStage(summary, table)
 
 

@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import functools
 import hashlib
-import pickle
 import sys
 from dataclasses import dataclass
 from functools import cache
@@ -159,25 +158,16 @@ class HarmonicBalance:
 def _disk_cached(fn):
     """``fn(*args)`` (sympy results, picklable) kept in the code cache (:func:`railhunt.paths.cache_dir`) under
     a key of this file's source, sympy's and Python's versions: the derivation takes seconds, loading it
-    milliseconds, and every expansion, branch and validate job needs it. An entry that cannot be read is
-    derived again and rewritten."""
+    milliseconds, and every expansion, branch and validate job needs it (:func:`railhunt.io.cached_pickle`)."""
 
     @functools.wraps(fn)
     def wrapper(*args):
-        from ..io import atomic_write_bytes
+        from ..io import cached_pickle
         from ..paths import cache_dir
 
         key = hashlib.sha256(Path(__file__).read_bytes() + f"{sp.__version__} {sys.version}".encode()).hexdigest()
         path = cache_dir() / f"symbolic-{key[:16]}" / f"{fn.__name__}{'_'.join(map(str, ('',) + args))}.pkl"
-        if path.is_file():
-            try:
-                return pickle.loads(path.read_bytes())
-            except Exception:  # a truncated or foreign file: the derivation below replaces it
-                pass
-        out = fn(*args)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write_bytes(path, pickle.dumps(out))
-        return out
+        return cached_pickle(path, lambda: fn(*args))
 
     return cache(wrapper)
 
