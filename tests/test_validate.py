@@ -34,6 +34,22 @@ def test_crossings_skip_failed_rows():
     rows = [row(300, 0.004), row(320, 0.006, point_type="failed")]
     assert validate.crossings(rows, 310.0) == []
 
+@pytest.mark.parametrize("kind", ["hopf", "fold", "fold_degenerate", "hopf_eq", "branch_point"])
+def test_crossings_give_a_segment_ending_at_a_bifurcation_the_stability_of_its_other_end(kind):
+    # the bifurcation row's own flag is the rounding of a zero eigenvalue: either value must give the same segment
+    for flag in (True, False):
+        rows = [row(300, 0.004, stable=True), row(320, 0.006, stable=flag, point_type=kind),
+                row(340, 0.010, stable=False)]
+        assert [(q["stable"], round(q["a1"], 12)) for q in validate.crossings(rows, 310.0)] == [(True, 0.005)]
+        assert [(q["stable"], round(q["a1"], 12)) for q in validate.crossings(rows, 330.0)] == [(False, 0.008)]
+        assert validate.crossings(rows, 310.0, stable=False) == []
+    # two bifurcation rows with different flags: nothing is known of the segment between them
+    rows = [row(300, 0.004, stable=True, point_type="fold"), row(320, 0.006, stable=False, point_type=kind)]
+    assert validate.crossings(rows, 310.0) == []
+    rows[1]["stable"] = True
+    assert [q["stable"] for q in validate.crossings(rows, 310.0)] == [True]
+
+
 
 def test_phase_distance_is_invariant_under_a_common_phase():
     rng = np.random.default_rng(1)

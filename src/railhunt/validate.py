@@ -27,6 +27,7 @@ from typing import TYPE_CHECKING
 from . import continuation as ct
 from . import dofs
 from .params import sample_speeds
+from .tables import BIFURCATION_POINT_TYPES
 from .settings import from_section
 
 if TYPE_CHECKING:
@@ -68,24 +69,31 @@ def crossings(rows: list[dict], v_kmh: float, stable: bool | None = None) -> lis
     """Steady states of a branch table at speed ``v_kmh``: one per segment of a piece that brackets it.
 
     Rows are consecutive points of a continuation (same branch and piece); a segment whose two ends differ in
-    stability is skipped (a special point lies inside it). ``theta`` is interpolated on the shorter arc.
+    stability is skipped (a special point lies inside it). A segment that ends at a bifurcation row
+    (:data:`railhunt.tables.BIFURCATION_POINT_TYPES`) has the stability of its other end: the flag of the
+    bifurcation row itself is the rounding of a zero eigenvalue. ``theta`` is interpolated on the shorter arc.
     """
     out = []
     for a, b in zip(rows[:-1], rows[1:]):
         if (a["branch"], a["piece"]) != (b["branch"], b["piece"]):
             continue
-        if "failed" in (a["point_type"], b["point_type"]) or a["stable"] != b["stable"]:
+        if "failed" in (a["point_type"], b["point_type"]):
             continue
+        ends = {r["stable"] for r in (a, b) if r["point_type"] not in BIFURCATION_POINT_TYPES}
+        ends = ends or {a["stable"], b["stable"]}
+        if len(ends) > 1:
+            continue
+        (seg_stable,) = ends
         va, vb = a["v_kmh"], b["v_kmh"]
         if not (min(va, vb) <= v_kmh <= max(va, vb)) or va == vb:
             continue
-        if stable is not None and a["stable"] != stable:
+        if stable is not None and seg_stable != stable:
             continue
         s = (v_kmh - va) / (vb - va)
         dth = math.remainder(b["theta"] - a["theta"], 2 * math.pi)
         out.append({
             "v_kmh": float(v_kmh), "branch": a["branch"], "piece": a["piece"], "chart": a["chart"],
-            "stable": bool(a["stable"]), "a1": a["a1"] + s * (b["a1"] - a["a1"]),
+            "stable": bool(seg_stable), "a1": a["a1"] + s * (b["a1"] - a["a1"]),
             "a2": a["a2"] + s * (b["a2"] - a["a2"]), "theta": a["theta"] + s * dth,
             "y_max_m": a["y_max_m"] + s * (b["y_max_m"] - a["y_max_m"]),
         })
