@@ -141,7 +141,7 @@ class LocalChart:
         if s in self._cache:
             return self._cache[s]
         b = self.base
-        X, info = correct(self.sc, b.X + s * b.tau, b.tau, b.X, s, self.tol, self.xtol, self.max_iter)
+        X, info = correct(self.sc, self.predictor(s), b.tau, b.X, s, self.tol, self.xtol, self.max_iter)
         pd = None
         if X is not None:
             try:
@@ -150,6 +150,22 @@ class LocalChart:
                 pd = None
         self._cache[s] = pd
         return pd
+
+    def remember(self, s: float, pd: PointData) -> None:
+        """Add a solution known to lie on the hyperplane at s (the step's own corrected point)."""
+        self._cache[float(s)] = pd
+
+    def predictor(self, s: float) -> np.ndarray:
+        """Start of the corrector at s: the tangent predictor from the solved point nearest s, moved along its
+        tangent onto the hyperplane at s (from the base point when none is nearer). Inside a located event's
+        bracket the nearest solution is close, so the corrector needs fewer iterations than from the base."""
+        b = self.base
+        t = min((t for t, p in self._cache.items() if p is not None), key=lambda t: abs(t - s))
+        p = self._cache[t]
+        d = float(b.tau @ p.tau)
+        if t == 0.0 or d < 0.5:  # the tangent there is not across the hyperplanes: the base's predictor
+            return b.X + s * b.tau
+        return p.X + ((s - t) / d) * p.tau
 
     def locate_point(self, f, s_b: float, f_a: float, f_b: float, xtol: float):
         """Root of f(PointData) in (0, s_b) and the solution there: (s, PointData or None, located).

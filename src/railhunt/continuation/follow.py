@@ -310,6 +310,8 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
 
         # ---- events on (0, s_end)
         if end is not None and s_end > 1e-12 * ds:
+            if end is new:  # the step's corrected point, on the chart's hyperplane at ds: a predictor base
+                chart.remember(s_end, end)
             events = _events(sc, chart, cur, end, s_end, detect, info)
             for _s_ev, kind, pd, einfo in sorted(events, key=lambda e: e[0]):
                 rec.add(pd, kind, kind, einfo)
@@ -396,7 +398,9 @@ def _events(sc, chart: LocalChart, a: PointData, b: PointData, s_b: float, detec
     """Locate the sign changes of the test functions between accepted points a and b."""
     n = sc.n
     out = []
-    xt = max(1e-13, 1e-12 * s_b)
+    # to the corrector's own precision (its xtol, scaled units): finer digits of s are only the corrector's scatter,
+    # and below it Brent bisects that scatter, one corrector solve and stability matrix per step
+    xt = max(1e-13, 1e-12 * s_b, chart.xtol)
     lam_a, lam_b = sc.unscale(a.X)[1], sc.unscale(b.X)[1]
 
     def unlocated(kind):  # never silently dropped
