@@ -460,3 +460,29 @@ def test_a_vertical_segment_scattered_about_lam_counts_only_up_to_lam_itself():
     assert max_coexisting([b], lam_max=0.0)["total"] == 7  # just below lam* every segment of the scatter counts
     far = max_coexisting([b], lam_max=-1e-3)
     assert far["total"] == 1 and far["lam"] < -1e-3
+
+
+def test_local_chart_predicts_from_the_nearest_solved_point_on_the_hyperplane():
+    """On the Bautin branch mu = -a^2 + a^4: the predictor at s lies on the hyperplane tau_b . (X - X_b) = s,
+    starts nearer the solution from a solved neighbour than from the base, and the chart's solution does not
+    depend on where the corrector started."""
+    from railhunt.continuation.detect import LocalChart, point_data
+    from railhunt.continuation.problem import Scaled
+
+    pr = bautin()
+    sc = Scaled(pr, 1)
+    u0, lam0 = small_seed(0.5)
+    X0 = sc.X(u0, lam0)
+    base = point_data(sc, X0, None, 1e-9)
+    chart = LocalChart(sc, base, tol=1e-13, xtol=1e-12, max_iter=20, stab_tol=1e-9)
+    s1, s2 = 0.3, 0.31
+    assert np.allclose(chart.predictor(s1), X0 + s1 * base.tau)  # nothing nearer than the base
+    p1 = chart.point(s1)
+    X_pred = chart.predictor(s2)
+    assert base.tau @ (X_pred - X0) == pytest.approx(s2, abs=1e-14)
+    p2 = chart.point(s2)
+    assert np.linalg.norm(X_pred - p2.X) < 0.1 * np.linalg.norm(X0 + s2 * base.tau - p2.X)
+    fresh = LocalChart(sc, base, tol=1e-13, xtol=1e-12, max_iter=20, stab_tol=1e-9)
+    assert np.allclose(fresh.point(s2).X, p2.X, rtol=0, atol=1e-12)
+    a, mu = p1.X[0] * sc.su[0], p1.X[1] * sc.sl
+    assert mu == pytest.approx(-a**2 + a**4, abs=1e-12)
