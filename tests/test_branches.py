@@ -52,6 +52,26 @@ def test_bautin_hopf_and_fold(bautin_run):
     assert seeds.get("new") == 1 and sum(seeds.values()) == 3  # Hopf seed + 2 grid seeds, none lost
 
 
+def test_a_fold_turns_the_speed_only_as_an_extreme_of_its_neighbours():
+    lam, ok = np.array([3.0, 1.0, 2.0, 1.5, 1.8]), np.ones(5, bool)
+    assert branches.turns_there(lam, ok, 1, "min", 1e-4) is True
+    assert branches.turns_there(lam, ok, 2, "max", 1e-4) is True
+    assert branches.turns_there(lam, ok, 3, "min", 1e-4) is True
+    # a sign change of dlam/ds at a corner: the row lies between its neighbours in speed
+    corner = np.array([523.33, 520.0155, 520.2250, 520.9694])
+    assert branches.turns_there(corner, np.ones(4, bool), 2, "min", 1e-4) is False
+    assert branches.turns_there(corner, np.ones(4, bool), 2, "min", 0.3) is True  # within the tolerance
+    assert branches.turns_there(lam, ok, 0, "min", 1e-4) is None  # no neighbour before
+    ok[2] = False
+    assert branches.turns_there(lam, ok, 1, "min", 1e-4) is None  # a failed neighbour
+
+
+def test_bautin_fold_turns_and_is_labelled(bautin_run):
+    _, s = bautin_run
+    (fold,) = [d for d in s["special_points"] if d["kind"] == "fold"]
+    assert fold["turning"] is True and fold["label"] == "B"
+
+
 @pytest.mark.slow
 def test_bautin_stability_by_lyapunov(bautin_run):
     rows, _ = bautin_run

@@ -394,9 +394,28 @@ def _rows_of(traced: Traced, problems: dict, settings: BranchSettings, flange: f
     return rows
 
 
+def turns_there(lam: np.ndarray, ok: np.ndarray, i: int, turn: str, tol: float) -> bool | None:
+    """Is row i of a branch (speeds ``lam``, solution rows ``ok``) a turning point of the speed: for ``turn``
+    "min" no higher than either neighbouring row, for "max" no lower (within ``tol``)? None without both
+    neighbours.
+
+    The fold test (the sign of dlam/ds) also changes at a corner of a non-smooth branch (where the averaged flange
+    terms are not smooth) where the branch does not turn; such a located "fold" lies between its neighbours in
+    speed.
+    """
+    if i <= 0 or i + 1 >= len(lam) or not (ok[i - 1] and ok[i + 1]):
+        return None
+    lo, hi = min(lam[i - 1], lam[i + 1]), max(lam[i - 1], lam[i + 1])
+    return bool(lam[i] <= lo + tol) if turn == "min" else bool(lam[i] >= hi - tol)
+
+
 def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flange: float, a_min: float,
-            fold_tol: float = 0.01) -> dict:
-    """Labels (A, B, C, D), v_nl, Hopf criticality, coexisting cycles below v_cr."""
+            fold_tol: float = 0.01, turn_tol: float = 1e-4) -> dict:
+    """Labels (A, B, C, D), v_nl, Hopf criticality, coexisting cycles below v_cr.
+
+    ``turn_tol`` (km/h): how far a located fold may lie past a neighbouring row and still turn there
+    (:func:`turns_there`; the location's own precision, the corrector's xtol in speed).
+    """
     out: dict = {"hopf_points": [], "special_points": [], "labels": {}}
     pieces = traced.pieces
     branches = [p.branch for p in pieces]
@@ -450,6 +469,8 @@ def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flang
             d = dict(kind=s.kind, branch=p.id + 1, v_kmh=float(s.lam), a1=r["a1"], a2=r["a2"], theta=r["theta"],
                      y_max_m=r["y_max_m"], label="")
             d.update({k: plain(v) for k, v in s.info.items()})
+            if s.kind == "fold":
+                d["turning"] = turns_there(p.branch.lam, p.branch.ok, s.index, d.get("turn"), turn_tol)
             out["special_points"].append(d)
     # --- folds closer in speed than fold_tol to the next fold on the same branch are noise on a
     #     vertical segment (linear creep inside the clearance, where the branch is vertical to rounding)
@@ -464,7 +485,9 @@ def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flang
                 if r["branch"] == d["branch"] and r["v_kmh"] == d["v_kmh"] and r["point_type"] == "fold":
                     r["point_type"] = "fold_degenerate"
     # --- v_nl: the lowest fold with a stable side on a branch with stable cycles in flange contact
-    folds = [d for d in out["special_points"] if d["kind"] == "fold" and not d.get("degenerate")]
+    # (a fold that does not turn the speed is a corner of the branch: no v_nl, no label)
+    folds = [d for d in out["special_points"] if d["kind"] == "fold" and not d.get("degenerate")
+             and d.get("turning") is not False]
 
     def stable_side_large(d):
         p_rows = [r for r in rows if r["branch"] == d["branch"] and r["stable"] and r["point_type"] != "failed"]
@@ -605,7 +628,8 @@ def run(systems, modes, order: int, settings: BranchSettings, flange: float, v_c
     traced = trace(problems, seeds, v_range, settings, log, watch)
     t_trace = time.perf_counter() - t0
     rows = _rows_of(traced, problems, settings, flange)
-    an = analyse(traced, rows, v_cr, v_shadow, flange, settings.a_min_m, settings.fold_tol_kmh)
+    an = analyse(traced, rows, v_cr, v_shadow, flange, settings.a_min_m, settings.fold_tol_kmh,
+                 turn_tol=settings.xtol * settings.lam_scale_kmh)
     failed_points = []
     for p in traced.pieces:
         for f in p.branch.failed:
