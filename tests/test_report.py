@@ -113,3 +113,15 @@ def test_table1_finding_counts_what_each_approximation_finds():
     (line,) = [s for s in report.findings(res, None, nl=[]) if s.startswith("Table 1")]
     assert line.startswith("Table 1 (Case II, heuristic creep) at 525.5 and 550 km/h: 2 stable cycles; the first "
                            "approximation finds 1 of them, the second 1 of them, with errors +2.0 to +2.0 %")
+
+
+def test_branches_table_counts_the_folds_at_a_corner():
+    fold = lambda v, turning, label="": {"kind": "fold", "v_kmh": v, "turning": turning, "label": label}  # noqa: E731
+    bif = {"n_branches": 2, "coexisting_below_v_cr": {"total": 4, "stable": 2, "unstable": 2},
+           "hopf_points": [{"kind": "critical", "v_kmh": 377.0, "criticality": "degenerate"}],
+           "labels": {"B": {"v_kmh": 331.2}},
+           "special_points": [fold(331.2, True, "B"), fold(520.2, False), fold(274.6, False), fold(600.0, None),
+                              {"kind": "hopf", "v_kmh": 692.2, "label": ""}]}
+    lines = report.render_branches({"per_case": {("I", "linear"): {"bifurcation_order2": bif}}})
+    assert lines[-3].endswith("| corners |")
+    assert lines[-1] == "| I | linear | 2 | 4 (2 / 2) | critical 377.00 km/h: degenerate | B 331.2 | 2 |"

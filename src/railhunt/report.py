@@ -247,15 +247,19 @@ def render_branches(results: dict) -> list[str]:
          "are there (to lower speeds: subcritical in effect). Special points: the folds B (the nonlinear critical "
          "speed on branch I), C and D (on branch II), in km/h. Coexisting: the largest number of steady states at one "
          "speed at least `branches.fold_tol_kmh` below v_cr (nearer, the vertical segment at A only adds crossings of "
-         "its rows' scatter about v_cr).", "",
-         "| case | creep | branches | coexisting below v_cr (stable / unstable) | Hopf point A | special points |",
-         "|---|---|---|---|---|---|"]
+         "its rows' scatter about v_cr). Corners: located sign changes of dlam/ds where the branch does not turn "
+         "(the fold row lies between its neighbours in speed, at a kink of the averaged flange terms); they get no "
+         "label.", "",
+         "| case | creep | branches | coexisting below v_cr (stable / unstable) | Hopf point A | special points "
+         "| corners |",
+         "|---|---|---|---|---|---|---|"]
     for case, creep, b in _per_case(results, "bifurcation_order2"):
         co = b.get("coexisting_below_v_cr") or {}
         hopf = "; ".join(f"{h['kind']} {h['v_kmh']:.2f} km/h: {h.get('criticality')}" for h in b.get("hopf_points", []))
         lab = ", ".join(f"{k} {v['v_kmh']:.1f}" for k, v in sorted(b.get("labels", {}).items()) if k != "A")
+        corners = sum(d.get("kind") == "fold" and d.get("turning") is False for d in b.get("special_points", []))
         L.append(f"| {case} | {creep} | {b.get('n_branches')} | {co.get('total')} "
-                 f"({co.get('stable')} / {co.get('unstable')}) | {hopf} | {lab} |")
+                 f"({co.get('stable')} / {co.get('unstable')}) | {hopf} | {lab} | {corners} |")
     return L
 
 
