@@ -76,17 +76,20 @@ def _run_study(workdir, scratch):
 
 @pytest.mark.workflow
 @pytest.mark.slow
-def test_smoke_study_runs_a_2x2_grid(smoke_linear_dir, tmp_path):
-    n_slurm = _run_study(smoke_linear_dir, tmp_path)
-    assert n_slurm in (None, 5)  # through SLURM: four grid points and the gather, each a SLURM job
-    table = smoke_linear_dir / "results/smoke/study/I_linear/study.csv"
+def test_smoke_study_runs_a_2x2_grid(tmp_path):
+    # its own workdir, not the smoke run's: the study needs only the model (cached), so it runs beside the smoke
+    # run in the background instead of after it
+    workdir = tmp_path / "workdir"
+    n_slurm = _run_study(workdir, tmp_path / "slurm")
+    assert n_slurm in (None, 6)  # through SLURM: the model, four grid points and the gather, each a SLURM job
+    table = workdir / "results/smoke/study/I_linear/study.csv"
     rows = tables.read_csv(table).rows
     assert len(rows) == 4 and all(r["status"] == "ok" for r in rows)
     by = {(float(r["conicity"]), float(r["C_sx"])): r for r in rows}
     assert float(by[(0.025, 200e3)]["v_cr_kmh"]) == pytest.approx(377.0, abs=0.5)  # the calibrated point
     for r in rows:
         assert 100 < float(r["v_nl_kmh"]) <= float(r["v_cr_kmh"]) + 1e-6  # subcritical: v_nl below v_cr
-    assert (smoke_linear_dir / "results/smoke/figures/study_I_linear.png").stat().st_size > 1000
+    assert (workdir / "results/smoke/figures/study_I_linear.png").stat().st_size > 1000
 
 
 @pytest.mark.workflow
