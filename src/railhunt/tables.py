@@ -97,10 +97,6 @@ def boolean(cell: str) -> bool:
 BRANCH_COLUMNS = ("v_kmh", "a1", "a2", "theta", "y_max_m", "stable", "branch", "point_type",
                   "label", "piece", "chart", "f_hz", "lead_re", "rate1", "rate2", "rate3", "recon1", "recon2")
 _BRANCH_STRINGS = ("point_type", "label")
-#: point types of a row at a bifurcation of the steady states (the continuation's marginal kinds and the two that
-#: railhunt.branches.analyse relabels): an eigenvalue of the row's stability matrix is on the imaginary axis there,
-#: so its ``stable`` flag is the rounding of a zero and says nothing of either side
-BIFURCATION_POINT_TYPES = ("fold", "fold_degenerate", "hopf", "hopf_eq", "branch_point")
 _BRANCH_INTS = ("branch", "chart", "piece")
 
 

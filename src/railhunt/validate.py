@@ -27,7 +27,6 @@ from typing import TYPE_CHECKING
 from . import continuation as ct
 from . import dofs
 from .params import sample_speeds
-from .tables import BIFURCATION_POINT_TYPES
 from .settings import from_section
 
 if TYPE_CHECKING:
@@ -37,6 +36,9 @@ if TYPE_CHECKING:
 # (crossings, pick_examples, relative_speeds, ...) serve the compare and figure jobs, which need neither
 
 WHEELSETS = dofs.WHEELSETS
+#: branch-table rows at a bifurcation: the continuation's marginal kinds and the two that railhunt.branches.analyse
+#: relabels them to; their ``stable`` flag is the rounding of a zero eigenvalue
+BIFURCATION_POINT_TYPES = ct.MARGINAL_POINT_TYPES + ("fold_degenerate", "hopf_eq")
 
 
 @dataclass(frozen=True)
@@ -70,7 +72,7 @@ def crossings(rows: list[dict], v_kmh: float, stable: bool | None = None) -> lis
 
     Rows are consecutive points of a continuation (same branch and piece); a segment whose two ends differ in
     stability is skipped (a special point lies inside it). A segment that ends at a bifurcation row
-    (:data:`railhunt.tables.BIFURCATION_POINT_TYPES`) has the stability of its other end: the flag of the
+    (:data:`BIFURCATION_POINT_TYPES`) has the stability of its other end: the flag of the
     bifurcation row itself is the rounding of a zero eigenvalue. ``theta`` is interpolated on the shorter arc.
     """
     out = []

@@ -8,7 +8,14 @@ modulation equations, Kim & Seok (2010) Eqs. (39a)-(39c), with stability by
 Lyapunov's indirect method (Appendix B, Eq. (B.4)). See docs/continuation.md.
 """
 
-from .analysis import branches_table, coexisting_counts, hopf_criticality, max_coexisting, special_points_table
+from .analysis import (
+    MARGINAL_POINT_TYPES,
+    branches_table,
+    coexisting_counts,
+    hopf_criticality,
+    max_coexisting,
+    special_points_table,
+)
 from .branch import POINT_TYPES, Branch, SpecialPoint
 from .follow import FollowSettings, follow
 from .multi import (
@@ -29,5 +36,5 @@ __all__ = [
     "Problem", "newton", "follow", "find_branches", "Branch", "SpecialPoint", "ContinuationError",
     "coexisting_counts", "branches_table", "hopf_criticality", "max_coexisting", "special_points_table",
     "BranchList", "distance_to_branch", "on_branch", "follow_both", "merge_halves", "seed_grid", "wrap_angle",
-    "POINT_TYPES", "Seed", "seed_loop", "FollowSettings",
+    "POINT_TYPES", "MARGINAL_POINT_TYPES", "Seed", "seed_loop", "FollowSettings",
 ]

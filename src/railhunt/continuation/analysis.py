@@ -8,7 +8,9 @@ from ..io import plain
 from .branch import Branch
 from .problem import ContinuationError, wrap_angle
 
-_MARGINAL = ("fold", "hopf", "branch_point")
+#: point types whose stability flag is the rounding of a zero eigenvalue (a segment ending at one has the
+#: stability of its other end)
+MARGINAL_POINT_TYPES = ("fold", "hopf", "branch_point")
 
 
 def _segment_stability(br: Branch, i: int, j: int, lam: float) -> bool:
@@ -18,9 +20,9 @@ def _segment_stability(br: Branch, i: int, j: int, lam: float) -> bool:
     neighbour; otherwise the row nearer in lam decides.
     """
     ti, tj = br.point_type[i], br.point_type[j]
-    if ti in _MARGINAL and tj not in _MARGINAL:
+    if ti in MARGINAL_POINT_TYPES and tj not in MARGINAL_POINT_TYPES:
         return bool(br.stable[j])
-    if tj in _MARGINAL and ti not in _MARGINAL:
+    if tj in MARGINAL_POINT_TYPES and ti not in MARGINAL_POINT_TYPES:
         return bool(br.stable[i])
     return bool(br.stable[i] if abs(br.lam[i] - lam) <= abs(br.lam[j] - lam) else br.stable[j])
 
