@@ -58,6 +58,20 @@ def test_stage_outputs_for_every_case_and_creep_law(smoke_dir):
             assert val["stability"]["n_points"] >= 1
 
 
+def test_one_simulate_job_runs_every_named_run_of_its_case_and_creep_law(smoke_dir, cfg):
+    """Each run gets the linear critical speed only if it needs it, as it would in a job of its own."""
+    from railhunt.simulate.section import needs_linear
+
+    log = (smoke_dir / "logs/smoke/simulate_II_heuristic.log").read_text()
+    for name, spec in cfg["simulate"]["runs"].items():
+        got = json.loads((smoke_dir / f"results/smoke/II/heuristic/sim/{name}.json").read_text())
+        assert got["name"] == name and got["spec"] == spec
+        assert (got["start"]["v_cr_kmh"] is not None) == needs_linear(spec), name
+        assert f"run {name}: " in log
+    h = {json.loads(f.read_text())["param_hash"] for f in (smoke_dir / "results/smoke/II/heuristic/sim").glob("*.json")}
+    assert len(h) == 1  # one job, one stage hash
+
+
 def test_simulations_are_recorded_for_rerun(smoke_dir):
     rrd = smoke_dir / "results/smoke/I/linear/sim/hopf.rrd"
     content = read_rrd(rrd)  # read back and checked for content, never compared byte for byte

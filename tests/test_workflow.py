@@ -29,6 +29,9 @@ def test_full_dag_dry_run(tmp_path, cfg):
         assert linear == {("I", "linear"), ("I", "heuristic"), ("II", "linear"), ("II", "heuristic")}, run
     assert {w["run"] for _, w in jobs if "run" in w} == runs
     assert sorted(w["run"] for rule, w in jobs if rule == "model") == ["paper", "paper"]
+    # one simulate job per case and creep law, for all the named runs
+    sims = [(w["run"], w["case"], w["creep"]) for rule, w in jobs if rule == "simulate"]
+    assert len(sims) == len(set(sims)) == 4 * len(runs) and not any("name" in w for r, w in jobs if r == "simulate")
     assert {rule for rule, _ in jobs} >= {"identify_chunk", "identify_summary", "vnl_sensitivity", "run_summary"}
 
 

@@ -123,15 +123,16 @@ def sim_settings(wc=None):
 
 
 def sim_linear_input(wc):
-    """linear.json, only for runs that need the linear critical speed."""
-    spec = config["simulate"]["runs"][wc.name]
-    return [f"results/{wc.run}/{wc.case}/{wc.creep}/linear.json"] if rh_sim_section.needs_linear(spec) else []
+    """linear.json, when one of the runs needs the linear critical speed."""
+    runs = config["simulate"]["runs"].values()
+    return [f"results/{wc.run}/{wc.case}/{wc.creep}/linear.json"] if any(map(rh_sim_section.needs_linear, runs)) \
+        else []
 
 
 def sim_file_input(wc):
-    """The initial state file of a run that starts from one (``initial.kind: file``)."""
-    init = config["simulate"]["runs"][wc.name].get("initial", {})
-    return [init["path"]] if init.get("kind") == "file" else []
+    """The initial state files of the runs that start from one (``initial.kind: file``), each once."""
+    inits = [spec.get("initial", {}) for spec in config["simulate"]["runs"].values()]
+    return sorted({init["path"] for init in inits if init.get("kind") == "file"})
 
 
 # rules/branches.smk

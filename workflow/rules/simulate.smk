@@ -3,27 +3,25 @@ SIM_RUNS = list(config["simulate"]["runs"])
 FIG04 = config["simulate"].get("figure04", {"run": SIM_RUNS[0], "case": CASES[0]})  # names checked in railhunt.config
 
 
-wildcard_constraints:
-    name="|".join(SIM_RUNS),
-
-
 rule simulate:
-    """One named direct-integration run to its limit cycle or to rest, with its rerun recording."""
+    """The named direct-integration runs of one case and creep law, each to its limit cycle or to rest, with its
+    rerun recording. One job per case and creep law: each run takes a second or two, about what a job's start
+    (interpreter, imports, compiled model) takes, so one job per run would spend half its time starting."""
     input:
         manifest=manifest(),
         linear=sim_linear_input,
         initial=sim_file_input,
         code=code_inputs("simulate.py"),
     output:
-        npz="results/{run}/{case}/{creep}/sim/{name}.npz",
-        rrd="results/{run}/{case}/{creep}/sim/{name}.rrd",
-        summary="results/{run}/{case}/{creep}/sim/{name}.json",
+        npz=expand("results/{{run}}/{{case}}/{{creep}}/sim/{name}.npz", name=SIM_RUNS),
+        rrd=expand("results/{{run}}/{{case}}/{{creep}}/sim/{name}.rrd", name=SIM_RUNS),
+        summary=expand("results/{{run}}/{{case}}/{{creep}}/sim/{name}.json", name=SIM_RUNS),
     params:
         parameters=case_parameters,
         settings=sim_settings,
-        spec=lambda wc: config["simulate"]["runs"][wc.name],
+        runs=config["simulate"]["runs"],
     log:
-        "logs/{run}/simulate_{case}_{creep}_{name}.log",
+        "logs/{run}/simulate_{case}_{creep}.log",
     script:
         "../scripts/simulate.py"
 
