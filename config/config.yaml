@@ -198,12 +198,12 @@ orbits:                      # periodic orbits of the full model (railhunt.orbit
 expansion:                 # method of multiple scales (docs/multiscale.md)
   modes_kmh: {start: 240.0, stop: 760.0, step: 2.0}   # principal pairs tracked on this grid (covers v_range_kmh)
   track_step_kmh: 2.0      # largest speed step of the eigenvector tracking
-  fd_step: 1.0e-3          # second difference of the smooth forcing (order 3), relative
+  fd_step: 1.0e-2          # fourth-order second difference of the smooth forcing (order 3), relative
   jvp_step: 1.0e-4         # Jacobian-vector products of the smooth forcing, relative
   flange_width_m: 1.0e-4   # Gaussian smoothing of the flange kink in the order-2/3 terms (0: exact, singular at grazing)
   fine_grid: 2048          # largest phase grid for the smoothed flange terms
   convergence: {n_phase: [32, 64, 128, 256], widths_m: [4.0e-4, 2.0e-4, 1.0e-4, 5.0e-5],
-                jvp_steps: [1.0e-3, 1.0e-4, 1.0e-5], fd_steps: [1.0e-2, 1.0e-3, 1.0e-4], depths: [1.02, 1.2]}
+                jvp_steps: [1.0e-3, 1.0e-4, 1.0e-5], fd_steps: [3.0e-2, 1.0e-2, 3.0e-3], depths: [1.02, 1.2]}
   fig3: {a1_m: 0.0095, t_end_s: 40.0, dt_s: 0.025, dt_slow_s: 0.1, n_phase: 64}   # start just in flange contact
 
 branches:                  # steady states of the modulation equations (39a)-(39c) in speed
@@ -222,8 +222,7 @@ branches:                  # steady states of the modulation equations (39a)-(39
   ds_min: 1.0e-5
   ds_max: 1.0
   max_steps: 600
-  tol: 1.0e-7              # residual du/dt / a_scale (1/s); its floor: ~5e-10 off the flange, ~7e-8 in contact
-  tol_order3: 2.0e-6       # the same for order 3, whose floor in deep flange contact is ~3e-7
+  tol: 1.0e-7              # residual du/dt / a_scale (1/s), every order; floor ~5e-10 off the flange, ~1e-8 in contact
   xtol: 1.0e-6
   dedup_tol: 1.0e-3
   fold_tol_kmh: 0.01

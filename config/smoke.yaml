@@ -28,7 +28,7 @@ orbits:
 expansion:
   modes_kmh: {start: 290.0, stop: 470.0, step: 5.0}
   track_step_kmh: 5.0
-  convergence: {n_phase: [32, 64], widths_m: [2.0e-4, 1.0e-4], jvp_steps: [1.0e-3, 1.0e-4], fd_steps: [1.0e-2, 1.0e-3],
+  convergence: {n_phase: [32, 64], widths_m: [2.0e-4, 1.0e-4], jvp_steps: [1.0e-3, 1.0e-4], fd_steps: [3.0e-2, 1.0e-2],
                 depths: [1.2]}
   fig3: {a1_m: 0.0095, t_end_s: 5.0, dt_s: 0.05, dt_slow_s: 0.25, n_phase: 32}
 branches:

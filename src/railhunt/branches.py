@@ -19,7 +19,7 @@ rows carry (a1, a2, theta-hat) as in Eq. (40).
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import brentq
@@ -64,7 +64,6 @@ class BranchSettings:
     ds_max: float = 1.0
     max_steps: int = 600
     tol: float = 1e-7
-    tol_order3: float = 2e-6
     xtol: float = 1e-6
     dedup_tol: float = 1e-3
     switch_ratio: float = 3.0
@@ -602,10 +601,6 @@ def run(systems, modes, order: int, settings: BranchSettings, flange: float, v_c
     Returns the table rows and the JSON summary (with ``status`` and ``reason`` of v_nl).
     """
     t0 = time.perf_counter()
-    if order >= 3:
-        # the third-order rates come from nested finite differences of the smoothed flange: their noise
-        # floor in deep flange contact is ~3e-7, above ``tol`` (docs/multiscale.md, section 9)
-        settings = replace(settings, tol=settings.tol_order3)
     v_range = tuple(settings.v_range_kmh)
     P = systems(0.5 * (v_range[0] + v_range[1])).n_pairs
     problems = steady_problems(systems, order, settings, monitor_index)

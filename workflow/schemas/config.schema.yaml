@@ -1220,8 +1220,8 @@ properties:
         type: number
         exclusiveMinimum: 0
         maximum: 0.1
-        default: 1.0e-03
-        description: relative step (1) of the central second difference D^2 f[x1, x1] of the smooth forcing (order 3, Eq. 19c)
+        default: 1.0e-02
+        description: relative step (1) of the fourth-order central second difference D^2 f[x1, x1] of the smooth forcing (order 3, Eq. 19c)
       jvp_step:
         type: number
         exclusiveMinimum: 0
@@ -1268,7 +1268,7 @@ properties:
             type: array
             minItems: 2
             items: {type: number, exclusiveMinimum: 0, maximum: 0.1}
-            default: [1.0e-02, 1.0e-03, 1.0e-04]
+            default: [3.0e-02, 1.0e-02, 3.0e-03]
             description: second-difference steps (1); the smallest is the reference
           depths:
             type: array
@@ -1412,13 +1412,7 @@ properties:
         exclusiveMinimum: 0
         maximum: 0.001
         default: 1.0e-07
-        description: residual tolerance of orders 1 and 2 (1/s; the residual is du/dt over a_scale); keep above its noise floor (about 5e-10 off the flange, 7e-8 in flange contact)
-      tol_order3:
-        type: number
-        exclusiveMinimum: 0
-        maximum: 0.001
-        default: 2.0e-06
-        description: residual tolerance of order 3 (1/s), whose noise floor in deep flange contact is about 3e-7 (nested finite differences of the smoothed flange)
+        description: residual tolerance of every order (1/s; the residual is du/dt over a_scale); keep above its noise floor (about 5e-10 off the flange, 1e-8 in flange contact)
       xtol:
         type: number
         exclusiveMinimum: 0

@@ -79,7 +79,7 @@ class ModalSystem:
     deadbands : tuple of DeadBand
         The non-smooth part of f.
     fd_step : float
-        Relative step of the central second difference of f_s (order 3, Eq. 19c).
+        Relative step of the fourth-order central second difference of f_s (order 3, Eq. 19c).
     jvp_step : float
         Relative step of the central first difference (Jacobian-vector products)
         when ``jac_smooth`` is not given.
@@ -92,7 +92,7 @@ class ModalSystem:
     f_smooth: Callable[[np.ndarray], np.ndarray]
     jac_smooth: Callable[[np.ndarray], np.ndarray] | None = None
     deadbands: tuple = ()
-    fd_step: float = 1e-3
+    fd_step: float = 1e-2
     jvp_step: float = 1e-4
     info: dict = field(default_factory=dict)
 
@@ -184,16 +184,24 @@ class ModalSystem:
     def second_difference(self, X: np.ndarray, Y: np.ndarray, fX: np.ndarray | None = None) -> np.ndarray:
         """chi_p^T D^2 f_s(x)[y, y] at rows of X along rows of Y: (N, P) (Eq. 19c).
 
-        Central second difference (f(x + h y) - 2 f(x) + f(x - h y)) / h^2 with
-        h = fd_step * max|x| / max|y| (truncation O(h^2), exact for quadratic f).
-        ``fX``: f_s(X) if at hand (the expansion has it from F^(1)).
+        Fourth-order central second difference
+        (-f(x + 2hy) + 16 f(x + hy) - 30 f(x) + 16 f(x - hy) - f(x - 2hy)) / (12 h^2) with
+        h = fd_step * max|x| / max|y| (truncation O(h^4), exact for polynomials of degree 5).
+        The three-point difference it replaces needed h ~ 1e-3 to keep its O(h^2) truncation small,
+        and there its rounding error, eps |f_s| / h^2, was the order-3 residual's noise floor: f_s is
+        the difference of large forces (the wheel loads) that nearly cancel. With the O(h^4) stencil
+        h = 1e-2 keeps the truncation at the same size and divides the rounding by about 25
+        (docs/multiscale.md, section 9). ``fX``: f_s(X) if at hand (the expansion has it from F^(1)).
         """
         ys = np.abs(Y).max()
         if ys == 0:
             return np.zeros((X.shape[0], self.n_pairs), dtype=complex)
         h = self.fd_step * max(np.abs(X).max(), ys) / ys
         f0 = np.asarray(self.f_smooth(X)) if fX is None else fX
-        d = np.asarray(self.f_smooth(X + h * Y)) - 2 * f0 + np.asarray(self.f_smooth(X - h * Y))
+        # the four shifted states in one batch of the smooth right-hand side
+        f = np.asarray(self.f_smooth(np.concatenate([X + h * Y, X - h * Y, X + 2 * h * Y, X - 2 * h * Y])))
+        f1, fm1, f2, fm2 = np.split(f, 4)
+        d = (16.0 * (f1 + fm1) - (f2 + fm2) - 30.0 * f0) / 12.0
         return _project(d / h**2, self.chi_sel_T)
 
     # ------------------------------------------------------------------ full f and the reduced ODE (9)
