@@ -25,9 +25,12 @@ def newton(problem: Problem, u0, lam: float, tol: float = 1e-10, max_iter: int =
     """Solve G(u, lam) = 0 for u at fixed lam by Newton-Raphson.
 
     The multivariable Newton-Raphson method the paper applies to the steady-state
-    system, Eqs. (39a)-(39c). With ``line_search`` a step that increases max|G| is
-    halved (up to 10 times), which makes starting guesses from a coarse grid
-    converge more often.
+    system, Eqs. (39a)-(39c). With ``line_search`` a step that increases |G| (the
+    Euclidean norm) is halved (up to 10 times), which makes starting guesses from a
+    coarse grid converge more often. The Newton step is a descent direction of |G|^2
+    wherever dG/du is regular; it need not be one of max|G|, a merit function with kinks
+    where its largest component changes, at which the search used to halve ten times
+    in a row and stall for tens of iterations. Convergence is still judged on max|G|.
 
     Parameters
     ----------
@@ -86,20 +89,20 @@ def newton(problem: Problem, u0, lam: float, tol: float = 1e-10, max_iter: int =
             if not np.all(np.isfinite(du)):
                 why = "non-finite Newton step"
                 break
-            t = 1.0
+            t, m = 1.0, float(np.linalg.norm(g))
             for _ in range(11 if line_search else 1):
                 u_try = u + t * du
                 try:
                     g_try = problem.G(u_try, lam)
-                    r_try = float(np.max(np.abs(g_try))) if g_try.size else 0.0
+                    m_try = float(np.linalg.norm(g_try))
                 except NUMERIC_ERRORS:
-                    r_try = np.inf
-                if np.isfinite(r_try) and (r_try <= r or r <= tol or not line_search):
+                    m_try = np.inf
+                if np.isfinite(m_try) and (m_try <= m or r <= tol or not line_search):
                     break
                 t *= 0.5
-            if not np.isfinite(r_try):
+            if not np.isfinite(m_try):
                 why = "non-finite residual along the Newton step"
-                hist.append(r_try)
+                hist.append(m_try)
                 break
             u, g = u_try, g_try
             step = float(np.max(np.abs(t * du / su)))
