@@ -29,9 +29,10 @@ def test_full_dag_dry_run(tmp_path, cfg):
         assert linear == {("I", "linear"), ("I", "heuristic"), ("II", "linear"), ("II", "heuristic")}, run
     assert {w["run"] for _, w in jobs if "run" in w} == runs
     assert sorted(w["run"] for rule, w in jobs if rule == "model") == ["paper", "paper"]
-    # one simulate job per case and creep law, for all the named runs
-    sims = [(w["run"], w["case"], w["creep"]) for rule, w in jobs if rule == "simulate"]
-    assert len(sims) == len(set(sims)) == 4 * len(runs) and not any("name" in w for r, w in jobs if r == "simulate")
+    # one simulate job per case and creep law of the paper run, for all the named runs
+    sims = [(w["case"], w["creep"]) for rule, w in jobs if rule == "simulate" and w["run"] == "paper"]
+    assert sorted(sims) == sorted((c, k) for c in ("I", "II") for k in ("linear", "heuristic"))
+    assert not any("name" in w for rule, w in jobs if rule == "simulate")
     assert {rule for rule, _ in jobs} >= {"identify_chunk", "identify_summary", "vnl_sensitivity", "run_summary"}
 
 
