@@ -247,3 +247,27 @@ def test_polar_and_chart_forms_agree():
         J = steady.jacobian_fd(lambda y: steady.polar_rates(ex, y), yp)
         ev_p = np.sort_complex(np.linalg.eigvals(J))
         np.testing.assert_allclose(ev_c, ev_p, atol=1e-5)
+
+
+def test_second_difference_is_exact_for_a_quintic_and_small_against_rounding():
+    """D^2 f[y, y] of the Bautin forcing f = (r^2 - r^4) x, a quintic: the five-point stencil is exact to
+    rounding at the shipped step, where the three-point difference is off by its O(h^2) truncation."""
+    def f(X):
+        r2 = X[:, 0] ** 2 + X[:, 1] ** 2
+        return (r2 - r2**2)[:, None] * X
+
+    rng = np.random.default_rng(3)
+    X, Y = rng.uniform(-0.6, 0.6, (16, 2)), rng.uniform(-0.4, 0.4, (16, 2))
+    # along x + t y: r^2 = a + 2 b t + c t^2 and s = r^2 - r^4, so f'' = s''(0) x + 2 s'(0) y
+    a, b, c = (X * X).sum(1), (X * Y).sum(1), (Y * Y).sum(1)
+    d1, d2 = 2 * b * (1 - 2 * a), 2 * c - 8 * b**2 - 4 * a * c
+    exact = d2[:, None] * X + 2 * d1[:, None] * Y
+    phi, chi = np.array([1.0, -1j]), np.array([0.5, 0.5j])
+    sysm = ModalSystem(np.array([1j, -1j]), np.c_[phi, phi.conj()], np.c_[chi, chi.conj()], 1.0, f, fd_step=1e-2)
+    want = exact @ chi  # chi_p^T D^2 f[y, y] for the b = +1 mode
+    got = sysm.second_difference(X, Y)[:, 0]
+    scale = np.abs(want).max()
+    assert np.abs(got - want).max() < 1e-11 * scale
+    h = 1e-2 * max(np.abs(X).max(), np.abs(Y).max()) / np.abs(Y).max()
+    three = ((f(X + h * Y) - 2 * f(X) + f(X - h * Y)) / h**2) @ chi
+    assert np.abs(three - want).max() > 1e-6 * scale  # the O(h^2) truncation the stencil removes

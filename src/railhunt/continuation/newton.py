@@ -29,8 +29,8 @@ def newton(problem: Problem, u0, lam: float, tol: float = 1e-10, max_iter: int =
     Euclidean norm) is halved (up to 10 times), which makes starting guesses from a
     coarse grid converge more often. The Newton step is a descent direction of |G|^2
     wherever dG/du is regular; it need not be one of max|G|, a merit function with kinks
-    where its largest component changes, at which the search used to halve ten times
-    in a row and stall for tens of iterations. Convergence is still judged on max|G|.
+    where its largest component changes, at which a search on it halves ten times in a
+    row and stalls for tens of iterations. Convergence is still judged on max|G|.
 
     Parameters
     ----------
