@@ -486,3 +486,28 @@ def test_local_chart_predicts_from_the_nearest_solved_point_on_the_hyperplane():
     assert np.allclose(fresh.point(s2).X, p2.X, rtol=0, atol=1e-12)
     a, mu = p1.X[0] * sc.su[0], p1.X[1] * sc.sl
     assert mu == pytest.approx(-a**2 + a**4, abs=1e-12)
+
+
+def test_newton_line_search_measures_the_euclidean_norm():
+    """The Newton step is a descent direction of |G|^2, not necessarily of max|G|: from this start the full step
+    raises max|G| (1.49 -> 1.76) and lowers |G| (2.06 -> 1.77), and it is taken, not halved."""
+    a, b, c, d = -0.5, -0.7, 0.9, -0.7
+    calls = []
+
+    def G(u, lam):
+        calls.append(np.array(u, dtype=float))
+        return np.array([u[0] + a * u[1] ** 2 - b, u[1] + c * u[0] ** 2 - d])
+
+    def J(u, lam):
+        return np.array([[1.0, 2 * a * u[1]], [2 * c * u[0], 1.0]])
+
+    u0 = np.array([0.8, 0.15])
+    g0 = G(u0, 0.0)
+    du = np.linalg.solve(J(u0, 0.0), -g0)
+    g1 = G(u0 + du, 0.0)
+    assert np.abs(g1).max() > np.abs(g0).max() and np.linalg.norm(g1) < np.linalg.norm(g0)
+    calls.clear()
+    u, info = newton(Problem(residual=G, jacobian=J), u0, 0.0, tol=1e-12, xtol=1e-12)
+    np.testing.assert_allclose(calls[1], u0 + du)  # the first trial is the full step ...
+    assert not any(np.allclose(x, u0 + 0.5 * du) for x in calls)  # ... and it is never halved
+    assert np.abs(G(u, 0.0)).max() <= 1e-12 and info["iterations"] <= 12
