@@ -207,7 +207,7 @@ expansion:                 # method of multiple scales (docs/multiscale.md)
   fig3: {a1_m: 0.0095, t_end_s: 40.0, dt_s: 0.025, dt_slow_s: 0.1, n_phase: 64}   # start just in flange contact
 
 branches:                  # steady states of the modulation equations (39a)-(39c) in speed
-  orders: [1, 2, 3]        # approximations (config/quick.yaml leaves out 3: its branch jobs take 90-300 s each)
+  orders: [1, 2, 3]        # approximations (config/quick.yaml leaves out 3: its branch jobs take 80-220 s each)
   v_range_kmh: [250.0, 750.0]
   n_phase: 64
   a_min_m: 1.0e-4          # valid domain a_pivot > a_min (the Hopf branches end there)
