@@ -23,6 +23,7 @@ import numpy as np
 from .. import dofs
 from . import integrate, symbolic
 from .expansion import Expansion
+from .system import ModalSystem
 from .vehicle import ModeInterpolator, Modes, VehicleSystems, track_modes
 
 
@@ -47,7 +48,8 @@ def modes_from_table(model, p, table, eq_kw=None) -> ModeInterpolator:
 def systems_from_table(model, p, table, settings: dict, eq_kw=None) -> tuple[VehicleSystems, ModeInterpolator]:
     """VehicleSystems (and its mode provider) configured by the ``expansion`` config section."""
     mi = modes_from_table(model, p, table, eq_kw)
-    vs = VehicleSystems(model, p, mi, fd_step=settings.get("fd_step", 1e-2), jvp_step=settings.get("jvp_step", 1e-4),
+    vs = VehicleSystems(model, p, mi, fd_step=settings.get("fd_step", ModalSystem.fd_step),
+                        jvp_step=settings.get("jvp_step", ModalSystem.jvp_step),
                         flange_width=settings.get("flange_width_m", 1e-4))
     return vs, mi
 
@@ -71,7 +73,8 @@ def convergence_study(model, p, modes, v_kmh: float, cfg: dict, settings: dict) 
     jvps = cfg.get("jvp_steps", [1e-3, 1e-4, 1e-5])
     fds = cfg.get("fd_steps", [3e-2, 1e-2, 3e-3])
     w0 = settings.get("flange_width_m", 1e-4)
-    base = dict(fd_step=settings.get("fd_step", 1e-2), jvp_step=settings.get("jvp_step", 1e-4))
+    base = dict(fd_step=settings.get("fd_step", ModalSystem.fd_step),
+                jvp_step=settings.get("jvp_step", ModalSystem.jvp_step))
 
     def S(n, **kw):
         k = {**base, "flange_width": w0, **kw}

@@ -273,7 +273,7 @@ class VehicleSystems:
     :class:`ModeInterpolator`, fast).
     """
 
-    def __init__(self, model, p, modes, fd_step: float = 1e-2, jvp_step: float = 1e-4,
+    def __init__(self, model, p, modes, fd_step: float = ModalSystem.fd_step, jvp_step: float = ModalSystem.jvp_step,
                  exact_jacobian: bool = False, flange_width: float = 0.0):
         self.model, self.p, self.modes = model, np.asarray(p, dtype=float), modes
         self.c = model.coefficients(self.p)
