@@ -181,3 +181,34 @@ def test_a_spent_budget_stops_the_stage_with_what_it_found():
     assert s["status"] == "budget_exhausted" and s["v_nl_kmh"] is None
     assert "(budget_s.branches) reached" in s["reason"] and "0 branches traced, no such fold so far" in s["reason"]
     assert {e["status"] for e in s["seeds"]["not_followed"]} == {"budget"}
+
+
+def _piece(failed, pivot, bid):
+    """A stand-in for branches.Piece: only the failed records, the chart and the number are read."""
+    return branches.Piece(SimpleNamespace(failed=failed), pivot, bid)
+
+
+def test_pieces_that_stop_at_one_failed_point_are_one_branch():
+    """Two pieces that stop at the same failed point from either side (here recorded in different charts, 5e-5
+    apart in scaled units) get the lower number; a third piece failing 2 km/h away keeps its own."""
+    s = branches.BranchSettings()
+    u0 = np.array([7.757543e-3, -8.201544e-3, -9.404416e-3])  # chart 0: (a1, Re Z, Im Z)
+    near = u0 + np.array([-9e-9, 4.7e-8, 6e-9])
+    u1 = branches.convert(near, 0, 1)  # the same state in chart 1
+    pieces = [_piece([dict(lam=345.30755, u=u0)], 0, 0),
+              _piece([dict(lam=350.0, u=u0)], 0, 1),
+              _piece([dict(lam=345.30775, u=u1)], 1, 2),
+              _piece([dict(lam=347.3, u=u0)], 0, 3)]
+    links = branches.link_failed_ends(pieces, s)
+    assert [p.id for p in pieces] == [0, 1, 0, 3]
+    assert len(links) == 1 and links[0]["branch"] == 1 and links[0]["merged"] == 3
+    assert links[0]["distance"] == pytest.approx(np.hypot(2e-6, np.linalg.norm(near - u0) / 1e-3), rel=1e-6)
+    assert links[0]["distance"] < s.dedup_tol
+
+
+def test_failed_points_farther_apart_than_dedup_tol_stay_separate():
+    s = branches.BranchSettings()
+    u = np.array([0.01, 0.002, -0.003])
+    pieces = [_piece([dict(lam=400.0, u=u)], 0, 0),
+              _piece([dict(lam=400.0, u=u + np.array([2e-6, 0.0, 0.0]))], 0, 1)]  # 2 um: 2e-3 scaled
+    assert branches.link_failed_ends(pieces, s) == [] and [p.id for p in pieces] == [0, 1]

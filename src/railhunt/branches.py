@@ -129,6 +129,7 @@ class Traced:
     pieces: list = field(default_factory=list)
     seed_log: list = field(default_factory=list)
     switches: list = field(default_factory=list)
+    links: list = field(default_factory=list)   # pieces given one number through a shared failed point
 
     @property
     def n_branches(self) -> int:
@@ -242,7 +243,38 @@ def trace(problems: dict, seeds, lam_range, settings: BranchSettings, log=None, 
     out.seed_log = ct.seed_loop(progress(loop_seeds, "branches: seeds"), lam_range, duplicate_of=duplicate_of,
                                 known=lambda seed: known(seed.info["chart"]), add=add, tol=settings.tol,
                                 xtol=settings.xtol, follow_kw=fkw, watch=watch)
+    out.links = link_failed_ends(out.pieces, settings)
     return out
+
+
+def link_failed_ends(pieces: list, settings: BranchSettings) -> list[dict]:
+    """Give one number to pieces that stop at the same failed point, and list those links.
+
+    Where the corrector cannot pass a point of a branch (a kink of the averaged flange terms at grazing contact,
+    where the residual does not fall below tol), continuation stops there on the way in from either side. The
+    two pieces are one curve, but they are joined only if a seed happens to trace across to the other one; so
+    without this, which folds count as on a branch with stable flange-contact cycles (v_nl) would depend on the
+    order of the seeds and the corrector's path. Two failed points are the same when their last iterates lie
+    within ``dedup_tol`` of each other in the scaled coordinates (u / a_scale, v / lam_scale) of chart 0.
+    """
+    ends = [(k, f) for k, p in enumerate(pieces) for f in p.branch.failed]
+    scale = np.array([settings.a_scale_m] * 3 + [settings.lam_scale_kmh])
+    links = []
+    for i, (k1, f1) in enumerate(ends):
+        for k2, f2 in ends[i + 1:]:
+            p1, p2 = pieces[k1], pieces[k2]
+            if p1.id == p2.id or len(f1["u"]) != 3:
+                continue
+            x1 = np.append(convert(np.asarray(f1["u"]), p1.pivot, 0), f1["lam"]) / scale
+            x2 = np.append(convert(np.asarray(f2["u"]), p2.pivot, 0), f2["lam"]) / scale
+            dist = float(np.linalg.norm(x1 - x2))
+            if dist <= settings.dedup_tol:
+                keep, drop = sorted((p1.id, p2.id))
+                for q in pieces:
+                    if q.id == drop:
+                        q.id = keep
+                links.append(dict(branch=keep + 1, merged=drop + 1, v_kmh=float(f1["lam"]), distance=dist))
+    return links
 
 
 # --------------------------------------------------------------------------- seeds
@@ -666,7 +698,8 @@ def run(systems, modes, order: int, settings: BranchSettings, flange: float, v_c
         seeds=dict(n=len(traced.seed_log) + len(seed_errors), counts=seed_counts,
                    not_followed=[{k: e[k] for k in ("seed", "label", "lam", "status", "message") if k in e}
                                  for e in traced.seed_log if e["status"] not in ("new", "duplicate")] + seed_errors),
-        chart_switches=traced.switches, failed_points=failed_points, hopf_starts=hopf_log,
+        chart_switches=traced.switches, failed_points=failed_points, failed_point_links=traced.links,
+        hopf_starts=hopf_log,
         series=series_summary(rows, flange),
     )
     # wall times go to the log, not the result (results are deterministic)
