@@ -36,6 +36,27 @@ def test_full_dag_dry_run(tmp_path, cfg):
     assert {rule for rule, _ in jobs} >= {"identify_chunk", "identify_summary", "vnl_sensitivity", "run_summary"}
 
 
+def test_the_long_jobs_and_the_stages_they_wait_for_start_first(tmp_path):
+    """Of the jobs that are ready Snakemake starts the higher priority first: the model, the linear stage and the
+    expansion (which every branch job waits for) come before the branch jobs, order 3 before 2 before 1, and
+    every branch job of order 2 or 3 before the orbits, ramps and validations; figures and tables last."""
+    from .workflow_utils import job_priorities
+
+    jobs = job_priorities(snakemake(tmp_path, "-n", configfiles=()).output)
+
+    def prio(rule, **wc):
+        return [p for r, w, p in jobs if r == rule and all(w.get(k) == v for k, v in wc.items())]
+
+    br = {k: prio("branches", order=str(k)) for k in (1, 2, 3)}
+    assert all(br.values())
+    assert min(prio("model")) > max(prio("linear")) and min(prio("linear")) > max(prio("expansion"))
+    assert min(prio("expansion")) > max(br[3])
+    assert min(br[3]) > max(br[2]) and min(br[2]) > max(br[1])
+    assert min(br[2]) > max(prio("orbits")) > max(prio("ramp")) > max(prio("validate")) > 0
+    assert min(prio("identify_chunk")) > max(prio("identify_summary"))
+    assert set(prio("fig10") + prio("table1") + prio("report")) == {0}
+
+
 def test_identified_runs_take_their_parameters_from_the_frozen_overlays(cfg):
     from railhunt.identify.frozen import identified_parameters
 

@@ -84,6 +84,20 @@ def scheduled_jobs(output: str) -> list[tuple[str, dict]]:
     return jobs
 
 
+def job_priorities(output: str) -> list[tuple[str, dict, int]]:
+    """(rule, wildcards, priority) of every job a dry run lists (priority 0 where it prints none)."""
+    out = []
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", output):
+        m = re.match(r"(?:local)?rule (\w+):", block.strip())
+        if not m:
+            continue
+        w = re.search(r"wildcards: (.*)", block)
+        wc = dict(kv.split("=", 1) for kv in w.group(1).split(", ")) if w else {}
+        pr = re.search(r"^\s*priority: (-?\d+)", block, re.M)
+        out.append((m.group(1), wc, int(pr.group(1)) if pr else 0))
+    return out
+
+
 def job_inputs(output: str, rule: str) -> list[list[str]]:
     """The ``input:`` list of every job of ``rule`` a dry run lists (one list per job)."""
     inputs = []

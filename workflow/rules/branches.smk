@@ -21,6 +21,7 @@ rule branches:
         expansion=lambda wc: {k: config["expansion"][k] for k in ("fd_step", "jvp_step", "flange_width_m",
                                                                    "fine_grid")},
         budget_s=config["budget_s"]["branches"],
+    priority: branch_priority
     log:
         "logs/{run}/branches_{case}_{creep}_order{order}.log",
     script:

@@ -18,6 +18,7 @@ rule expansion:
         v_range_kmh=lambda wc: config["branches"]["v_range_kmh"],
         budget_s=config["budget_s"]["expansion"],
         diagnostics=lambda wc: wc.run not in ID_PARAMETERS,  # identified runs: mode tracking only
+    priority: PRIORITY["expansion"]
     log:
         "logs/{run}/expansion_{case}_{creep}.log",
     script:
@@ -42,6 +43,7 @@ rule fig3_series:
         parameters=case_parameters,
         settings=lambda wc: {k: config["expansion"][k] for k in FIG3_SERIES_KEYS},
         budget_s=config["budget_s"]["expansion"],
+    priority: PRIORITY["fig3_series"]
     log:
         "logs/{run}/fig3_series_{case}_{creep}.log",
     script:

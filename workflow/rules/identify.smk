@@ -30,6 +30,7 @@ rule identify_chunk:
         chunk=r"\d+",
     params:
         cfg=_identify_cfg,
+    priority: PRIORITY["identify_chunk"]
     log:
         "logs/{run}/identify_chunk_{chunk}.log",
     script:
@@ -51,6 +52,7 @@ rule identify_summary:
         cfg=_identify_cfg,
         frozen=lambda wc: {n: read_overlay(REPO / "config" / "identified", n)["parameters"] for n in ID_RUNS},
         grid_kmh=lambda wc: grid(config["linear"]["rootlocus_kmh"]),
+    priority: PRIORITY["identify_summary"]
     log:
         "logs/{run}/identify_summary.log",
     script:
@@ -72,6 +74,7 @@ rule vnl_sensitivity:
         grid_kmh=lambda wc: grid(config["linear"]["rootlocus_kmh"]),
         simulate=lambda wc: sim_settings(),
         ramp=lambda wc: {**config["ramp"], "rate_kmh_per_s": IDENT["sensitivity"]["ramp_rate_kmh_per_s"]},
+    priority: PRIORITY["vnl_sensitivity"]
     log:
         "logs/{run}/vnl_sensitivity_{case}_{creep}.log",
     script:

@@ -15,6 +15,7 @@ rule linear:
         parameters=case_parameters,
         settings=lambda wc: config["linear"],
         grid_kmh=lambda wc: grid(config["linear"]["rootlocus_kmh"]),
+    priority: PRIORITY["linear"]
     log:
         "logs/{run}/linear_{case}_{creep}.log",
     script:

@@ -11,6 +11,7 @@ rule model:
         manifest="results/{run}/model/{creep}/manifest.json",
     params:
         options=lambda wc: config["model"],
+    priority: PRIORITY["model"]
     log:
         "logs/{run}/model_{creep}.log",
     script:

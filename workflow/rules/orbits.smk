@@ -16,6 +16,7 @@ rule orbits:
         parameters=case_parameters,
         settings=lambda wc: config["orbits"],
         budget_s=config["budget_s"]["orbits"],
+    priority: PRIORITY["orbits"]
     log:
         "logs/{run}/orbits_{case}_{creep}.log",
     script:

@@ -40,6 +40,7 @@ rule ramp:
         settings=sim_settings,
         ramp=lambda wc: config["ramp"],
         budget_s=config["budget_s"]["ramp"],
+    priority: PRIORITY["ramp"]
     log:
         "logs/{run}/ramp_{case}_{creep}.log",
     script:

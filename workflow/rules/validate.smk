@@ -19,6 +19,7 @@ rule validate:
         branches=lambda wc: config["branches"],
         expansion=lambda wc: config["expansion"],
         budget_s=config["budget_s"]["validate"],
+    priority: PRIORITY["validate"]
     log:
         "logs/{run}/validate_{case}_{creep}.log",
     script:
@@ -80,6 +81,7 @@ rule sensitivity:
     params:
         cfg=lambda wc: {"parameters": RUN_PARAMETERS[wc.run], **{k: config[k] for k in ("cases", "analysis", "linear")}},
         grid_kmh=lambda wc: grid(config["linear"]["rootlocus_kmh"]),
+    priority: PRIORITY["sensitivity"]
     log:
         "logs/{run}/sensitivity.log",
     script:
