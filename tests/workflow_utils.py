@@ -73,15 +73,7 @@ class Background:
 
 def scheduled_jobs(output: str) -> list[tuple[str, dict]]:
     """(rule, wildcards) of every job a dry run lists."""
-    jobs = []
-    for block in re.split(r"\n(?=(?:local)?rule \w+:)", output):
-        m = re.match(r"(?:local)?rule (\w+):", block.strip())
-        if not m:
-            continue
-        w = re.search(r"wildcards: (.*)", block)
-        wc = dict(kv.split("=", 1) for kv in w.group(1).split(", ")) if w else {}
-        jobs.append((m.group(1), wc))
-    return jobs
+    return [(rule, wc) for rule, wc, _ in job_priorities(output)]
 
 
 def job_priorities(output: str) -> list[tuple[str, dict, int]]:

@@ -136,6 +136,14 @@ class Traced:
         return len({p.id for p in self.pieces})
 
 
+def renumber(pieces: list, ids, bid: int) -> None:
+    """Pieces numbered ``ids`` are one curve: give them the number ``bid``."""
+    ids = set(ids)
+    for q in pieces:
+        if q.id in ids:
+            q.id = bid
+
+
 def _joins(sp_) -> bool:
     """An end where the branch ran onto a known branch (also a start that is at once such an end)."""
     return (sp_.kind == "end" and "joined" in (sp_.info.get("reason"), sp_.info.get("stop"))
@@ -203,10 +211,7 @@ def trace(problems: dict, seeds, lam_range, settings: BranchSettings, log=None, 
         p2 = Piece(nb, new, piece.id)
         for sp_ in nb.special:
             if _joins(sp_):
-                other = out.pieces[sp_.info["branch"]].id
-                for q in out.pieces:
-                    if q.id == other:
-                        q.id = piece.id
+                renumber(out.pieces, [out.pieces[sp_.info["branch"]].id], piece.id)
         out.pieces.append(p2)
         out.switches.append(dict(branch=piece.id, lam=float(br.lam[i]), status="switched", to_chart=new,
                                  n_points=len(nb), stop=nb.info.get("stop")))
@@ -223,9 +228,7 @@ def trace(problems: dict, seeds, lam_range, settings: BranchSettings, log=None, 
         joined = sorted({out.pieces[sp_.info["branch"]].id for sp_ in br.special if _joins(sp_)})
         if joined:
             bid = joined[0]
-            for q in out.pieces:
-                if q.id in joined:
-                    q.id = bid
+            renumber(out.pieces, joined, bid)
         else:
             bid, next_id = next_id, next_id + 1
         piece = Piece(br, seed.info["chart"], bid)
@@ -257,23 +260,17 @@ def link_failed_ends(pieces: list, settings: BranchSettings) -> list[dict]:
     order of the seeds and the corrector's path. Two failed points are the same when their last iterates lie
     within ``dedup_tol`` of each other in the scaled coordinates (u / a_scale, v / lam_scale) of chart 0.
     """
-    ends = [(k, f) for k, p in enumerate(pieces) for f in p.branch.failed]
     scale = np.array([settings.a_scale_m] * 3 + [settings.lam_scale_kmh])
+    ends = [(p, float(f["lam"]), np.append(convert(np.asarray(f["u"]), p.pivot, 0), f["lam"]) / scale)
+            for p in pieces for f in p.branch.failed if len(f["u"]) == 3]
     links = []
-    for i, (k1, f1) in enumerate(ends):
-        for k2, f2 in ends[i + 1:]:
-            p1, p2 = pieces[k1], pieces[k2]
-            if p1.id == p2.id or len(f1["u"]) != 3:
-                continue
-            x1 = np.append(convert(np.asarray(f1["u"]), p1.pivot, 0), f1["lam"]) / scale
-            x2 = np.append(convert(np.asarray(f2["u"]), p2.pivot, 0), f2["lam"]) / scale
+    for i, (p1, lam, x1) in enumerate(ends):
+        for p2, _, x2 in ends[i + 1:]:
             dist = float(np.linalg.norm(x1 - x2))
-            if dist <= settings.dedup_tol:
+            if p1.id != p2.id and dist <= settings.dedup_tol:
                 keep, drop = sorted((p1.id, p2.id))
-                for q in pieces:
-                    if q.id == drop:
-                        q.id = keep
-                links.append(dict(branch=keep + 1, merged=drop + 1, v_kmh=float(f1["lam"]), distance=dist))
+                renumber(pieces, [drop], keep)
+                links.append(dict(branch=keep + 1, merged=drop + 1, v_kmh=lam, distance=dist))
     return links
 
 

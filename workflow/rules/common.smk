@@ -53,14 +53,14 @@ RUN_PARAMETERS = {RUN: config["parameters"], **ID_PARAMETERS}
 # job times in seconds plus the work that waits on them (paper and default runs, 2 cores), so that the stages
 # everything waits for and the long branch jobs start first, and a run does not end with one long job alone on
 # one core (longest-first list scheduling). They change the order of the jobs, never a result.
-PRIORITY = {"model": 400, "linear": 350, "expansion": 300, "identify_chunk": 180, "identify_summary": 110,
-            "vnl_sensitivity": 100, "orbits": 50, "ramp": 30, "fig3_series": 20, "validate": 15, "sensitivity": 15}
-#: branch jobs by order: 12-26 s (order 1), 25-61 s (order 2), 82-217 s (order 3) in the paper run
-BRANCH_PRIORITY = {1: 40, 2: 80, 3: 200}
+# The branch jobs by order: 12-26 s (order 1), 25-61 s (order 2), 82-217 s (order 3) in the paper run.
+PRIORITY = {"model": 400, "linear": 350, "expansion": 300, "branches": {1: 40, 2: 80, 3: 200}, "identify_chunk": 180,
+            "identify_summary": 110, "vnl_sensitivity": 100, "orbits": 50, "ramp": 30, "fig3_series": 20,
+            "validate": 15, "sensitivity": 15}
 
 
 def branch_priority(wc):
-    return BRANCH_PRIORITY[int(wc.order)]
+    return PRIORITY["branches"][int(wc.order)]
 
 
 wildcard_constraints:
