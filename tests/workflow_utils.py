@@ -76,25 +76,30 @@ def scheduled_jobs(output: str) -> list[tuple[str, dict]]:
     return [(rule, wc) for rule, wc, _ in job_priorities(output)]
 
 
+def _job_blocks(output: str):
+    """(rule, text) of every job a dry run lists: the lines from its ``rule`` header to the next job."""
+    for block in re.split(r"\n(?=\[|(?:local)?rule \w+:)", output):
+        m = re.match(r"(?:local)?rule (\w+):", block.strip())
+        if m:
+            yield m.group(1), block
+
+
 def job_priorities(output: str) -> list[tuple[str, dict, int]]:
     """(rule, wildcards, priority) of every job a dry run lists (priority 0 where it prints none)."""
     out = []
-    for block in re.split(r"\n(?=(?:local)?rule \w+:)", output):
-        m = re.match(r"(?:local)?rule (\w+):", block.strip())
-        if not m:
-            continue
+    for rule, block in _job_blocks(output):
         w = re.search(r"wildcards: (.*)", block)
         wc = dict(kv.split("=", 1) for kv in w.group(1).split(", ")) if w else {}
         pr = re.search(r"^\s*priority: (-?\d+)", block, re.M)
-        out.append((m.group(1), wc, int(pr.group(1)) if pr else 0))
+        out.append((rule, wc, int(pr.group(1)) if pr else 0))
     return out
 
 
 def job_inputs(output: str, rule: str) -> list[list[str]]:
     """The ``input:`` list of every job of ``rule`` a dry run lists (one list per job)."""
     inputs = []
-    for block in re.split(r"\n(?=\[|(?:local)?rule \w+:)", output):
-        if re.match(rf"(?:local)?rule {rule}:", block.strip()):
+    for name, block in _job_blocks(output):
+        if name == rule:
             m = re.search(r"^\s*input: (.*)$", block, re.M)
             inputs.append(m.group(1).split(", ") if m else [])
     return inputs
