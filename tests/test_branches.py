@@ -66,6 +66,56 @@ def test_a_fold_turns_the_speed_only_as_an_extreme_of_its_neighbours():
     assert branches.turns_there(lam, ok, 1, "min", 1e-4) is None  # a failed neighbour
 
 
+def test_fold_prominence_separates_turning_points_from_rounding_on_a_vertical_segment():
+    """A linear-creep branch leaves its Hopf point vertically (speed constant to rounding), bends in flange
+    contact, turns at a fold and comes back: the sign changes of dlam/ds on the vertical part and at its bend
+    have the prominence of the rounding whichever way the last bits fall; the fold has its full turn."""
+    rng = np.random.default_rng(1)
+    v = 354.1715764 + 1e-7 * rng.standard_normal(12)  # the vertical segment: 12 rows at the Hopf speed
+    lam = np.concatenate([v, [354.0, 352.5, 351.0, 350.861, 351.2, 353.0, 356.0]])
+    ok = np.ones(lam.size, bool)
+    tol = 1e-4
+    fold = int(np.argmin(lam))
+    assert branches.fold_prominence(lam, ok, fold, "min", tol) == pytest.approx(354.1715764 - 350.861, abs=1e-6)
+    wiggles = [i for i in range(1, 11) if (lam[i] - lam[i - 1]) * (lam[i + 1] - lam[i]) < 0]
+    assert wiggles  # the rounding makes sign changes of dlam/ds ...
+    for i in wiggles:  # ... of no prominence, max or min
+        turn = "max" if lam[i] > lam[i - 1] else "min"
+        assert branches.fold_prominence(lam, ok, i, turn, tol) < 1e-6
+    # the bend: the last vertical row read as a "max" where the branch turns to lower speeds
+    assert branches.fold_prominence(lam, ok, 11, "max", tol) < 1e-6
+    # a corner between its neighbours (dlam/ds changes sign without the speed turning) has none
+    corner = np.array([523.33, 520.0155, 520.2250, 520.9694])
+    assert branches.fold_prominence(corner, np.ones(4, bool), 2, "min", tol) == 0.0
+    # failed rows are stepped over; a failed row itself has no prominence
+    ok2 = ok.copy()
+    ok2[fold - 1] = False
+    assert branches.fold_prominence(lam, ok2, fold, "min", tol) == pytest.approx(354.1715764 - 350.861, abs=1e-6)
+    assert branches.fold_prominence(lam, ok2, fold - 1, "min", tol) == 0.0
+
+
+@pytest.mark.slow
+def test_a_fold_on_two_overlapping_pieces_of_one_branch_counts_once(monkeypatch):
+    """Two pieces of one branch that cover the same stretch list its fold twice, the second marked as the first's
+    duplicate; v_nl has one candidate there (the labels of branch II count each fold once)."""
+    real = branches.trace
+
+    def twice(*a, **k):
+        traced = real(*a, **k)
+        p = traced.pieces[0]
+        traced.pieces.append(branches.Piece(p.branch, p.pivot, p.id))
+        return traced
+
+    monkeypatch.setattr(branches, "trace", twice)
+    modes = lambda mu: SimpleNamespace(lam=np.array([mu + 1j, mu - 1j]))  # noqa: E731
+    _, s = branches.run(bautin, modes, 1, SETTINGS, flange=0.5, v_cr=0.0, monitor_index=0)
+    folds = [d for d in s["special_points"] if d["kind"] == "fold"]
+    assert len(folds) == 2 and folds[1]["duplicate_of"] == s["special_points"].index(folds[0])
+    # the full turn of the fold at -1/4, to the branch's end at a_min near the Hopf point
+    assert "duplicate_of" not in folds[0] and folds[0]["prominence_kmh"] == pytest.approx(0.25, abs=1e-5)
+    assert len(s["v_nl_candidates"]) == 1 and abs(s["v_nl_kmh"] + 0.25) < 1e-7
+
+
 def test_bautin_fold_turns_and_is_labelled(bautin_run):
     _, s = bautin_run
     (fold,) = [d for d in s["special_points"] if d["kind"] == "fold"]

@@ -40,6 +40,9 @@ HOPF_END_SPEED_KMH = 0.5
 INSIDE_CLEARANCE = 0.8
 #: "in flange contact" for the bending side of a vertical branch: amplitudes between 1 and this many clearances
 CONTACT_UP_TO = 1.5
+#: two special points of one kind on one branch within the location's precision in speed and this in y_max (m)
+#: are one point reached by two overlapping pieces
+SAME_POINT_Y_M = 1e-6
 
 
 # --------------------------------------------------------------------------- settings
@@ -437,6 +440,35 @@ def turns_there(lam: np.ndarray, ok: np.ndarray, i: int, turn: str, tol: float) 
     return bool(lam[i] <= lo + tol) if turn == "min" else bool(lam[i] >= hi - tol)
 
 
+def fold_prominence(lam: np.ndarray, ok: np.ndarray, i: int, turn: str, tol: float) -> float:
+    """How far the speed turns at the fold in row i (km/h): the topographic prominence of that extreme of the speed.
+
+    For a "max" fold at speed v: walk from row i along the branch to either side, over the solution rows ``ok``,
+    until a row lies above v + ``tol`` (the location's own precision) or the branch ends; the prominence is v
+    minus the higher of the two lowest speeds met on the way ("min": mirrored). A turning point where the branch
+    returns by at least ``fold_tol`` on both sides has a prominence of at least that much. The sign changes of
+    dlam/ds on a vertical segment (linear creep inside the flange clearance, lam constant to rounding) have a
+    prominence of the rounding (~1e-7 km/h), and so has the end of such a segment where the branch bends in
+    flange contact: their number and places depend on the last bits of the arithmetic (e.g. on whether the CPU's
+    complex products use fused multiply-adds), their prominence does not. 0 if row i is not a solution row.
+    """
+    sign = 1.0 if turn == "max" else -1.0
+    z = sign * np.asarray(lam, dtype=float)
+    idx = np.flatnonzero(ok)
+    if not (0 <= i < len(z)) or not ok[i]:
+        return 0.0
+    k = int(np.searchsorted(idx, i))
+    bases = []
+    for side in (idx[:k][::-1], idx[k + 1:]):
+        low = z[i]
+        for j in side:
+            if z[j] > z[i] + tol:
+                break
+            low = min(low, z[j])
+        bases.append(low)
+    return float(z[i] - max(bases))
+
+
 def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flange: float, a_min: float,
             fold_tol: float = 0.01, turn_tol: float = 1e-4) -> dict:
     """Labels (A, B, C, D), v_nl, Hopf criticality, coexisting cycles below v_cr.
@@ -499,14 +531,19 @@ def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flang
             d.update({k: plain(v) for k, v in s.info.items()})
             if s.kind == "fold":
                 d["turning"] = turns_there(p.branch.lam, p.branch.ok, s.index, d.get("turn"), turn_tol)
+                # a fold the speed does not turn at by fold_tol on both sides is rounding (a vertical segment)
+                d["prominence_kmh"] = fold_prominence(p.branch.lam, p.branch.ok, s.index, d.get("turn"), turn_tol)
+                if d["prominence_kmh"] < fold_tol:
+                    d["degenerate"] = True
+            # where two pieces of one branch overlap (e.g. pieces of different charts given one number), a point
+            # on both is listed for each but counts once (labels, v_nl, the folds of branch II)
+            first = next((k for k, e in enumerate(out["special_points"])
+                          if e["kind"] == d["kind"] and e["branch"] == d["branch"]
+                          and abs(e["v_kmh"] - d["v_kmh"]) <= turn_tol
+                          and abs(e["y_max_m"] - d["y_max_m"]) <= SAME_POINT_Y_M), None)
+            if first is not None:
+                d["duplicate_of"] = first
             out["special_points"].append(d)
-    # --- folds closer in speed than fold_tol to the next fold on the same branch are noise on a
-    #     vertical segment (linear creep inside the clearance, where the branch is vertical to rounding)
-    for b in {d["branch"] for d in out["special_points"]}:
-        fb = [d for d in out["special_points"] if d["branch"] == b and d["kind"] == "fold"]
-        for d1, d2 in zip(fb[:-1], fb[1:]):
-            if abs(d1["v_kmh"] - d2["v_kmh"]) < fold_tol:
-                d1["degenerate"] = d2["degenerate"] = True
     for d in out["special_points"]:
         if d.get("degenerate"):
             for r in rows:
@@ -515,7 +552,7 @@ def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flang
     # --- v_nl: the lowest fold with a stable side on a branch with stable cycles in flange contact
     # (a fold that does not turn the speed is a corner of the branch: no v_nl, no label)
     folds = [d for d in out["special_points"] if d["kind"] == "fold" and not d.get("degenerate")
-             and d.get("turning") is not False]
+             and d.get("turning") is not False and "duplicate_of" not in d]
 
     def stable_side_large(d):
         p_rows = [r for r in rows if r["branch"] == d["branch"] and r["stable"] and r["point_type"] != "failed"]
