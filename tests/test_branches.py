@@ -95,6 +95,25 @@ def test_fold_prominence_separates_turning_points_from_rounding_on_a_vertical_se
 
 
 @pytest.mark.slow
+def test_a_fold_smaller_than_fold_tol_gives_v_nl_and_one_below_rounding_does_not(monkeypatch):
+    """The Bautin fold turns the speed by 0.25: with fold_tol above that it is a minor fold, still v_nl and B
+    (a vertical linear-creep branch that bends 0.002 km/h below v_cr has v_nl there), not a fold of branch II;
+    below FOLD_NOISE_KMH it is rounding and gives no v_nl."""
+    from dataclasses import replace
+
+    modes = lambda mu: SimpleNamespace(lam=np.array([mu + 1j, mu - 1j]))  # noqa: E731
+    _, s = branches.run(bautin, modes, 1, replace(SETTINGS, fold_tol_kmh=0.3), flange=0.5, v_cr=0.0,
+                        monitor_index=0)
+    (fold,) = [d for d in s["special_points"] if d["kind"] == "fold"]
+    assert fold["minor"] and not fold.get("degenerate") and fold["label"] == "B"
+    assert abs(s["v_nl_kmh"] + 0.25) < 1e-6 and "C" not in s["labels"]
+    monkeypatch.setattr(branches, "FOLD_NOISE_KMH", 0.3)
+    _, s = branches.run(bautin, modes, 1, SETTINGS, flange=0.5, v_cr=0.0, monitor_index=0)
+    (fold,) = [d for d in s["special_points"] if d["kind"] == "fold"]
+    assert fold["degenerate"] and s["v_nl_kmh"] is None and "B" not in s["labels"]
+
+
+@pytest.mark.slow
 def test_a_fold_on_two_overlapping_pieces_of_one_branch_counts_once(monkeypatch):
     """Two pieces of one branch that cover the same stretch list its fold twice, the second marked as the first's
     duplicate; v_nl has one candidate there (the labels of branch II count each fold once)."""

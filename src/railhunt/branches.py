@@ -43,6 +43,9 @@ CONTACT_UP_TO = 1.5
 #: two special points of one kind on one branch within the location's precision in speed and this in y_max (m)
 #: are one point reached by two overlapping pieces
 SAME_POINT_Y_M = 1e-6
+#: a fold at which the speed turns by less than this (km/h) on either side is rounding, not a fold: the wiggles of
+#: a vertical segment are ~1e-7 km/h, the bends of such segments in flange contact 1e-4 to 2e-3 km/h (measured)
+FOLD_NOISE_KMH = 1e-5
 
 
 # --------------------------------------------------------------------------- settings
@@ -531,10 +534,13 @@ def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flang
             d.update({k: plain(v) for k, v in s.info.items()})
             if s.kind == "fold":
                 d["turning"] = turns_there(p.branch.lam, p.branch.ok, s.index, d.get("turn"), turn_tol)
-                # a fold the speed does not turn at by fold_tol on both sides is rounding (a vertical segment)
+                # a fold the speed does not turn at on both sides beyond rounding is a wiggle of a vertical segment;
+                # one that turns by less than fold_tol is a fold (for v_nl) too small to label
                 d["prominence_kmh"] = fold_prominence(p.branch.lam, p.branch.ok, s.index, d.get("turn"), turn_tol)
-                if d["prominence_kmh"] < fold_tol:
+                if d["prominence_kmh"] < FOLD_NOISE_KMH:
                     d["degenerate"] = True
+                elif d["prominence_kmh"] < fold_tol:
+                    d["minor"] = True
             # where two pieces of one branch overlap (e.g. pieces of different charts given one number), a point
             # on both is listed for each but counts once (labels, v_nl, the folds of branch II)
             first = next((k for k, e in enumerate(out["special_points"])
@@ -576,7 +582,7 @@ def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flang
             out["labels"]["B"] = dict(v_kmh=bI[0]["v_kmh"], branch=b_I, y_max_m=bI[0]["y_max_m"])
     others: dict = {}
     for d in folds:
-        if d["branch"] != b_I:
+        if d["branch"] != b_I and not d.get("minor"):
             others.setdefault(d["branch"], []).append(d)
     if others:
         b2 = max(others, key=lambda b: (len(others[b]), -min(d["v_kmh"] for d in others[b])))
