@@ -511,3 +511,23 @@ def test_newton_line_search_measures_the_euclidean_norm():
     np.testing.assert_allclose(calls[1], u0 + du)  # the first trial is the full step ...
     assert not any(np.allclose(x, u0 + 0.5 * du) for x in calls)  # ... and it is never halved
     assert np.abs(G(u, 0.0)).max() <= 1e-12 and info["iterations"] <= 12
+
+
+def test_newton_max_step_follows_the_newton_flow_to_the_root_of_its_basin():
+    """sin(u) from u0 near pi/2: the full Newton step (-tan u0) jumps past roots, to -pi from 1.39, to -9 pi
+    from 1.41, to pi from 1.40: Newton's basins are fractal. Steps of at most 0.5 follow the Newton flow
+    du/dt = -tan(u), whose basin of 0 is (-pi/2, pi/2), to 0 from all three."""
+    p = Problem(residual=lambda u, lam: np.sin(u), jacobian=lambda u, lam: np.array([[np.cos(u[0])]]))
+    for u0, k in ((1.39, -1), (1.40, 1), (1.41, -9)):
+        u_full, _ = newton(p, [u0], 0.0, tol=1e-12, xtol=1e-12, line_search=False)
+        assert u_full[0] == pytest.approx(k * np.pi, abs=1e-9)
+    for u0 in (1.39, 1.40, 1.41, -1.5):
+        u, info = newton(p, [u0], 0.0, tol=1e-12, xtol=1e-12, max_step=0.5, line_search=False)
+        assert u[0] == pytest.approx(0.0, abs=1e-12)
+        assert info["iterations"] >= 3  # at least 1.4 / 0.5 steps
+    # the cap is in scaled units (u / u_scale)
+    ps = Problem(residual=lambda u, lam: np.sin(u / 1e-3),
+                 jacobian=lambda u, lam: np.array([[np.cos(u[0] / 1e-3) / 1e-3]]), u_scale=1e-3)
+    u, _ = newton(ps, [1.4e-3], 0.0, tol=1e-12, xtol=1e-12, max_step=0.5, line_search=False)
+    assert u[0] == pytest.approx(0.0, abs=1e-15)
+

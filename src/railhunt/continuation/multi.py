@@ -156,12 +156,12 @@ def follow_settings(follow_kw: dict) -> FollowSettings:
 
 
 def seed_loop(seeds, lam_range, *, duplicate_of, known, add, tol: float, xtol: float, follow_kw: dict,
-              on_seed_failure: str = "record", watch=None) -> list[dict]:
+              newton_kw: dict | None = None, on_seed_failure: str = "record", watch=None) -> list[dict]:
     """The seed loop of every branch set: correct each seed, drop duplicates, follow the new ones both ways.
 
     For each :class:`Seed`, in order: stop if ``watch`` (:class:`railhunt.stagelog.Watch`) has spent its budget
     (``budget``); skip it if its lam is outside ``lam_range`` (``outside_lam_range``); correct it by ``newton``
-    at its lam (``newton_failed``); skip a solution outside the problem's domain (``outside_domain``) or one for
+    at its lam (``newton_failed``; ``newton_kw``, e.g. ``max_step`` and ``max_iter``, go to it); skip a solution outside the problem's domain (``outside_domain``) or one for
     which ``duplicate_of(seed, u, lam)`` names a branch found before (``duplicate``); otherwise follow the branch
     through it in both directions (:func:`follow_both` with ``known=known(seed)``, ``follow_failed``) and hand
     it to ``add(seed, branch, entry)``, which stores it and returns its number (``new``). With
@@ -188,7 +188,7 @@ def seed_loop(seeds, lam_range, *, duplicate_of, known, add, tol: float, xtol: f
             entry.update(status="outside_lam_range", message=f"lam = {lam} outside [{lo}, {hi}]")
             continue
         try:
-            u, _ = newton(seed.problem, seed.u_guess, lam, tol=tol, xtol=xtol)
+            u, _ = newton(seed.problem, seed.u_guess, lam, tol=tol, xtol=xtol, **(newton_kw or {}))
         except SEED_ERRORS as e:
             if on_seed_failure == "raise":
                 raise

@@ -21,7 +21,7 @@ def _fmt_hist(hist) -> str:
 
 
 def newton(problem: Problem, u0, lam: float, tol: float = 1e-10, max_iter: int = 30, *,
-           xtol: float = 1e-9, line_search: bool = True) -> tuple[np.ndarray, dict]:
+           xtol: float = 1e-9, line_search: bool = True, max_step: float | None = None) -> tuple[np.ndarray, dict]:
     """Solve G(u, lam) = 0 for u at fixed lam by Newton-Raphson.
 
     The multivariable Newton-Raphson method the paper applies to the steady-state
@@ -47,6 +47,12 @@ def newton(problem: Problem, u0, lam: float, tol: float = 1e-10, max_iter: int =
         Tolerance on the last step in scaled units (u / problem.u_scale).
     line_search : bool
         Backtrack steps that increase the residual.
+    max_step : float, optional
+        Largest step in scaled units (max |du / u_scale|); a longer Newton step is shortened to it along its
+        direction. From a coarse guess a full Newton step can jump far, and where it lands (which root it
+        converges to) then changes with the last bits of the residual: Newton's basins are fractal. Short
+        steps follow the Newton flow du/dt = -G_u^-1 G, whose basins are not, to the root whose flow basin
+        holds the guess; a few more iterations are the price.
 
     Returns
     -------
@@ -90,6 +96,10 @@ def newton(problem: Problem, u0, lam: float, tol: float = 1e-10, max_iter: int =
                 why = "non-finite Newton step"
                 break
             t, m = 1.0, float(np.linalg.norm(g))
+            if max_step is not None:
+                longest = float(np.max(np.abs(du / su)))
+                if longest > max_step:
+                    t = max_step / longest
             for _ in range(11 if line_search else 1):
                 u_try = u + t * du
                 try:
