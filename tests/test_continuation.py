@@ -530,4 +530,10 @@ def test_newton_max_step_follows_the_newton_flow_to_the_root_of_its_basin():
                  jacobian=lambda u, lam: np.array([[np.cos(u[0] / 1e-3) / 1e-3]]), u_scale=1e-3)
     u, _ = newton(ps, [1.4e-3], 0.0, tol=1e-12, xtol=1e-12, max_step=0.5, line_search=False)
     assert u[0] == pytest.approx(0.0, abs=1e-15)
+    # the flow stops at a local minimum of |G| that is no root (G = u^2 + 1 at u = 0): a stall, not 60 iterations
+    pm = Problem(residual=lambda u, lam: u**2 + 1.0, jacobian=lambda u, lam: np.array([[2.0 * u[0]]]))
+    with pytest.raises(ContinuationError, match="stalled"):
+        newton(pm, [0.3], 0.0, max_iter=60, max_step=0.5)
+    with pytest.raises(ContinuationError, match=r"failed after 60 iterations \(no convergence\)"):
+        newton(pm, [0.3], 0.0, max_iter=60)
 

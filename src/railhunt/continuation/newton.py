@@ -14,6 +14,10 @@ from .problem import ContinuationError, Problem, Scaled
 
 # Errors a user residual may raise outside its domain; treated as a failed iteration.
 NUMERIC_ERRORS = (ArithmeticError, ValueError, np.linalg.LinAlgError, RuntimeError)
+#: with ``max_step``: the iteration has stalled (a local minimum of |G|, not a root) when max|G| fell by less
+#: than STALL_DROP in the last STALL_ITERATIONS iterations
+STALL_ITERATIONS = 10
+STALL_DROP = 0.01
 
 
 def _fmt_hist(hist) -> str:
@@ -52,7 +56,9 @@ def newton(problem: Problem, u0, lam: float, tol: float = 1e-10, max_iter: int =
         direction. From a coarse guess a full Newton step can jump far, and where it lands (which root it
         converges to) then changes with the last bits of the residual: Newton's basins are fractal. Short
         steps follow the Newton flow du/dt = -G_u^-1 G, whose basins are not, to the root whose flow basin
-        holds the guess; a few more iterations are the price.
+        holds the guess; a few more iterations are the price. The flow stops at local minima of |G| that are
+        not roots, so with ``max_step`` an iteration whose max|G| fell by less than ``STALL_DROP`` (1 %) in
+        ``STALL_ITERATIONS`` (10) iterations fails as stalled.
 
     Returns
     -------
@@ -86,6 +92,9 @@ def newton(problem: Problem, u0, lam: float, tol: float = 1e-10, max_iter: int =
             if r <= tol and step <= xtol:
                 return u, dict(iterations=it, residual=r, history=hist, step=step)
             if it == max_iter:
+                break
+            if max_step is not None and it >= STALL_ITERATIONS and r > (1.0 - STALL_DROP) * hist[-1 - STALL_ITERATIONS]:
+                why = f"stalled: max|G| fell by less than {STALL_DROP:.0%} in {STALL_ITERATIONS} iterations"
                 break
             try:
                 du = np.linalg.solve(problem.G_u(u, lam), -g)
