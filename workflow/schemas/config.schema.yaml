@@ -1454,7 +1454,7 @@ properties:
         minimum: 0
         maximum: 10
         default: 0.01
-        description: consecutive folds of a branch closer than this (km/h) are rounding noise on a vertical segment (degenerate)
+        description: folds at which the speed turns by less than this (prominence, km/h) are minor (v_nl and B, not C or D); the count of coexisting cycles below v_cr starts this far below it
       diagnostics_order:
         type: integer
         minimum: 1
