@@ -218,8 +218,8 @@ branches:                  # steady states of the modulation equations (39a)-(39
   seed_a1_m: [0.004, 0.012]
   seed_a2_m: [0.002, 0.008]
   seed_n_theta: 4
-  seed_max_step_m: 1.0e-3   # seeds' Newton steps: short enough to follow the Newton flow (docs/multiscale.md)
-  seed_max_iter: 60
+  seed_max_step_m: 0        # 0: full Newton steps for the seeds; 1.0e-3 (with seed_max_iter 60) makes a seed's root
+  seed_max_iter: 30          # independent of rounding, with fewer branches found from this grid (docs/multiscale.md)
   ds: 0.05
   ds_min: 1.0e-5
   ds_max: 1.0

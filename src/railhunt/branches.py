@@ -65,8 +65,8 @@ class BranchSettings:
     seed_a1_m: tuple = (0.004, 0.012)
     seed_a2_m: tuple = (0.002, 0.008)
     seed_n_theta: int = 4
-    seed_max_step_m: float = 1e-3
-    seed_max_iter: int = 60
+    seed_max_step_m: float = 0.0
+    seed_max_iter: int = 30
     ds: float = 0.05
     ds_min: float = 1e-5
     ds_max: float = 1.0
@@ -254,8 +254,9 @@ def trace(problems: dict, seeds, lam_range, settings: BranchSettings, log=None, 
     out.seed_log = ct.seed_loop(progress(loop_seeds, "branches: seeds"), lam_range, duplicate_of=duplicate_of,
                                 known=lambda seed: known(seed.info["chart"]), add=add, tol=settings.tol,
                                 xtol=settings.xtol, follow_kw=fkw, watch=watch,
-                                newton_kw=dict(max_step=settings.seed_max_step_m / settings.a_scale_m,
-                                               max_iter=settings.seed_max_iter))
+                                newton_kw=dict(max_iter=settings.seed_max_iter,
+                                               max_step=(settings.seed_max_step_m / settings.a_scale_m
+                                                         if settings.seed_max_step_m > 0 else None)))
     out.links = link_failed_ends(out.pieces, settings)
     return out
 

@@ -1385,15 +1385,15 @@ properties:
         description: number of theta-hat values (rad, equally spaced over 2 pi) of the grid of starting guesses
       seed_max_step_m:
         type: number
-        exclusiveMinimum: 0
+        minimum: 0
         maximum: 0.1
-        default: 1.0e-3
-        description: longest Newton step (m, largest change of an amplitude coordinate) when a seed is corrected; short steps follow the Newton flow, whose basins do not depend on rounding
+        default: 0
+        description: longest Newton step (m, largest change of an amplitude coordinate) when a seed is corrected, 0 for full steps; short steps follow the Newton flow, whose basins do not depend on rounding, and stop when stalled
       seed_max_iter:
         type: integer
         minimum: 1
         maximum: 1000
-        default: 60
+        default: 30
         description: Newton iterations when a seed is corrected
       ds:
         type: number
