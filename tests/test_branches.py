@@ -114,6 +114,23 @@ def test_a_fold_smaller_than_fold_tol_gives_v_nl_and_one_below_rounding_does_not
 
 
 @pytest.mark.slow
+def test_seed_max_step_reaches_the_seeds_newton():
+    """branches.seed_max_step_m caps the grid seeds' Newton steps (0: full steps): the Bautin problem's grid
+    seeds lie 0.2-0.7 from their roots (a_scale 0.1), which full steps reach in seed_max_iter = 30 iterations and
+    steps of 1e-3 do not (the run stalls or ends)."""
+    from dataclasses import replace
+
+    modes = lambda mu: SimpleNamespace(lam=np.array([mu + 1j, mu - 1j]))  # noqa: E731
+    grid = lambda s: [e for e in s["seeds"]["not_followed"] if e["label"].startswith("grid")]  # noqa: E731
+    _, s = branches.run(bautin, modes, 1, SETTINGS, flange=0.5, v_cr=0.0, monitor_index=0)
+    assert not any(e["status"] == "newton_failed" for e in grid(s))
+    _, s = branches.run(bautin, modes, 1, replace(SETTINGS, seed_max_step_m=1e-3), flange=0.5, v_cr=0.0,
+                        monitor_index=0)
+    failed = grid(s)
+    assert len(failed) == 2 and all(e["status"] == "newton_failed" for e in failed)
+
+
+@pytest.mark.slow
 def test_a_fold_on_two_overlapping_pieces_of_one_branch_counts_once(monkeypatch):
     """Two pieces of one branch that cover the same stretch list its fold twice, the second marked as the first's
     duplicate; v_nl has one candidate there (the labels of branch II count each fold once)."""
