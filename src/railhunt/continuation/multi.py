@@ -161,8 +161,9 @@ def seed_loop(seeds, lam_range, *, duplicate_of, known, add, tol: float, xtol: f
 
     For each :class:`Seed`, in order: stop if ``watch`` (:class:`railhunt.stagelog.Watch`) has spent its budget
     (``budget``); skip it if its lam is outside ``lam_range`` (``outside_lam_range``); correct it by ``newton``
-    at its lam (``newton_failed``; ``newton_kw``, e.g. ``max_step`` and ``max_iter``, go to it); skip a solution outside the problem's domain (``outside_domain``) or one for
-    which ``duplicate_of(seed, u, lam)`` names a branch found before (``duplicate``); otherwise follow the branch
+    at its lam (``newton_failed``; ``newton_kw``, e.g. ``max_step`` and ``max_iter``, go to it); skip a solution
+    outside the problem's domain (``outside_domain``) or one for which ``duplicate_of(seed, u, lam)`` names a
+    branch found before (``duplicate``); otherwise follow the branch
     through it in both directions (:func:`follow_both` with ``known=known(seed)``, ``follow_failed``) and hand
     it to ``add(seed, branch, entry)``, which stores it and returns its number (``new``). With
     ``on_seed_failure="raise"`` a failed Newton or follow raises instead of being recorded.
