@@ -1,6 +1,7 @@
 """Steady states of the modulation equations followed by continuation (railhunt.branches)."""
 
 import json
+from dataclasses import replace
 from types import SimpleNamespace
 
 import numpy as np
@@ -29,10 +30,18 @@ SETTINGS = branches.BranchSettings(
 )
 
 
+def bautin_modes(mu):
+    return SimpleNamespace(lam=np.array([mu + 1j, mu - 1j]))
+
+
+def run_bautin(settings=SETTINGS, flange=0.5, **kw):
+    """branches.run on the Bautin oscillator at order 1 (v_cr 0, the monitored state x)."""
+    return branches.run(bautin, bautin_modes, 1, settings, flange=flange, v_cr=0.0, monitor_index=0, **kw)
+
+
 @pytest.fixture(scope="module")
 def bautin_run():
-    modes = lambda mu: SimpleNamespace(lam=np.array([mu + 1j, mu - 1j]))  # noqa: E731
-    return branches.run(bautin, modes, 1, SETTINGS, flange=0.5, v_cr=0.0, monitor_index=0)
+    return run_bautin()
 
 
 @pytest.mark.slow
@@ -99,16 +108,12 @@ def test_a_fold_smaller_than_fold_tol_gives_v_nl_and_one_below_rounding_does_not
     """The Bautin fold turns the speed by 0.25: with fold_tol above that it is a minor fold, still v_nl and B
     (a vertical linear-creep branch that bends 0.002 km/h below v_cr has v_nl there), not a fold of branch II;
     below FOLD_NOISE_KMH it is rounding and gives no v_nl."""
-    from dataclasses import replace
-
-    modes = lambda mu: SimpleNamespace(lam=np.array([mu + 1j, mu - 1j]))  # noqa: E731
-    _, s = branches.run(bautin, modes, 1, replace(SETTINGS, fold_tol_kmh=0.3), flange=0.5, v_cr=0.0,
-                        monitor_index=0)
+    _, s = run_bautin(replace(SETTINGS, fold_tol_kmh=0.3))
     (fold,) = [d for d in s["special_points"] if d["kind"] == "fold"]
     assert fold["minor"] and not fold.get("degenerate") and fold["label"] == "B"
     assert abs(s["v_nl_kmh"] + 0.25) < 1e-6 and "C" not in s["labels"]
     monkeypatch.setattr(branches, "FOLD_NOISE_KMH", 0.3)
-    _, s = branches.run(bautin, modes, 1, SETTINGS, flange=0.5, v_cr=0.0, monitor_index=0)
+    _, s = run_bautin()
     (fold,) = [d for d in s["special_points"] if d["kind"] == "fold"]
     assert fold["degenerate"] and s["v_nl_kmh"] is None and "B" not in s["labels"]
 
@@ -118,14 +123,10 @@ def test_seed_max_step_reaches_the_seeds_newton():
     """branches.seed_max_step_m caps the grid seeds' Newton steps (0: full steps): the Bautin problem's grid
     seeds lie 0.2-0.7 from their roots (a_scale 0.1), which full steps reach in seed_max_iter = 30 iterations and
     steps of 1e-3 do not (the run stalls or ends)."""
-    from dataclasses import replace
-
-    modes = lambda mu: SimpleNamespace(lam=np.array([mu + 1j, mu - 1j]))  # noqa: E731
     grid = lambda s: [e for e in s["seeds"]["not_followed"] if e["label"].startswith("grid")]  # noqa: E731
-    _, s = branches.run(bautin, modes, 1, SETTINGS, flange=0.5, v_cr=0.0, monitor_index=0)
+    _, s = run_bautin()
     assert not any(e["status"] == "newton_failed" for e in grid(s))
-    _, s = branches.run(bautin, modes, 1, replace(SETTINGS, seed_max_step_m=1e-3), flange=0.5, v_cr=0.0,
-                        monitor_index=0)
+    _, s = run_bautin(replace(SETTINGS, seed_max_step_m=1e-3))
     failed = grid(s)
     assert len(failed) == 2 and all(e["status"] == "newton_failed" for e in failed)
 
@@ -143,8 +144,7 @@ def test_a_fold_on_two_overlapping_pieces_of_one_branch_counts_once(monkeypatch)
         return traced
 
     monkeypatch.setattr(branches, "trace", twice)
-    modes = lambda mu: SimpleNamespace(lam=np.array([mu + 1j, mu - 1j]))  # noqa: E731
-    _, s = branches.run(bautin, modes, 1, SETTINGS, flange=0.5, v_cr=0.0, monitor_index=0)
+    _, s = run_bautin()
     folds = [d for d in s["special_points"] if d["kind"] == "fold"]
     assert len(folds) == 2 and folds[1]["duplicate_of"] == s["special_points"].index(folds[0])
     # the full turn of the fold at -1/4, to the branch's end at a_min near the Hopf point
@@ -250,9 +250,8 @@ def test_outcome_of_v_nl_is_stated(bautin_run):
     """v_nl is a number with status found, or null with status not_found and the reason (never a bare null)."""
     _, s = bautin_run
     assert s["v_nl_kmh"] is not None and s["status"] == "found" and "branch" in s["reason"]
-    modes = lambda mu: SimpleNamespace(lam=np.array([mu + 1j, mu - 1j]))  # noqa: E731
     # the large cycles (r ~ 1) are below a 2-unit 'flange': no fold qualifies
-    _, s2 = branches.run(bautin, modes, 1, SETTINGS, flange=2.0, v_cr=0.0, monitor_index=0)
+    _, s2 = run_bautin(flange=2.0)
     assert s2["v_nl_kmh"] is None and s2["status"] == "not_found"
     assert s2["reason"].startswith("no fold with a stable side on a branch with stable cycles in flange contact "
                                    "(y_max > 2000.0 mm) in -0.5-0.3 km/h: 1 branches")
@@ -261,9 +260,8 @@ def test_outcome_of_v_nl_is_stated(bautin_run):
 def test_a_spent_budget_stops_the_stage_with_what_it_found():
     from railhunt.stagelog import Watch
 
-    modes = lambda mu: SimpleNamespace(lam=np.array([mu + 1j, mu - 1j]))  # noqa: E731
     with Watch(None, budget_s=1e-9, stage="branches") as w:
-        rows, s = branches.run(bautin, modes, 1, SETTINGS, flange=0.5, v_cr=0.0, monitor_index=0, watch=w)
+        rows, s = run_bautin(watch=w)
     assert s["status"] == "budget_exhausted" and s["v_nl_kmh"] is None
     assert "(budget_s.branches) reached" in s["reason"] and "0 branches traced, no such fold so far" in s["reason"]
     assert {e["status"] for e in s["seeds"]["not_followed"]} == {"budget"}

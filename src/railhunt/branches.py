@@ -95,6 +95,12 @@ class BranchSettings:
         return ct.FollowSettings(ds=self.ds, ds_min=self.ds_min, ds_max=self.ds_max, max_steps=self.max_steps,
                                  tol=self.tol, xtol=self.xtol, detect=("fold", "hopf"))
 
+    def seed_newton(self) -> dict:
+        """The seeds' Newton settings (``ct.newton`` keywords): the step cap in the charts' scaled units
+        (u / a_scale), none for full steps (seed_max_step_m = 0)."""
+        step = self.seed_max_step_m / self.a_scale_m if self.seed_max_step_m > 0 else None
+        return dict(max_iter=self.seed_max_iter, max_step=step)
+
 
 # --------------------------------------------------------------------------- charts
 def convert(u: np.ndarray, pivot_from: int, pivot_to: int) -> np.ndarray:
@@ -253,10 +259,7 @@ def trace(problems: dict, seeds, lam_range, settings: BranchSettings, log=None, 
                   for pivot, u_guess, lam, label in seeds]
     out.seed_log = ct.seed_loop(progress(loop_seeds, "branches: seeds"), lam_range, duplicate_of=duplicate_of,
                                 known=lambda seed: known(seed.info["chart"]), add=add, tol=settings.tol,
-                                xtol=settings.xtol, follow_kw=fkw, watch=watch,
-                                newton_kw=dict(max_iter=settings.seed_max_iter,
-                                               max_step=(settings.seed_max_step_m / settings.a_scale_m
-                                                         if settings.seed_max_step_m > 0 else None)))
+                                xtol=settings.xtol, follow_kw=fkw, watch=watch, newton_kw=settings.seed_newton())
     out.links = link_failed_ends(out.pieces, settings)
     return out
 
