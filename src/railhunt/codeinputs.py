@@ -88,6 +88,24 @@ def _scan(path: Path, _mtime_ns: int, _size: int) -> tuple[tuple, tuple]:
     return tuple(imports), files
 
 
+@functools.cache
+def _direct(path: Path, _mtime_ns: int, _size: int, src: Path) -> tuple[tuple[Path, Path | None], ...]:
+    """``(module file, None)`` for every module importing ``path`` runs directly, the ``__init__.py`` of every
+    package on the way included (importing ``a.b.c`` runs ``a/__init__.py`` and ``a/b/__init__.py``), each
+    followed by ``(code file, module file)`` for the files it declares in ``__code_files__``. Cached
+    like :func:`_scan` (an edited file is resolved again): the ~40 scripts' closures share their modules, and
+    resolving the same names to files again for each script was half the time of every invocation."""
+    out = []
+    for name in sorted(imported_names(path, src)):
+        parts = name.split(".")
+        for k in range(1, len(parts) + 1):
+            m = module_file(src, ".".join(parts[:k]))
+            if m is not None:
+                out.append((m, None))
+                out.extend((f, m) for f in code_files(m))
+    return tuple(out)
+
+
 def closure(script: Path | str, src: Path | str) -> list[Path]:
     """Every railhunt source file that running ``script`` may execute, sorted: the modules it imports, the
     modules those import, and the ``__init__.py`` of every package on the way (importing ``a.b.c`` runs
@@ -96,13 +114,8 @@ def closure(script: Path | str, src: Path | str) -> list[Path]:
     seen: set[Path] = set()
     todo = [Path(script)]
     while todo:
-        f = todo.pop()
-        for name in imported_names(f, src):
-            parts = name.split(".")
-            for k in range(1, len(parts) + 1):
-                m = module_file(src, ".".join(parts[:k]))
-                if m is not None and m not in seen:
-                    seen.add(m)
-                    todo.append(m)
-                    seen.update(code_files(m))
+        for m, declared_by in _direct(*_key(todo.pop()), src):
+            if declared_by is None and m not in seen:  # a module: read its imports too
+                todo.append(m)
+            seen.add(m)  # a module, or a file its module declares in __code_files__
     return sorted(seen)
