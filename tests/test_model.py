@@ -232,6 +232,19 @@ def test_generated_module_records_its_hash(model):
     assert model.module.N_STATES == dofs.N_STATES
 
 
+def test_prepare_is_plain_python_with_squares_as_products(model, p_I):
+    """prepare runs once per parameter vector, so it is not compiled; numba computes ``x**2`` as ``x*x``
+    and numpy's scalar power does not always round the same, so the printer writes the product."""
+    assert not hasattr(model.module.prepare, "py_func")  # not a numba dispatcher
+    m, b, k = sp.symbols("m b k")
+    assert codegen._code(k * b**2 / m, codegen._PLAIN) == "(b*b)*k/m"
+    assert codegen._code(1 / m, codegen._PLAIN) == "(1.0/m)"
+    assert codegen._code(b**3, codegen._PLAIN) == "b**3"
+    c = model.coefficients(p_I)
+    assert c.dtype == np.float64 and np.array_equal(c[: p_I.size], p_I)
+    assert np.array_equal(model.coefficients(list(p_I)), c)  # a list is read as float64 as well
+
+
 def test_unloaded_wheel_gives_non_finite_values_not_an_exception(model_heuristic, p_I):
     """A lifted wheel (zero normal force) makes beta infinite: inf/nan, caught by the integrators."""
     x = np.zeros(dofs.N_STATES)

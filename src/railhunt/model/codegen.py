@@ -74,11 +74,26 @@ class _Printer(PythonCodePrinter):
         return super()._print_Pow(expr, rational=rational)
 
 
+class _PlainPrinter(_Printer):
+    """Printer for ``prepare``, which runs as plain Python: squares as products, so that its coefficients are
+    bit for bit the ones numba computed (numba multiplies for ``x**2``; numpy's scalar power rounds
+    differently in about one case in a thousand)."""
+
+    def _print_Pow(self, expr, rational=False):
+        if expr.exp == 1:
+            return self._print(expr.base)
+        if expr.exp == 2:
+            b = self.parenthesize(expr.base, sp.printing.precedence.PRECEDENCE["Mul"])
+            return f"({b}*{b})"
+        return super()._print_Pow(expr, rational=rational)
+
+
 _PR = _Printer({"fully_qualified_modules": True, "standard": "python3"})
+_PLAIN = _PlainPrinter({"fully_qualified_modules": True, "standard": "python3"})
 
 
-def _code(expr) -> str:
-    return _PR.doprint(expr)
+def _code(expr, printer=_PR) -> str:
+    return printer.doprint(expr)
 
 
 def cse(exprs, prefix: str):
@@ -86,10 +101,10 @@ def cse(exprs, prefix: str):
     return sp.cse(list(exprs), symbols=sp.numbered_symbols(prefix), optimizations="basic")
 
 
-def _cse_block(exprs, indent: str, prefix: str):
+def _cse_block(exprs, indent: str, prefix: str, printer=_PR):
     """Lines assigning common subexpressions, and the reduced expressions."""
     reps, reduced = cse(exprs, prefix)
-    lines = [f"{indent}{s} = {_code(e)}" for s, e in reps]
+    lines = [f"{indent}{s} = {_code(e, printer)}" for s, e in reps]
     return lines, reduced
 
 
@@ -274,16 +289,17 @@ def generate_source(creep: str, options: ModelOptions | dict | None = None) -> s
         f"N_STATES = {dofs.N_STATES}",
         "",
         "",
-        '@njit(cache=True, error_model="numpy")',
+        # plain Python: it runs once per parameter vector (~50 us), and numba took ~6 s to compile it
         "def prepare(p):",
-        '    """Coefficient vector: p, then -K/m, -C/m, b0/m, b2/m entries."""',
+        '    """Coefficient vector: p, then -K/m, -C/m, b0/m, b2/m entries (float64 arithmetic, as compiled)."""',
+        "    p = np.asarray(p, dtype=np.float64)",
         "    c = np.empty(N_COEF)",
         f"    c[:{NP}] = p",
     ]
     L += [f"    {n} = p[{i}]" for i, n in enumerate(MODEL_PARAMS) if n in _used_params(coefs)]
-    cl, cr = _cse_block(coefs, "    ", "k")
+    cl, cr = _cse_block(coefs, "    ", "k", _PLAIN)
     L += cl
-    L += [f"    c[{NP + i}] = {_code(e)}" for i, e in enumerate(cr)]
+    L += [f"    c[{NP + i}] = {_code(e, _PLAIN)}" for i, e in enumerate(cr)]
     L += ["    return c", "", ""]
     L += _wheelset_functions(creep, options)
 
