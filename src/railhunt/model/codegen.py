@@ -4,7 +4,8 @@ The generated module exposes
 
 * ``prepare(p) -> c``: the coefficient vector: a copy of ``p`` followed by the
   nonzero entries of ``-M^-1 K``, ``-M^-1 C`` and the body-force terms, computed
-  once per parameter set so the right-hand side does no parameter algebra;
+  once per parameter set so the right-hand side does no parameter algebra (plain
+  Python: compiling it would cost more than all its calls);
 * ``rhs(x, c, V, out)`` and ``jac(x, c, V, out)``;
 * ``wheelset_forces`` and ``wheelset_jacobian``: the local forces of one wheelset.
 
