@@ -91,6 +91,15 @@ def smoke_linear_dir(smoke_dir):
     return smoke_dir
 
 
+@pytest.fixture(scope="session")
+def full_dry_run(tmp_path_factory) -> str:
+    """The output of ``snakemake -n`` for the default config (rule all) in an empty working directory: read by
+    every test of the full DAG's jobs, so that the workflow is read for it once (~4 s)."""
+    from .workflow_utils import snakemake
+
+    return snakemake(tmp_path_factory.mktemp("full_dry_run"), "-n", configfiles=()).output
+
+
 def pytest_terminal_summary(terminalreporter):
     """The schema leaves the config property tests exercised (tests/test_config_fuzz.py)."""
     import sys

@@ -23,9 +23,8 @@ def test_target_stops_at_once_without_auto(tmp_path):
 
 
 @pytest.mark.skipif(ax.missing_tools() is not None, reason=str(ax.missing_tools()))
-def test_crosscheck_dag_is_not_part_of_all_and_has_one_job_per_width(tmp_path):
-    r = snakemake(tmp_path, "-n", configfiles=())
-    assert not any(rule.startswith("crosscheck") for rule, _ in scheduled_jobs(r.output))
+def test_crosscheck_dag_is_not_part_of_all_and_has_one_job_per_width(tmp_path, full_dry_run):
+    assert not any(rule.startswith("crosscheck") for rule, _ in scheduled_jobs(full_dry_run))
     r = snakemake(tmp_path, "-n", "crosscheck", configfiles=())
     jobs = scheduled_jobs(r.output)
     widths = {(w["case"], w["creep"], w["width"]) for rule, w in jobs if rule == "crosscheck_width"}

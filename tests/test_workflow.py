@@ -17,11 +17,10 @@ from .workflow_utils import LINEAR_TARGETS, scheduled_jobs, snakemake
 pytestmark = pytest.mark.workflow
 
 
-def test_full_dag_dry_run(tmp_path, cfg):
+def test_full_dag_dry_run(full_dry_run, cfg):
     """The default DAG: the paper run, and every identified vehicle as a run of its own sharing the paper run's
     generated model."""
-    r = snakemake(tmp_path, "-n", configfiles=())
-    jobs = scheduled_jobs(r.output)
+    jobs = scheduled_jobs(full_dry_run)
     runs = {"paper", *cfg["identify"]["runs"]}
     assert len(runs) > 1
     for run in runs:
@@ -36,13 +35,13 @@ def test_full_dag_dry_run(tmp_path, cfg):
     assert {rule for rule, _ in jobs} >= {"identify_chunk", "identify_summary", "vnl_sensitivity", "run_summary"}
 
 
-def test_the_long_jobs_and_the_stages_they_wait_for_start_first(tmp_path):
+def test_the_long_jobs_and_the_stages_they_wait_for_start_first(full_dry_run):
     """Of the jobs that are ready Snakemake starts the higher priority first: the model, the linear stage and the
     expansion (which every branch job waits for) come before the branch jobs, order 3 before 2 before 1, and
     every branch job of order 2 or 3 before the orbits, ramps and validations; figures and tables last."""
     from .workflow_utils import job_priorities
 
-    jobs = job_priorities(snakemake(tmp_path, "-n", configfiles=()).output)
+    jobs = job_priorities(full_dry_run)
 
     def prio(rule, **wc):
         return [p for r, w, p in jobs if r == rule and all(w.get(k) == v for k, v in wc.items())]
