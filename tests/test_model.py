@@ -242,7 +242,7 @@ def test_prepare_is_plain_python_with_squares_as_products(model, p_I):
     assert codegen._code(b**3, codegen._PLAIN) == "b**3"
     c = model.coefficients(p_I)
     assert c.dtype == np.float64 and np.array_equal(c[: p_I.size], p_I)
-    assert np.array_equal(model.coefficients(list(p_I)), c)  # a list is read as float64 as well
+    assert np.array_equal(model.module.prepare(list(p_I)), c)  # a list is read as float64 as well
 
 
 def test_unloaded_wheel_gives_non_finite_values_not_an_exception(model_heuristic, p_I):
