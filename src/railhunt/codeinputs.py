@@ -93,8 +93,9 @@ def _direct(path: Path, _mtime_ns: int, _size: int, src: Path) -> tuple[tuple[Pa
     """``(module file, None)`` for every module importing ``path`` runs directly, the ``__init__.py`` of every
     package on the way included (importing ``a.b.c`` runs ``a/__init__.py`` and ``a/b/__init__.py``), each
     followed by ``(code file, module file)`` for the files it declares in ``__code_files__``. Cached
-    like :func:`_scan` (an edited file is resolved again): the ~40 scripts' closures share their modules, and
-    resolving the same names to files again for each script was half the time of every invocation."""
+    like :func:`_scan` (an edited file is resolved again; within one process, a module file created later is
+    seen once a file that imports it changes): the ~40 scripts' closures share their modules, and resolving
+    the same names to files again for each script was half the time of every invocation."""
     out = []
     for name in sorted(imported_names(path, src)):
         parts = name.split(".")
