@@ -96,14 +96,14 @@ def _direct(path: Path, _mtime_ns: int, _size: int, src: Path) -> tuple[tuple[Pa
     like :func:`_scan` (an edited file is resolved again; within one process, a module file created later is
     seen once a file that imports it changes): the ~40 scripts' closures share their modules, and resolving
     the same names to files again for each script was half the time of every invocation."""
-    out = []
+    out: dict = {}  # ordered and once each: every name under a package lists that package's __init__.py again
     for name in sorted(imported_names(path, src)):
         parts = name.split(".")
         for k in range(1, len(parts) + 1):
             m = module_file(src, ".".join(parts[:k]))
-            if m is not None:
-                out.append((m, None))
-                out.extend((f, m) for f in code_files(m))
+            if m is not None and (m, None) not in out:
+                out[(m, None)] = None
+                out.update(dict.fromkeys((f, m) for f in code_files(m)))
     return tuple(out)
 
 
