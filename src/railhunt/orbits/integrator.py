@@ -13,71 +13,23 @@ the kinks so that no stage straddles one (see ``_kernels._integrate``).
 
 from __future__ import annotations
 
-import hashlib
-import importlib
-import importlib.util
-import sys
 from pathlib import Path
 
 import numpy as np
 from numba import njit
 
+from ..model.bound import bind
+
 #: the template :func:`kernels` reads as source (a code input of every rule that uses this module)
 __code_files__ = ("_kernels.py",)
 
 NO_EVENTS = (np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0, dtype=np.int64), np.zeros(0))
-_LOADED: dict = {}
-
-
-def _cache_root() -> Path:
-    from ..paths import cache_dir
-
-    return cache_dir() / "orbits-kernels"
 
 
 def kernels(rhs, jac):
-    """The compiled shooting kernels for ``rhs``/``jac`` (numba dispatchers defined at module level).
-
-    Writes ``_kernels.py`` with the dispatchers' module as the source of ``rhs`` and
-    ``jac`` into the cache directory (``$RAILHUNT_CACHE/orbits-kernels/<hash>/``, keyed
-    by that module's name and the template text) and imports it; numba caches the
-    compiled code next to it, so only the first process on a machine compiles.
-    """
-    mod_name = rhs.py_func.__module__
-    if jac.py_func.__module__ != mod_name:
-        raise ValueError("kernels: rhs and jac must come from the same module")
-    template = (Path(__file__).parent / "_kernels.py").read_text()
-    key = hashlib.sha256((mod_name + "\n" + rhs.__name__ + "\n" + jac.__name__ + "\n" + template).encode())
-    key = key.hexdigest()[:16]
-    if key in _LOADED:
-        return _LOADED[key]
-    if mod_name not in sys.modules:
-        importlib.import_module(mod_name)
-    header = (f"import sys as _sys\n_src = _sys.modules[{mod_name!r}]\n")
-    src = template.replace("rhs = None  # RHS-PLACEHOLDER", header + f"rhs = _src.{rhs.__name__}")
-    src = src.replace("jac = None  # JAC-PLACEHOLDER", f"jac = _src.{jac.__name__}")
-    d = _cache_root() / key
-    path = d / "kernels.py"
-    if not path.exists() or path.read_text() != src:
-        from ..io import atomic_write_text
-
-        d.mkdir(parents=True, exist_ok=True)
-        atomic_write_text(path, src)
-    name = f"railhunt_orbit_kernels_{key}"
-    spec = importlib.util.spec_from_file_location(name, path)
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[name] = mod
-    spec.loader.exec_module(mod)
-    _LOADED[key] = mod
-    return mod
-
-
-def first_use(kern):
-    """A lock for the first call of the kernels module ``kern`` (where numba compiles it, or loads its cache):
-    one process of a machine compiles, another that starts meanwhile waits and then loads the cache."""
-    from ..io import exclusive
-
-    return exclusive(Path(kern.__file__).with_suffix(".lock"))
+    """The compiled shooting kernels (:mod:`._kernels`) for ``rhs``/``jac`` (numba dispatchers defined at module
+    level), cached in ``$RAILHUNT_CACHE/orbits-kernels/`` (:func:`railhunt.model.bound.bind`)."""
+    return bind(Path(__file__).parent / "_kernels.py", rhs, jac, "orbits-kernels", "railhunt_orbit_kernels")
 
 
 def sparsity_pattern(jac, c, V, x_ref, scales, n_samples: int = 40, seed: int = 0):

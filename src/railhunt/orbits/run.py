@@ -14,9 +14,9 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..model.bound import first_use
 from ..stagelog import Watch
 from . import shooting as sh
-from .integrator import first_use
 from . import start as st_
 from .branch import OrbitBranch, OrbitPoint, OrbitSettings, detect, follow, make_point
 from .system import OrbitSystem, vehicle_system
