@@ -1,5 +1,7 @@
 """The multiple-scales expansion applied to the 31-DOF vehicle (Case I, single speeds, small grids)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -107,3 +109,27 @@ def test_chart_and_polar_forms_agree_on_the_vehicle(case_I_heuristic):
     assert abs(r[0] - p[0]) < 1e-4 * abs(p[0])
     # |dZ/dt| = |da2/dt - i a2 dtheta-hat/dt|
     assert abs(np.hypot(r[1], r[2]) - np.hypot(p[1], y[1] * p[2])) < 1e-4 * np.hypot(p[1], y[1] * p[2])
+
+
+def test_modal_batch_loops_are_the_model_and_are_cached_on_disk(case_I_heuristic):
+    """f_smooth row by row is F(x_eq + X_j) - A X_j of the compiled model (flange spring off), its loops are a
+    module bound to the model in the cache, and numba has cached them there (so the next process loads them)."""
+    from railhunt import paths
+
+    c = case_I_heuristic
+    systems, model = c["systems"], c["model"]
+    sysm = systems(380.0)
+    x_eq = sysm.info["x_eq"]
+    A = systems.modes(380.0).A
+    X = np.random.default_rng(3).standard_normal((5, dofs.N_STATES)) * 2e-3
+    got = sysm.f_smooth(X)
+    for j in range(X.shape[0]):
+        F = np.empty(dofs.N_STATES)
+        model.rhs(x_eq + X[j], systems.c0, 380.0 / 3.6, F)
+        np.testing.assert_allclose(got[j], F - A @ X[j], rtol=0, atol=1e-12 * np.abs(F).max())
+    kern = systems.kernels()
+    assert kern is vehicle.model_kernels(model)  # one module per model and process
+    path = Path(kern.__file__)
+    assert path.parent.parent == paths.cache_dir() / "modal-kernels"
+    assert f"_src.{model.rhs.__name__}" in path.read_text() and "# RHS-PLACEHOLDER" not in path.read_text()
+    assert any((path.parent / "__pycache__").glob("kernels.batch_rhs-*.nbi"))

@@ -17,66 +17,29 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
-from numba import njit
 from scipy.optimize import linear_sum_assignment
 
 from .. import dofs, linear
+from ..model.bound import bind
 from ..params import P_INDEX, kmh_to_ms
 from .system import DeadBand, ModalSystem
 
 
 # --------------------------------------------------------------------------- numba kernels
-@njit(cache=False)
-def _batch_rhs(rhs, X, x_eq, c, V, indptr, indices, data, out):
-    """out[j] = F(x_eq + X[j]) - A X[j] for each row of X (f of Eq. 4 at the perturbation X[j]).
-
-    A is given in CSR form (indptr, indices, data): it is sparse.
-    """
-    n = X.shape[1]
-    x = np.empty(n)
-    o = np.empty(n)
-    for j in range(X.shape[0]):
-        for k in range(n):
-            x[k] = x_eq[k] + X[j, k]
-        rhs(x, c, V, o)
-        for k in range(n):
-            s = o[k]
-            for q in range(indptr[k], indptr[k + 1]):
-                s -= data[q] * X[j, indices[q]]
-            out[j, k] = s
+#: the template :func:`model_kernels` reads as source (a code input of every rule that uses this module)
+__code_files__ = ("_model_kernels.py",)
 
 
-@njit(cache=False)
-def _batch_modal_jac(jac, X, x_eq, c, V, chiT, phi, base, out):
-    """out[j] = chiT (J_F(x_eq + X[j])) phi - base for each row of X (chiT (P, n), phi (n, R)).
-
-    J phi is accumulated over the nonzero entries of the (sparse) Jacobian only.
-    """
-    n = X.shape[1]
-    P = chiT.shape[0]
-    R = phi.shape[1]
-    x = np.empty(n)
-    J = np.empty((n, n))
-    Jphi = np.empty((n, R), dtype=np.complex128)
-    for j in range(X.shape[0]):
-        for k in range(n):
-            x[k] = x_eq[k] + X[j, k]
-        jac(x, c, V, J)
-        Jphi[:, :] = 0.0
-        for k in range(n):
-            for col in range(n):
-                v = J[k, col]
-                if v != 0.0:
-                    for r in range(R):
-                        Jphi[k, r] += v * phi[col, r]
-        for p in range(P):
-            for r in range(R):
-                s = 0.0 + 0.0j
-                for k in range(n):
-                    s += chiT[p, k] * Jphi[k, r]
-                out[j, p, r] = s - base[p, r]
+def model_kernels(model):
+    """The compiled batch loops (:mod:`._model_kernels`: ``batch_rhs``, ``batch_modal_jac``) of ``model``'s
+    right-hand side and Jacobian, cached on disk (:func:`railhunt.model.bound.bind`): the first call of each on a
+    machine compiles it (about 1 s), later processes load it. Two processes that compile it at once both write
+    the cache, each file by an atomic rename (numba), so the cost is the compile, not a broken cache."""
+    return bind(Path(__file__).parent / "_model_kernels.py", model.rhs, model.jac, "modal-kernels",
+                "railhunt_modal_kernels")
 
 
 # --------------------------------------------------------------------------- modes in speed
@@ -284,6 +247,7 @@ class VehicleSystems:
         self.flange_width = float(flange_width)
         self._cache: dict[float, ModalSystem] = {}
         self._db = None
+        self._kern = None
 
     def __call__(self, v_kmh: float) -> ModalSystem:
         key = round(float(v_kmh), 9)
@@ -295,10 +259,16 @@ class VehicleSystems:
             self._cache[key] = s
         return s
 
+    def kernels(self):
+        """The model's batch loops (:func:`model_kernels`), bound on first use."""
+        if self._kern is None:
+            self._kern = model_kernels(self.model)
+        return self._kern
+
     def build(self, v_kmh: float) -> ModalSystem:
         md = self.modes(v_kmh)
         V = float(kmh_to_ms(v_kmh))
-        rhs, jac, c0 = self.model.rhs, self.model.jac, self.c0
+        kern, c0 = self.kernels(), self.c0
         x_eq, A = md.x_eq.copy(), md.A
         nz = A != 0.0
         indptr = np.concatenate([[0], np.cumsum(nz.sum(axis=1))]).astype(np.int64)
@@ -308,7 +278,7 @@ class VehicleSystems:
         def f_smooth(X):
             X = np.ascontiguousarray(X, dtype=np.float64)
             out = np.empty_like(X)
-            _batch_rhs(rhs, X, x_eq, c0, V, indptr, indices, data, out)
+            kern.batch_rhs(X, x_eq, c0, V, indptr, indices, data, out)
             return out
 
         if self._db is None:  # influence vectors are state- and speed-independent (checked once)
@@ -325,7 +295,7 @@ class VehicleSystems:
             def modal_jac(X):
                 X = np.ascontiguousarray(X, dtype=np.float64)
                 out = np.empty((X.shape[0], chiT.shape[0], phi.shape[1]), dtype=np.complex128)
-                _batch_modal_jac(jac, X, x_eq, c0, V, chiT, phi, base, out)
+                kern.batch_modal_jac(X, x_eq, c0, V, chiT, phi, base, out)
                 return out
 
             sysm.modal_jacobian = modal_jac
