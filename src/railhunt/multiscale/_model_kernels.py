@@ -3,7 +3,7 @@
 
 The right-hand side ``rhs`` and Jacobian ``jac`` are module globals: the loader writes this file with the two
 placeholder lines below replaced by the model's functions, so that numba can cache the compiled loops on disk
-(as arguments, the dispatchers made every process that builds a modal system compile them again, ~2 s).
+(with the dispatchers as arguments, every process that built a modal system compiled them again, 0.5-1 s).
 """
 
 import numpy as np
