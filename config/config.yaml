@@ -220,6 +220,8 @@ branches:                  # steady states of the modulation equations (39a)-(39
   seed_n_theta: 4
   seed_max_step_m: 0        # 0: full Newton steps for the seeds; 1.0e-3 (with seed_max_iter 60) makes a seed's root
   seed_max_iter: 30          # independent of rounding, with fewer branches found from this grid (docs/multiscale.md)
+  chord_corrector: false     # true: continuation points corrected with their base point's Jacobian (faster; the
+                             # branches sampled differently, docs/continuation.md)
   ds: 0.05
   ds_min: 1.0e-5
   ds_max: 1.0

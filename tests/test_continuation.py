@@ -476,9 +476,11 @@ def test_local_chart_predicts_from_the_nearest_solved_point_on_the_hyperplane():
     base = point_data(sc, X0, None, 1e-9)
     chart = LocalChart(sc, base, tol=1e-13, xtol=1e-12, max_iter=20, stab_tol=1e-9)
     s1, s2 = 0.3, 0.31
-    assert np.allclose(chart.predictor(s1), X0 + s1 * base.tau)  # nothing nearer than the base
+    X_pred, near = chart.predictor(s1)
+    assert near is base and np.allclose(X_pred, X0 + s1 * base.tau)  # nothing nearer than the base
     p1 = chart.point(s1)
-    X_pred = chart.predictor(s2)
+    X_pred, near = chart.predictor(s2)
+    assert near is p1
     assert base.tau @ (X_pred - X0) == pytest.approx(s2, abs=1e-14)
     p2 = chart.point(s2)
     assert np.linalg.norm(X_pred - p2.X) < 0.1 * np.linalg.norm(X0 + s2 * base.tau - p2.X)
@@ -486,6 +488,58 @@ def test_local_chart_predicts_from_the_nearest_solved_point_on_the_hyperplane():
     assert np.allclose(fresh.point(s2).X, p2.X, rtol=0, atol=1e-12)
     a, mu = p1.X[0] * sc.su[0], p1.X[1] * sc.sl
     assert mu == pytest.approx(-a**2 + a**4, abs=1e-12)
+
+
+def _counting(problem: Problem) -> tuple[Problem, dict]:
+    """``problem`` with central-difference derivatives whose Jacobian evaluations are counted."""
+    calls = dict(jacobian=0)
+
+    def G_u(u, lam):
+        calls["jacobian"] += 1
+        return Problem(problem.residual).G_u(u, lam)
+
+    return Problem(problem.residual, G_u, names=problem.names, valid=problem.valid), calls
+
+
+def test_chord_corrector_refreshes_a_poor_jacobian_and_reaches_newtons_point():
+    """On the Bautin branch: from the base point's Jacobian the chord corrector reaches the point Newton reaches
+    (to its tolerances) with fewer Jacobians; from a wrong matrix it refreshes and still converges."""
+    from railhunt.continuation.detect import point_data
+    from railhunt.continuation.newton import correct
+    from railhunt.continuation.problem import Scaled
+
+    sc = Scaled(bautin(), 1)
+    base = point_data(sc, sc.X(*small_seed(0.5)), None, 1e-9)
+    s = 0.05
+    args = (base.X + s * base.tau, base.tau, base.X, s, 1e-12, 1e-10, 20)
+    Xn, newton_info = correct(sc, *args)
+    Xc, chord_info = correct(sc, *args, JX0=base.JX)
+    assert np.allclose(Xc, Xn, rtol=0, atol=1e-10)
+    assert newton_info["jacobians"] == newton_info["iterations"] >= 2
+    assert chord_info["jacobians"] < newton_info["jacobians"]
+    Xw, wrong_info = correct(sc, *args, JX0=-3.0 * base.JX)  # a chord that diverges
+    assert wrong_info["jacobians"] >= 1 and np.allclose(Xw, Xn, rtol=0, atol=1e-10)
+
+
+@pytest.mark.parametrize("c", [0.5, 2.0])
+def test_chord_continuation_finds_the_same_fold_with_fewer_jacobians(c):
+    """follow(chord=True) on the Bautin branch: the same fold and stability as with Newton, every row on the
+    analytic branch, and fewer Jacobian evaluations in all (the rows themselves differ: other steps)."""
+    runs = {}
+    for chord in (False, True):
+        P, calls = _counting(bautin(c))
+        br = follow(P, *small_seed(0.05 * np.sqrt(c), c), (-c**2, 0.5), direction=-1, ds=0.01, ds_max=0.05,
+                    tol=1e-12, xtol=1e-10, chord=chord)
+        runs[chord] = br, calls["jacobian"]
+    (newton_br, newton_jac), (chord_br, chord_jac) = runs[False], runs[True]
+    (fn,), (fc,) = newton_br.specials("fold"), chord_br.specials("fold")
+    assert fc.lam == pytest.approx(-c**2 / 4, rel=1e-8, abs=0) and fc.lam == pytest.approx(fn.lam, abs=1e-10)
+    assert fc.u[0] ** 2 == pytest.approx(c / 2, rel=1e-8, abs=0)
+    assert (fc.info["stable_before"], fc.info["stable_after"]) == (False, True)
+    a = chord_br.u[:, 0]
+    np.testing.assert_allclose(chord_br.lam, -c * a**2 + a**4, atol=1e-10)
+    assert chord_br.info["stop"] == newton_br.info["stop"] == "lam_range"
+    assert chord_jac < 0.8 * newton_jac
 
 
 def test_newton_line_search_measures_the_euclidean_norm():

@@ -67,6 +67,7 @@ class BranchSettings:
     seed_n_theta: int = 4
     seed_max_step_m: float = 0.0
     seed_max_iter: int = 30
+    chord_corrector: bool = False
     ds: float = 0.05
     ds_min: float = 1e-5
     ds_max: float = 1.0
@@ -93,7 +94,7 @@ class BranchSettings:
         # branch points (generic only with symmetries) are not located: each location costs
         # dozens of corrector solves
         return ct.FollowSettings(ds=self.ds, ds_min=self.ds_min, ds_max=self.ds_max, max_steps=self.max_steps,
-                                 tol=self.tol, xtol=self.xtol, detect=("fold", "hopf"))
+                                 tol=self.tol, xtol=self.xtol, detect=("fold", "hopf"), chord=self.chord_corrector)
 
     def seed_newton(self) -> dict:
         """The seeds' Newton settings (``ct.newton`` keywords): the step cap in the charts' scaled units

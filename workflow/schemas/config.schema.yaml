@@ -1395,6 +1395,10 @@ properties:
         maximum: 1000
         default: 30
         description: Newton iterations when a seed is corrected
+      chord_corrector:
+        type: boolean
+        default: false
+        description: correct each continuation point with the Jacobian of the point its predictor starts from, refreshed only where an iteration contracts poorly (fewer Jacobians per point; the branch is sampled differently, its points agree within the corrector's tolerances), instead of Newton with a new Jacobian at every iterate
       ds:
         type: number
         exclusiveMinimum: 0

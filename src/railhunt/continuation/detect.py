@@ -39,6 +39,7 @@ class PointData:
     psi: float               # Hopf test function
     bp: float                # branch-point test function
     residual: float
+    JX: np.ndarray | None = None  # the scaled Jacobian n x (n+1) there: the chord of the correctors started nearby
 
 
 def tangent(JX: np.ndarray, tau_ref: np.ndarray | None) -> np.ndarray:
@@ -116,7 +117,7 @@ def point_data(sc: Scaled, X: np.ndarray, tau_ref: np.ndarray | None, stab_tol: 
     with np.errstate(all="ignore"):
         bp = float(np.linalg.det(np.vstack([JX, t])))
     return PointData(X=X, tau=t, eig=eig, stable=st, n_unstable=nu, psi=hopf_test(eig), bp=bp,
-                     residual=residual)
+                     residual=residual, JX=JX)
 
 
 class LocalChart:
@@ -126,9 +127,11 @@ class LocalChart:
     are cached by s.
     """
 
-    def __init__(self, sc: Scaled, base: PointData, tol: float, xtol: float, max_iter: int, stab_tol: float):
+    def __init__(self, sc: Scaled, base: PointData, tol: float, xtol: float, max_iter: int, stab_tol: float,
+                 chord: bool = False):
         self.sc, self.base = sc, base
         self.tol, self.xtol, self.max_iter, self.stab_tol = tol, xtol, max_iter, stab_tol
+        self.chord = chord  # correct with the Jacobian of the point the predictor starts from (``correct``)
         self._cache: dict[float, PointData | None] = {0.0: base}
 
     def X(self, s: float) -> np.ndarray | None:
@@ -141,7 +144,9 @@ class LocalChart:
         if s in self._cache:
             return self._cache[s]
         b = self.base
-        X, info = correct(self.sc, self.predictor(s), b.tau, b.X, s, self.tol, self.xtol, self.max_iter)
+        X_pred, near = self.predictor(s)
+        X, info = correct(self.sc, X_pred, b.tau, b.X, s, self.tol, self.xtol, self.max_iter,
+                          near.JX if self.chord else None)
         pd = None
         if X is not None:
             try:
@@ -155,17 +160,18 @@ class LocalChart:
         """Add a solution known to lie on the hyperplane at s (the step's own corrected point)."""
         self._cache[float(s)] = pd
 
-    def predictor(self, s: float) -> np.ndarray:
-        """Start of the corrector at s: the tangent predictor from the solved point nearest s, moved along its
-        tangent onto the hyperplane at s (from the base point when none is nearer). Inside a located event's
-        bracket the nearest solution is close, so the corrector needs fewer iterations than from the base."""
+    def predictor(self, s: float) -> tuple[np.ndarray, PointData]:
+        """Start of the corrector at s and the solution it starts from: the tangent predictor from the solved
+        point nearest s, moved along its tangent onto the hyperplane at s (from the base point when none is
+        nearer). Inside a located event's bracket the nearest solution is close, so the corrector needs fewer
+        iterations than from the base, and its Jacobian is the corrector's chord."""
         b = self.base
         t = min((t for t, p in self._cache.items() if p is not None), key=lambda t: abs(t - s))
         p = self._cache[t]
         d = float(b.tau @ p.tau)
         if t == 0.0 or d < 0.5:  # the tangent there is not across the hyperplanes: the base's predictor
-            return b.X + s * b.tau
-        return p.X + ((s - t) / d) * p.tau
+            return b.X + s * b.tau, b
+        return p.X + ((s - t) / d) * p.tau, p
 
     def locate_point(self, f, s_b: float, f_a: float, f_b: float, xtol: float):
         """Root of f(PointData) in (0, s_b) and the solution there: (s, PointData or None, located).

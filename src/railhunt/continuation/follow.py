@@ -97,6 +97,7 @@ class FollowSettings:
     join_tol: float = 1e-5
     stab_tol: float = 1e-9
     detect: tuple = DETECT_ALL
+    chord: bool = False
 
 
 def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSettings | None = None, *,
@@ -147,6 +148,13 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
         Stable iff every eigenvalue has Re < -stab_tol max(1, max|eig|).
     detect : iterable of str
         Which special points to detect and locate.
+    chord : bool
+        Correct with the Jacobian of the point the predictor starts from (``correct`` with ``JX0``: the
+        step's base point, or in an event's bracket the nearest point solved), refreshed only when an
+        iteration contracts poorly, instead of a new Jacobian at every iterate; the step then grows when the
+        correction needed at most two new Jacobians and shrinks at five (the Newton rule counts iterations,
+        three and six). Fewer Jacobians per point; the points differ within the corrector's tolerances, and
+        so does the sampling of the branch, which is not bit for bit the Newton corrector's.
     watch : object with ``note(str)`` and ``over() -> bool``, optional
         Told where the branch is at every step (:class:`railhunt.stagelog.Watch`); once ``over()``, the
         branch ends there (reason "budget").
@@ -165,6 +173,7 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
     ds, ds_min, ds_max, max_steps, tol, xtol = fs.ds, fs.ds_min, fs.ds_max, fs.max_steps, fs.tol, fs.xtol
     max_corr_iter, growth, max_turn, join_tol, stab_tol = (fs.max_corr_iter, fs.growth, fs.max_turn, fs.join_tol,
                                                            fs.stab_tol)
+    chord = bool(fs.chord)
     detect = set(fs.detect)
     unknown = detect - set(DETECT_ALL)
     if unknown:
@@ -217,7 +226,7 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
                 stop = "budget"
                 break
         X_pred = cur.X + ds * cur.tau
-        Xn, cinfo = correct(sc, X_pred, cur.tau, cur.X, ds, tol, xtol, max_corr_iter)
+        Xn, cinfo = correct(sc, X_pred, cur.tau, cur.X, ds, tol, xtol, max_corr_iter, cur.JX if chord else None)
         new = None
         leaves_domain = False
         if Xn is not None:
@@ -254,7 +263,7 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
             break
 
         # ---- the accepted step ends at s_end with point `end` (None: no new point)
-        chart = LocalChart(sc, cur, tol, xtol, max_corr_iter, stab_tol)
+        chart = LocalChart(sc, cur, tol, xtol, max_corr_iter, stab_tol, chord)
         s_end, end, end_reason = ds, new, None
         if leaves_domain:
             # A point counts as on the curve only if it passes the step acceptance test, so the
@@ -343,10 +352,12 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
         steps += 1
         far = max(far, float(np.linalg.norm(sc.diff(end.X, X0))))
         cur = end
-        it = cinfo["iterations"]
-        if it <= 3:
+        # Newton's work is its iterations, each with a Jacobian; the chord's is the Jacobians it evaluated, plus the
+        # base point's, which the chord reuses
+        work = cinfo["jacobians"] + 1 if chord else cinfo["iterations"]
+        if work <= 3:
             ds = min(ds * growth, ds_max)
-        elif it >= 6:
+        elif work >= 6:
             ds = max(ds / growth, ds_min)
 
     if closed:  # no ends on a loop

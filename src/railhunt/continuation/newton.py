@@ -135,22 +135,36 @@ def newton(problem: Problem, u0, lam: float, tol: float = 1e-10, max_iter: int =
     )
 
 
+#: the chord corrector keeps its Jacobian while the residual falls at least by this factor per iteration
+CHORD_CONTRACTION = 0.1
+
+
 def correct(sc: Scaled, X_pred: np.ndarray, tau: np.ndarray, X_base: np.ndarray, s: float,
-            tol: float, xtol: float, max_iter: int):
+            tol: float, xtol: float, max_iter: int, JX0: np.ndarray | None = None,
+            contraction: float = CHORD_CONTRACTION):
     """Pseudo-arclength corrector: Newton on the bordered system (Keller).
 
     Solves G(X) = 0 together with tau . (X - X_base) = s, starting from the
     predictor X_pred = X_base + s tau, all in scaled coordinates.
 
+    With ``JX0`` (the scaled Jacobian n x (n+1) at a solution near the predictor, e.g. the step's base point)
+    the iteration is a chord one: it solves with that matrix and refreshes it at the current iterate only when
+    an iteration reduced max|G| by less than ``contraction``. A Jacobian costs 2n + 2 residuals by central
+    differences (about five times one batched residual for n = 3), so a correction near the curve then costs
+    residuals only. Without it (the default), the Jacobian is evaluated at every iterate (Newton).
+
     Returns
     -------
-    (X, info) on success, (None, info) on failure; info holds ``iterations``,
+    (X, info) on success, (None, info) on failure; info holds ``iterations``, ``jacobians`` (evaluated),
     ``history``, ``reason`` and the last iterate ``X_last``.
     """
     X = X_pred.copy()
     hist: list[float] = []
     step = np.inf
     reason = f"no convergence in {max_iter} iterations"
+    chord = JX0 is not None
+    JX = JX0
+    n_jac = 0
     with np.errstate(all="ignore"):
         for it in range(max_iter + 1):
             try:
@@ -164,11 +178,14 @@ def correct(sc: Scaled, X_pred: np.ndarray, tau: np.ndarray, X_base: np.ndarray,
                 reason = "non-finite residual"
                 break
             if r <= tol and step <= xtol:
-                return X, dict(iterations=it, history=hist, residual=r, reason="converged", X_last=X)
+                return X, dict(iterations=it, jacobians=n_jac, history=hist, residual=r, reason="converged",
+                               X_last=X)
             if it == max_iter:
                 break
             try:
-                JX, _ = sc.J(X)
+                if not chord or (it >= 1 and r > contraction * hist[-2]):
+                    JX, _ = sc.J(X)
+                    n_jac += 1
                 M = np.vstack([JX, tau])
                 rhs = np.append(-g, s - tau @ (X - X_base))
                 try:
@@ -184,5 +201,5 @@ def correct(sc: Scaled, X_pred: np.ndarray, tau: np.ndarray, X_base: np.ndarray,
                 break
             X = X + dX
             step = float(np.max(np.abs(dX)))
-    return None, dict(iterations=len(hist) - 1, history=hist,
+    return None, dict(iterations=len(hist) - 1, jacobians=n_jac, history=hist,
                       residual=hist[-1] if hist else np.nan, reason=reason, X_last=X)
