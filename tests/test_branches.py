@@ -132,6 +132,23 @@ def test_seed_max_step_reaches_the_seeds_newton():
 
 
 @pytest.mark.slow
+def test_chord_corrector_reaches_the_continuation_and_finds_the_same_fold():
+    """branches.chord_corrector switches the continuation's corrector (FollowSettings.chord): on the Bautin
+    branch the same fold, v_nl and labels as with Newton, the branch sampled at other points. With tol 1e-8:
+    SETTINGS' 1e-9 is below this residual's rounding floor near the fold (max|G| stalls at 4e-9 there), which
+    the Newton run's points happen to miss and the chord run's bracket does not (the fold is then unlocated)."""
+    assert SETTINGS.follow_settings().chord is False
+    newton = replace(SETTINGS, tol=1e-8)
+    chord = replace(newton, chord_corrector=True)
+    assert chord.follow_settings().chord is True
+    rows_n, s_n = run_bautin(newton)
+    rows_c, s_c = run_bautin(chord)
+    assert s_c["v_nl_kmh"] == pytest.approx(s_n["v_nl_kmh"], abs=1e-9) and abs(s_c["v_nl_kmh"] + 0.25) < 1e-6
+    assert sorted(s_c["labels"]) == sorted(s_n["labels"])
+    assert [r["v_kmh"] for r in rows_c] != [r["v_kmh"] for r in rows_n]
+
+
+@pytest.mark.slow
 def test_a_fold_on_two_overlapping_pieces_of_one_branch_counts_once(monkeypatch):
     """Two pieces of one branch that cover the same stretch list its fold twice, the second marked as the first's
     duplicate; v_nl has one candidate there (the labels of branch II count each fold once)."""
