@@ -22,7 +22,24 @@ import sys
 from pathlib import Path
 from types import ModuleType
 
-_LOADED: dict[tuple[str, str], ModuleType] = {}
+#: bound modules of this process by (cache folder, template, module and names of rhs and jac): a second call
+#: neither reads the template nor hashes it (a template does not change while a process runs)
+_LOADED: dict[tuple, ModuleType] = {}
+
+
+def import_file(path: Path, name: str) -> ModuleType:
+    """The module in the file ``path`` under the name ``name`` (the one already in ``sys.modules``, if any)."""
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.spec_from_file_location(name, path)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    try:
+        spec.loader.exec_module(mod)
+    except BaseException:
+        del sys.modules[name]
+        raise
+    return mod
 
 
 def bind(template: Path, rhs, jac, cache_name: str, module_prefix: str) -> ModuleType:
@@ -35,11 +52,12 @@ def bind(template: Path, rhs, jac, cache_name: str, module_prefix: str) -> Modul
     if jac.py_func.__module__ != mod_name:
         raise ValueError(f"bind: rhs and jac must come from the same module, got {mod_name} and "
                          f"{jac.py_func.__module__}")
+    memo = (cache_name, str(template), mod_name, rhs.__name__, jac.__name__)
+    if memo in _LOADED:
+        return _LOADED[memo]
     text = Path(template).read_text()
     key = hashlib.sha256((mod_name + "\n" + rhs.__name__ + "\n" + jac.__name__ + "\n" + text).encode())
     key = key.hexdigest()[:16]
-    if (cache_name, key) in _LOADED:
-        return _LOADED[cache_name, key]
     if mod_name not in sys.modules:
         importlib.import_module(mod_name)
     header = f"import sys as _sys\n_src = _sys.modules[{mod_name!r}]\n"
@@ -54,12 +72,7 @@ def bind(template: Path, rhs, jac, cache_name: str, module_prefix: str) -> Modul
 
         d.mkdir(parents=True, exist_ok=True)
         atomic_write_text(path, src)
-    name = f"{module_prefix}_{key}"
-    spec = importlib.util.spec_from_file_location(name, path)
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[name] = mod
-    spec.loader.exec_module(mod)
-    _LOADED[cache_name, key] = mod
+    _LOADED[memo] = mod = import_file(path, f"{module_prefix}_{key}")
     return mod
 
 

@@ -11,10 +11,8 @@ model stage built.
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import shutil
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
@@ -24,6 +22,7 @@ import numpy as np
 from .. import __version__, paths
 from ..io import atomic_path, atomic_write_text, exclusive
 from . import codegen
+from .bound import import_file
 from .options import ModelOptions, as_options
 
 MODULE_FILE = "generated_model.py"
@@ -133,17 +132,6 @@ def install(creep: str, directory: Path | str, options: ModelOptions | dict | No
     return directory / MODULE_FILE
 
 
-def _import(path: Path, name: str) -> ModuleType:
-    if name in sys.modules:
-        return sys.modules[name]
-    spec = importlib.util.spec_from_file_location(name, path)
-    mod = importlib.util.module_from_spec(spec)
-    assert spec.loader is not None
-    spec.loader.exec_module(mod)
-    sys.modules[name] = mod
-    return mod
-
-
 def pipeline_model_dir(creep: str, results: Path | str, options: ModelOptions | dict | None = None) -> Path | None:
     """The model stage's output of any run under ``results`` (``<run>/model/<creep>/`` or a variant's
     ``<run>/variants/model/<key>/<creep>/``) with the current model hash of the variant ``options``, or None.
@@ -213,7 +201,7 @@ def _load_from(creep: str, directory: Path, options, say) -> CompiledModel:
             f"generated model in {directory} is stale (hash {manifest.get('model_hash')}, "
             f"creep {manifest.get('creep')}; the source gives {mh}, {creep}): rerun the 'model' stage"
         )
-    mod = _import(directory / manifest["module"], f"railhunt_generated_{creep}_{mh}")
+    mod = import_file(directory / manifest["module"], f"railhunt_generated_{creep}_{mh}")
     model = CompiledModel(creep=creep, model_hash=mh, module=mod, path=directory, options=options)
     if not _numba_cache_warm(directory, manifest["module"]):
         say(f"compiling the {creep}-creep model with numba (first use only; cached in {directory / '__pycache__'}) ...")

@@ -247,7 +247,6 @@ class VehicleSystems:
         self.flange_width = float(flange_width)
         self._cache: dict[float, ModalSystem] = {}
         self._db = None
-        self._kern = None
 
     def __call__(self, v_kmh: float) -> ModalSystem:
         key = round(float(v_kmh), 9)
@@ -260,10 +259,8 @@ class VehicleSystems:
         return s
 
     def kernels(self):
-        """The model's batch loops (:func:`model_kernels`), bound on first use."""
-        if self._kern is None:
-            self._kern = model_kernels(self.model)
-        return self._kern
+        """The model's batch loops (:func:`model_kernels`)."""
+        return model_kernels(self.model)
 
     def build(self, v_kmh: float) -> ModalSystem:
         md = self.modes(v_kmh)
