@@ -53,16 +53,22 @@ def _quiet_numpy():
 
 
 SMOKE_FIXTURES = ("smoke_dir", "smoke_linear_dir")
+STUDY_FIXTURE = "smoke_study"
 
 
 def _reads_smoke_run(item) -> bool:
     return any(f in getattr(item, "fixturenames", ()) for f in SMOKE_FIXTURES)
 
 
+def _reads_study(item) -> bool:
+    return STUDY_FIXTURE in getattr(item, "fixturenames", ())
+
+
 def pytest_collection_modifyitems(config, items):
-    """The tests that read the smoke run go last (stable order otherwise): the run is started in the
-    background when the session starts (``_smoke_run``), and the other tests use the second core meanwhile."""
-    items.sort(key=_reads_smoke_run)
+    """The tests that read the background runs go last (stable order otherwise): the smoke run and the study
+    are started when the session starts (``_smoke_run``, ``_study_run``), and the other tests use the second
+    core meanwhile."""
+    items.sort(key=lambda item: (_reads_smoke_run(item) or _reads_study(item)))
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -77,6 +83,27 @@ def _smoke_run(request, tmp_path_factory):
     run = Background(tmp_path_factory.mktemp("smoke"))
     yield run
     run.stop()
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _study_run(request, tmp_path_factory):
+    """The smoke study (tests/slurm_cluster.py: through SLURM where a one-node cluster can start), started at the
+    session's first test if the test that reads it is selected; None otherwise."""
+    if not any(map(_reads_study, request.session.items)):
+        yield None
+        return
+    from .slurm_cluster import StudyRun
+
+    scratch = tmp_path_factory.mktemp("study")
+    run = StudyRun(scratch / "workdir", scratch / "slurm")
+    yield run
+    run.stop()
+
+
+@pytest.fixture(scope="session")
+def smoke_study(_study_run):
+    """(workdir, number of SLURM jobs or None where it ran locally) of the finished smoke study."""
+    return _study_run.wait()
 
 
 @pytest.fixture(scope="session")

@@ -134,3 +134,54 @@ def _wait_gone(pidfile: Path, timeout_s: float = 20.0, signal: int | None = None
         time.sleep(0.2)
     with contextlib.suppress(ProcessLookupError):
         os.kill(pid, 9)
+
+
+#: what a cluster without accounting needs (profiles/slurm/profile.yaml): job status from squeue (sacct sees
+#: no job end there and the run would wait forever) and no account; then short status intervals for the test
+SLURM_NO_ACCOUNTING = ["--slurm-status-command", "squeue", "--slurm-no-account"]
+SLURM_FAST_STATUS = ["--slurm-init-seconds-before-status-checks", "1", "--seconds-between-status-checks", "2"]
+
+
+class StudyRun:
+    """The smoke study (target ``study``) started now in ``workdir``: through the SLURM profile on the one-node
+    cluster (its files in ``scratch``) where this machine can start one, else locally, unless
+    ``RAILHUNT_REQUIRE_SLURM`` is set (then :meth:`wait` fails).
+
+    Through SLURM it mostly waits: each of its three rounds of jobs (model, grid points, gather) takes about
+    12 s for 2-6 s of work, because the executor plugin lengthens its status interval by 10 s after every
+    check that finds no job finished. So the test session starts it with the smoke run and reads it last.
+    """
+
+    def __init__(self, workdir: Path, scratch: Path):
+        from .workflow_utils import Background
+
+        self.why = unavailable()
+        self.run = None
+        self.error = None  # why the cluster or the run did not start: the study's test fails, not the session
+        try:
+            if self.why is None:
+                from railhunt import paths
+
+                self.run = Background(workdir, "--profile", str(paths.REPO / "profiles" / "slurm"), "study",
+                                      *SLURM_NO_ACCOUNTING, *SLURM_FAST_STATUS, context=one_node_cluster(scratch))
+            elif os.environ.get("RAILHUNT_REQUIRE_SLURM"):
+                self.error = f"RAILHUNT_REQUIRE_SLURM is set but the test cluster cannot start: {self.why}"
+            else:
+                self.run = Background(workdir, "study")
+        except Exception as e:
+            self.error = f"the smoke study did not start: {e}"
+
+    def wait(self) -> tuple[Path, int | None]:
+        """The working directory and the number of SLURM jobs (None: run locally), once the study has ended."""
+        if self.error is not None:
+            raise AssertionError(self.error)
+        workdir = self.run.wait()
+        if self.why is not None:
+            return workdir, None
+        import re
+
+        return workdir, len(re.findall(r"has been submitted with SLURM jobid", self.run.output()))
+
+    def stop(self) -> None:
+        if self.run is not None:
+            self.run.stop()

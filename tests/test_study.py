@@ -4,15 +4,12 @@ where one can be started (tests/slurm_cluster.py), and the profile's resources c
 from __future__ import annotations
 
 import copy
-import os
-import re
 
 import pytest
 
 from railhunt import config, paths, study, tables
 from railhunt.params import ConfigError
 
-from . import slurm_cluster
 from .workflow_utils import scheduled_jobs, snakemake
 
 
@@ -53,34 +50,12 @@ def test_bad_study_configs(smoke_cfg, mutate, message):
         config.validate(bad)
 
 
-#: what a cluster without accounting needs (profiles/slurm/profile.yaml): job status from squeue (sacct sees
-#: no job end there and the run would wait forever) and no account; then short status intervals for the test
-SLURM_NO_ACCOUNTING = ["--slurm-status-command", "squeue", "--slurm-no-account"]
-SLURM_FAST_STATUS = ["--slurm-init-seconds-before-status-checks", "1", "--seconds-between-status-checks", "2"]
-
-
-def _run_study(workdir, scratch):
-    """The smoke study, through SLURM on a one-node cluster where this machine can start one (CI installs
-    slurm-wlm and munge and sets RAILHUNT_REQUIRE_SLURM), else locally; the number of SLURM jobs (None: local)."""
-    why = slurm_cluster.unavailable()
-    if why is None:
-        with slurm_cluster.one_node_cluster(scratch):
-            r = snakemake(workdir, "--profile", str(paths.REPO / "profiles" / "slurm"), "study",
-                          *SLURM_NO_ACCOUNTING, *SLURM_FAST_STATUS)
-        return len(re.findall(r"has been submitted with SLURM jobid", r.output))
-    if os.environ.get("RAILHUNT_REQUIRE_SLURM"):
-        pytest.fail(f"RAILHUNT_REQUIRE_SLURM is set but the test cluster cannot start: {why}")
-    snakemake(workdir, "study")
-    return None
-
-
 @pytest.mark.workflow
 @pytest.mark.slow
-def test_smoke_study_runs_a_2x2_grid(tmp_path):
-    # its own workdir, not the smoke run's: the study needs only the model (cached), so it runs beside the smoke
-    # run in the background instead of after it
-    workdir = tmp_path / "workdir"
-    n_slurm = _run_study(workdir, tmp_path / "slurm")
+def test_smoke_study_runs_a_2x2_grid(smoke_study):
+    # its own workdir, not the smoke run's: the study needs only the model, so it runs beside the smoke run in
+    # the background from the session's start (tests/conftest.py)
+    workdir, n_slurm = smoke_study
     assert n_slurm in (None, 6)  # through SLURM: the model, four grid points and the gather, each a SLURM job
     table = workdir / "results/smoke/study/I_linear/study.csv"
     rows = tables.read_csv(table).rows

@@ -39,16 +39,28 @@ def snakemake(workdir, *args, configfiles=(SMOKE,), check=True, timeout=1800, en
 
 
 class Background:
-    """A Snakemake run started now in its own process (output to ``<workdir>.log``), waited for later."""
+    """A Snakemake run started now in its own process (output to ``<workdir>.log``), waited for later.
 
-    def __init__(self, workdir, *args, configfiles=(SMOKE,)):
+    ``context``: a context manager the run needs (a test cluster), entered before the start and left when the
+    run has ended (:meth:`wait`, :meth:`stop`).
+    """
+
+    def __init__(self, workdir, *args, configfiles=(SMOKE,), context=None):
+        import contextlib
         from pathlib import Path
 
         self.workdir = Path(workdir)
         self.log = self.workdir.with_name(self.workdir.name + ".log")
-        with open(self.log, "w") as fh:
-            self.proc = subprocess.Popen(command(workdir, *args, configfiles=configfiles), stdout=fh,
-                                         stderr=subprocess.STDOUT, start_new_session=True)
+        self._context = contextlib.ExitStack()
+        if context is not None:
+            self._context.enter_context(context)
+        try:
+            with open(self.log, "w") as fh:
+                self.proc = subprocess.Popen(command(workdir, *args, configfiles=configfiles), stdout=fh,
+                                             stderr=subprocess.STDOUT, start_new_session=True)
+        except BaseException:
+            self._context.close()
+            raise
 
     def wait(self, timeout=1800):
         """The working directory once the run has finished; AssertionError with the log's tail if it failed."""
@@ -57,18 +69,24 @@ class Background:
         except subprocess.TimeoutExpired:
             self.stop()
             raise AssertionError(f"snakemake in {self.workdir} still running after {timeout} s") from None
+        self._context.close()
         if rc != 0:
             raise AssertionError(f"snakemake failed ({rc}):\n{self.log.read_text()[-4000:]}")
         return self.workdir
 
+    def output(self) -> str:
+        """What the run has printed so far (stdout and stderr)."""
+        return self.log.read_text()
+
     def stop(self):
-        """End the run (and the jobs it started) if it is still going."""
+        """End the run (and the jobs it started) if it is still going, then leave its context."""
         import os
         import signal
 
         if self.proc.poll() is None:
             os.killpg(self.proc.pid, signal.SIGTERM)
             self.proc.wait(timeout=60)
+        self._context.close()
 
 
 def scheduled_jobs(output: str) -> list[tuple[str, dict]]:
