@@ -6,7 +6,8 @@ Each side is exported once into a fresh directory (as in benchmarks/bench_pipeli
 working tree's files as they are) and runs ``python -m pytest -q`` there, with its own ``src`` on
 ``PYTHONPATH``, one BLAS thread (as ``make test``) and, for every run, an empty model cache and no
 ``__pycache__`` (numba's caches of the library's kernels live there), as on a fresh clone. The sides alternate,
-the revision first, for ``--rounds`` rounds, so that a machine whose speed drifts weighs on both alike.
+the revision first, for ``--rounds`` rounds, so that a machine whose speed drifts weighs on both alike. The
+copies are not git checkouts, so the one test that greps the tracked files skips on both sides.
 
 Per run: pytest's wall time, the CPU (user + system) of the session and its children (SLURM jobs, children of
 slurmd, are not in it), and from the timeline plugin (benchmarks/timeline_plugin.py): when the background smoke
