@@ -17,6 +17,7 @@ revision predates it, or the rule runs no railhunt stage) show ``-``.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import re
@@ -31,6 +32,24 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 CPU_LINE = re.compile(r"done in [0-9.]+ s \(process CPU ([0-9.]+) s\)")
+
+
+def check_revision(rev: str) -> None:
+    """Stop unless ``rev`` names a commit of this repository."""
+    subprocess.run(["git", "-C", str(REPO), "rev-parse", "--verify", f"{rev}^{{commit}}"], check=True,
+                   capture_output=True)
+
+
+@contextlib.contextmanager
+def bench_root(keep: Path | None, prefix: str):
+    """The directory a benchmark works in: ``keep`` (created, kept) or a temporary one, removed afterwards."""
+    root = keep or Path(tempfile.mkdtemp(prefix=prefix))
+    root.mkdir(parents=True, exist_ok=True)
+    try:
+        yield root
+    finally:
+        if not keep:
+            shutil.rmtree(root, ignore_errors=True)
 
 
 def export_revision(rev: str, dest: Path) -> None:
@@ -138,19 +157,13 @@ def main(argv=None) -> int:
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--keep", type=Path, help="run in this (new) directory and keep it")
     args = ap.parse_args(argv)
-    subprocess.run(["git", "-C", str(REPO), "rev-parse", "--verify", f"{args.rev}^{{commit}}"], check=True,
-                   capture_output=True)
-    root = args.keep or Path(tempfile.mkdtemp(prefix="bench_pipeline."))
-    root.mkdir(parents=True, exist_ok=True)
-    try:
+    check_revision(args.rev)
+    with bench_root(args.keep, "bench_pipeline.") as root:
         base = run_side("revision", lambda d: export_revision(args.rev, d), args, root)
         new = run_side("tree", export_tree, args, root)
         print(f"\n{args.rev} against the working tree, {' '.join(args.target)}"
               f"{' (smoke)' if args.smoke else ''}, {args.cores} cores:\n")
         print("\n".join(table(base, new)))
-    finally:
-        if not args.keep:
-            shutil.rmtree(root, ignore_errors=True)
     return 0
 
 

@@ -24,12 +24,11 @@ import shutil
 import statistics
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_pipeline import REPO, export_revision, export_tree  # noqa: E402
+from bench_pipeline import bench_root, check_revision, export_revision, export_tree  # noqa: E402
 
 
 def timeline(path: Path) -> dict:
@@ -96,11 +95,8 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     if args.rounds < 1:
         raise SystemExit(f"bench_tests: --rounds = {args.rounds}: must be at least 1")
-    subprocess.run(["git", "-C", str(REPO), "rev-parse", "--verify", f"{args.rev}^{{commit}}"], check=True,
-                   capture_output=True)
-    root = args.keep or Path(tempfile.mkdtemp(prefix="bench_tests."))
-    root.mkdir(parents=True, exist_ok=True)
-    try:
+    check_revision(args.rev)
+    with bench_root(args.keep, "bench_tests.") as root:
         sides = {"revision": root / "revision", "tree": root / "tree"}
         for d in sides.values():
             d.mkdir()
@@ -115,9 +111,6 @@ def main(argv=None) -> int:
         for name, rs in runs.items():
             print(f"\nlongest tests ({name}, last round): "
                   + "; ".join(f"{i} {w:.1f} s" for i, w in rs[-1]["longest"]))
-    finally:
-        if not args.keep:
-            shutil.rmtree(root, ignore_errors=True)
     return 0
 
 
