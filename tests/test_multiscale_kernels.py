@@ -92,3 +92,93 @@ def test_contact_geometry_is_numpys(rng):
         partial = [iv for iv in geo.intervals if iv[:2] != (0.0, 2 * np.pi)]  # full contact has no crossings
         got = [(iv[0], iv[1], cr[1]) for iv, cr in zip(partial, geo.crossings[::2])]
         assert got == _contact_numpy(s0, Y, 0.0091)
+
+
+def _bits_equal(a, b):
+    """Equal values and equal signs of zero."""
+    a, b = np.asarray(a), np.asarray(b)
+    return a.shape == b.shape and np.array_equal(a, b) and np.array_equal(np.signbit(a.view(float)),
+                                                                         np.signbit(b.view(float)))
+
+
+def _smoothed_slope_numpy(s, K, delta, width):
+    """g_w' of the smoothed dead band in numpy arithmetic (the reference of the kernel)."""
+    from scipy.special import ndtr
+
+    g1 = np.zeros_like(s)
+    for x in ((s - delta) / width, (-s - delta) / width):
+        near = x > -9.0
+        g1[near] += K * ndtr(x[near])
+    return g1
+
+
+def test_smoothed_slope_is_the_numpy_arithmetic(rng):
+    delta, width, K = 0.0091, 1.0e-4, 1.2e7
+    # both flanks, the clearance, deep contact and the 9-width cut-offs
+    s = np.concatenate([rng.uniform(-0.02, 0.02, 4000), delta + width * rng.uniform(-12, 12, 4000),
+                        -delta + width * np.array([-9.0, 9.0, -8.999999, 8.999999])]).reshape(4, -1)
+    assert _bits_equal(fourier.smoothed_slope(s, K, delta, width), _smoothed_slope_numpy(s, K, delta, width))
+    assert _bits_equal(fourier.smoothed_slope(s[0], K, delta, width), _smoothed_slope_numpy(s[0], K, delta, width))
+
+
+def test_the_normal_cdf_is_one_beyond_nine_standard_deviations():
+    # the slope kernel takes K Phi(x) = K there without calling ndtr
+    from scipy.special import ndtr
+
+    x = np.concatenate([np.linspace(9.0, 40.0, 2_000_001), np.geomspace(40.0, 1e308, 10_000), [np.inf]])
+    assert np.all(ndtr(x) == 1.0)
+
+
+def _window_transform_numpy(intervals, n):
+    parts = _window_weights_numpy(intervals, n)
+    ws = (np.array([iv[2] for iv in intervals])[:, None] * parts).sum(axis=0)
+    return parts.sum(axis=0), ws[n // 2 - 1 + np.fft.ifftshift(np.arange(n))]
+
+
+def test_window_transform_is_the_numpy_sum(rng):
+    for _ in range(500):
+        Y = complex(*rng.normal(size=2) * 0.01)
+        geo = fourier.contact(float(rng.normal() * 1e-3), Y, 0.0091)
+        if not geo.intervals:
+            continue
+        win = fourier.Window(geo, 64)
+        w, signed = _window_transform_numpy(geo.intervals, 64)
+        assert _bits_equal(win.w, w) and _bits_equal(win.signed, signed)
+
+
+@pytest.mark.parametrize("nf", [128, 1024])
+def test_deadband_jvps_are_the_signal_times_the_product_matrix(rng, nf):
+    n, B, P = 64, 6, 2
+    X, cphi, G1 = _complex(rng, B, P, n), _complex(rng, P), _complex(rng, 4, nf)
+    neg = (-np.arange(n)) % n
+    b_rows, g_rows = np.array([0, 2, 3, 5]), np.array([1, 0, 3, 2])
+    index = (np.arange(-(n - 1), n) % nf)[fourier.toeplitz_index(n)]
+    got = kernels.deadband_jvps(G1, g_rows, X, b_rows, cphi, neg)
+    for r, (b, g) in enumerate(zip(b_rows, g_rows)):
+        s = np.einsum("p,pn->n", cphi, X[b])
+        T = G1[g][index]
+        T[n // 2, :] = 0.0
+        assert _bits_equal(got[r], np.einsum("mk,k->m", T, s + np.conj(s[neg])))
+
+
+def test_the_broadcast_product_is_numpys_outer_row_by_row(rng):
+    # Expansion._jac_product forms np.outer(proj, v_b) for a batch of rows in one broadcast product
+    for R in (1, 3, 6, 24):
+        proj, V = _complex(rng, 2), _complex(rng, R, 64)
+        batch = proj[None, :, None] * V[:, None, :]
+        assert all(_bits_equal(batch[r], np.outer(proj, V[r])) for r in range(R))
+
+
+def test_deadband_forces_are_the_exact_force_row_by_row(rng):
+    n, delta, K = 64, 0.0091, 1.2e7
+    rows = []
+    while len(rows) < 200:
+        s0, Y = float(rng.normal() * 1e-3), complex(*rng.normal(size=2) * 0.01)
+        win = fourier.Window(fourier.contact(s0, Y, delta), n)
+        if not win.empty:
+            rows.append((s0, Y, win))
+    C = np.array([fourier.sinusoid_coefficients(s0, Y, n) for s0, Y, _ in rows])
+    got = kernels.deadband_forces(np.array([w.w for *_, w in rows]), np.array([w.signed for *_, w in rows]), C,
+                                  delta, K)
+    for g, (s0, Y, win) in zip(got, rows):
+        assert _bits_equal(g, fourier.dead_band_force(s0, Y, K, delta, n, win))

@@ -59,7 +59,7 @@ class DeadBandTerms:
     from which g_w'' is computed on first use: only the third order needs it).
     """
 
-    def __init__(self, db, s0: float, Y: complex, n: int, fine: int, G1=None, sf=None):
+    def __init__(self, db, s0: float, Y: complex, n: int, fine: int, G1=None, sf=None, G1s=None, g_row=-1):
         self.db, self.s0, self.Y, self.n = db, s0, Y, n
         self.smooth = db.width > 0
         self.m = fourier.harmonics(n)
@@ -69,6 +69,7 @@ class DeadBandTerms:
         if self.smooth:
             self.active_d = G1 is not None
             self._G1, self._sf, self._g2 = G1, sf, None
+            self._G1s, self._g_row = G1s, g_row  # the stack G1 is a row of (one per dead band and batch)
             self.nf = len(sf) if sf is not None else fine
         else:
             self.active_d = self.active
@@ -166,11 +167,12 @@ def _fine_grid(nf: int, n: int) -> tuple[np.ndarray, np.ndarray]:
 def smoothed_terms(db, s0: float, Ys: np.ndarray, n: int, fine: int):
     """Regularised derivative terms of one dead band for several order-0 amplitudes Ys (M,).
 
-    Returns, per amplitude, (G1, sf) with G1 the Fourier coefficients of g_w'(s(theta)) and
-    sf = s(theta) on the fine grid (for g_w''), or (None, None) where s stays more than 8 widths
-    inside the clearance (the terms vanish to rounding there).
+    Returns, per amplitude, (G1, sf, G1s, row) with G1 the Fourier coefficients of g_w'(s(theta)) and
+    sf = s(theta) on the fine grid (for g_w''), G1 being row ``row`` of the amplitudes' stack G1s, or
+    (None, None, None, -1) where s stays more than 8 widths inside the clearance (the terms vanish to rounding
+    there).
     """
-    out = [(None, None)] * len(Ys)
+    out = [(None, None, None, -1)] * len(Ys)
     near = np.flatnonzero(abs(s0) + np.abs(Ys) > db.delta - 8.0 * db.width)
     if near.size == 0:
         return out
@@ -184,7 +186,7 @@ def smoothed_terms(db, s0: float, Ys: np.ndarray, n: int, fine: int):
     sf = s0 + np.real(Ys[near, None] * E[None, :])
     G1 = fourier.coefficients(fourier.smoothed_slope(sf, db.K, db.delta, db.width))
     for j, i in enumerate(near):
-        out[i] = (G1[j], sf[j])
+        out[i] = (G1[j], sf[j], G1, j)
     return out
 
 
@@ -254,11 +256,36 @@ class Expansion:
         B = xi.shape[0]
         g = self.sys.jvp(x0, self._physical(xi)).reshape(B, self.n, -1).transpose(0, 2, 1) + self._lamk * xi
         out = fourier.coefficients(g)
-        for b in range(B):
-            for proj, cphi, t in zip(self.sys._db_proj, self.sys._db_phi, dbt[b]):
-                if t.active_d:
+        for d, (proj, cphi) in enumerate(zip(self.sys._db_proj, self.sys._db_phi)):
+            ts = [(b, dbt[b][d]) for b in range(B) if dbt[b][d].active_d]
+            if not ts:
+                continue
+            if ts[0][1].smooth:  # the batch's rows in one call; each out[b] still gets its dead bands in order
+                bs = np.array([b for b, _ in ts])
+                v = kernels.deadband_jvps(ts[0][1]._G1s, np.array([t._g_row for _, t in ts]), X, bs, cphi, self._neg)
+                out[bs] += proj[None, :, None] * v[:, None, :]  # np.outer(proj, v_b) for each b
+            else:
+                for b, t in ts:
                     out[b] += np.outer(proj, t.jvp(self._signal(cphi, X[b])))
         return out
+
+    def _add_deadband_forces(self, term: np.ndarray, dbt) -> None:
+        """Add each dead band's exact part of F^(1), chi^T b g(s(theta)) (:meth:`DeadBandTerms.force`), to
+        ``term`` (B, P, N): one compiled call per dead band for the batch members in contact; each term[b] gets
+        its dead bands in order, as one by one."""
+        for d, proj in enumerate(self.sys._db_proj):
+            ts = [(b, dbt[b][d]) for b in range(len(dbt)) if dbt[b][d].active]
+            if not ts:
+                continue
+            C = np.zeros((len(ts), self.n), dtype=complex)  # fourier.sinusoid_coefficients of each s(theta)
+            C[:, 0] = [t.s0 for _, t in ts]
+            C[:, 1] = [t.Y / 2 for _, t in ts]
+            C[:, -1] = [np.conj(t.Y) / 2 for _, t in ts]
+            db = ts[0][1].db
+            f = kernels.deadband_forces(np.array([t.win.w for _, t in ts]), np.array([t.win.signed for _, t in ts]),
+                                        C, float(db.delta), float(db.K))
+            bs = np.array([b for b, _ in ts])
+            term[bs] += proj[None, :, None] * f[:, None, :]  # np.outer(proj, f_b) for each b
 
     def _second(self, x0: np.ndarray, X1: np.ndarray, x1: np.ndarray, dbt, fx0=None) -> np.ndarray:
         """Fourier coefficients of D^2 F(xi^(0))[xi^(1), xi^(1)] (without the 1/2), (B, P, N); ``fx0``: f_s(x0)."""
@@ -325,10 +352,7 @@ class Expansion:
                     fx0 = np.asarray(sysm.f_smooth(x0))
                     g = sysm.forcing_smooth(x0, fx0).reshape(B, n, P).transpose(0, 2, 1) + self._lamk * xi0
                     term = fourier.coefficients(g)
-                    for b in range(B):
-                        for proj, t in zip(sysm._db_proj, contacts[b]):
-                            if t.active:
-                                term[b] += np.outer(proj, t.force())
+                    self._add_deadband_forces(term, contacts)
                 elif dorder == 1:  # D F[xi^(j)] (Eqs. 19b, 19c)
                     j = js[0]
                     term = self._jac_product(x0, X[j], xi[j], contacts)
@@ -366,7 +390,7 @@ class Expansion:
         for d, db in enumerate(sysm.deadbands):
             s0 = args[0][d][0]
             sm = smoothed_terms(db, s0, np.array([args[b][d][1] for b in range(B)]), n, self.fine) if db.width > 0 \
-                else [(None, None)] * B
+                else [()] * B
             for b in range(B):
                 out[b][d] = DeadBandTerms(db, s0, args[b][d][1], n, self.fine, *sm[b])
         return out

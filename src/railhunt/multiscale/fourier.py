@@ -23,7 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .kernels import toeplitz_apply, window_weights
+from . import kernels
+from .kernels import toeplitz_apply, window_transform
 
 TWO_PI = 2.0 * np.pi
 
@@ -131,24 +132,6 @@ def contact(s0: float, Y: complex, delta: float) -> Contact:
     return Contact(tuple(intervals), tuple(crossings))
 
 
-_SHIFT: dict = {}
-
-
-def _ifftshift_index(n: int) -> np.ndarray:
-    """The ifftshift permutation of N points (cached)."""
-    k = _SHIFT.get(n)
-    if k is None:
-        k = _SHIFT[n] = np.fft.ifftshift(np.arange(n))
-    return k
-
-
-def _window_weights(intervals, n: int) -> np.ndarray:
-    """w(d) = (1/2 pi) int_I e^{-i d theta} d theta for d = -(N-1)..N-1 (natural order), one row per interval."""
-    st = np.array([float(iv[0]) for iv in intervals])
-    en = np.array([float(iv[1]) for iv in intervals])
-    return window_weights(st, en, n)
-
-
 class Window:
     """The contact window 1_I(theta) of a dead band on an N-point harmonic set (transform cached)."""
 
@@ -157,11 +140,11 @@ class Window:
         self.empty = not geo.intervals
         self._T = None
         if not self.empty:
-            # per-interval transforms: their sum is the window, their signed sum serves the offsets
-            parts = _window_weights(geo.intervals, n)
-            self.w = parts.sum(axis=0)
-            ws = (np.array([iv[2] for iv in geo.intervals])[:, None] * parts).sum(axis=0)
-            self.signed = ws[n // 2 - 1 + _ifftshift_index(n)]  # d = m = -N/2 .. N/2-1, FFT order
+            # the sum of the per-interval transforms is the window; their signed sum (FFT order) serves the offsets
+            ivs = geo.intervals
+            self.w, self.signed = window_transform(np.array([float(iv[0]) for iv in ivs]),
+                                                   np.array([float(iv[1]) for iv in ivs]),
+                                                   np.array([iv[2] for iv in ivs], dtype=np.int64), n)
 
     @property
     def T(self) -> np.ndarray:
@@ -254,13 +237,9 @@ def _near_flanks(s: np.ndarray, delta: float, width: float):
 
 
 def smoothed_slope(s: np.ndarray, K: float, delta: float, width: float) -> np.ndarray:
-    """g_w' of :func:`smoothed_dead_band` alone (the same arithmetic, without g_w and g_w'')."""
-    from scipy.special import ndtr
-
-    g1 = np.zeros_like(s)
-    for x, _, near in _near_flanks(s, delta, width):
-        g1[near] += K * ndtr(x[near])
-    return g1
+    """g_w' of :func:`smoothed_dead_band` alone (the same arithmetic, without g_w and g_w''; one compiled pass)."""
+    s = np.asarray(s, dtype=float)
+    return kernels.smoothed_slope(np.atleast_2d(s), float(K), float(delta), float(width)).reshape(s.shape)
 
 
 def smoothed_curvature(s: np.ndarray, K: float, delta: float, width: float) -> np.ndarray:

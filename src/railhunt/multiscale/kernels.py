@@ -10,8 +10,16 @@ products sequentially, without fused multiply-adds), so the results are bit-iden
 
 from __future__ import annotations
 
+import llvmlite.binding as _llvm
 import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.extending import get_cython_function_address
+
+# scipy's own ndtr (the function behind ``scipy.special.ndtr``), called by symbol name so that the kernels
+# that use it stay cacheable on disk (a ctypes pointer would be a per-process constant)
+_llvm.add_symbol("railhunt_scipy_ndtr", get_cython_function_address("scipy.special.cython_special",
+                                                                    "__pyx_fuse_1ndtr"))
+_ndtr = types.ExternalFunction("railhunt_scipy_ndtr", types.float64(types.float64))
 
 
 @njit(cache=True)
@@ -71,27 +79,148 @@ def toeplitz_apply(g, index, c, zero_row):
 
 
 @njit(cache=True)
+def deadband_jvps(G1, g_rows, X, b_rows, cphi, neg):
+    """g'(s) y for one smoothed dead band at several batch members: row r is
+    ``toeplitz_apply(G1[g_rows[r]], (d % nf)[toeplitz_index(N)], y, N/2)`` with the harmonics of c . x,
+    ``y = s + conj(s[neg])``, ``s = einsum("p,pn->n", cphi, X[b_rows[r]])`` (``Expansion._signal``), each in the
+    arithmetic of the call it replaces. G1 (R', nf) coefficients of g_w' on the fine grid, X (B, P, N)."""
+    R = g_rows.size
+    P, n = X.shape[1], X.shape[2]
+    nf = G1.shape[1]
+    h = np.empty(n, dtype=np.int64)  # harmonic of each FFT bin
+    for j in range(n):
+        h[j] = j if j < n // 2 else j - n
+    out = np.empty((R, n), dtype=np.complex128)
+    s = np.empty(n, dtype=np.complex128)
+    y = np.empty(n, dtype=np.complex128)
+    for r in range(R):
+        b, gr = b_rows[r], g_rows[r]
+        for j in range(n):
+            re = 0.0
+            im = 0.0
+            for p in range(P):
+                a, x = cphi[p], X[b, p, j]
+                re += a.real * x.real - a.imag * x.imag
+                im += a.real * x.imag + a.imag * x.real
+            s[j] = complex(re, im)
+        for j in range(n):
+            z = s[neg[j]]
+            y[j] = s[j] + complex(z.real, -z.imag)
+        for m in range(n):
+            if m == n // 2:
+                out[r, m] = 0.0
+                continue
+            re = 0.0
+            im = 0.0
+            for k in range(n):
+                t = G1[gr, (h[m] - h[k]) % nf]
+                x = y[k]
+                re += t.real * x.real - t.imag * x.imag
+                im += t.real * x.imag + t.imag * x.real
+            out[r, m] = complex(re, im)
+    return out
+
+
+@njit(cache=True)
+def deadband_forces(W, signed, C, delta, K):
+    """``fourier.dead_band_force`` for rows of windows: row r is K (T_r C_r - delta signed_r) with the Nyquist bin
+    zeroed, T_r C_r = ``toeplitz_apply(W[r], toeplitz_index(N), C[r], N/2)``; the products with the real delta
+    and K are numpy's complex products with (delta + 0j) and (K + 0j), signed zeros included."""
+    R, n = C.shape
+    h = np.empty(n, dtype=np.int64)
+    for j in range(n):
+        h[j] = j if j < n // 2 else j - n
+    out = np.empty((R, n), dtype=np.complex128)
+    for r in range(R):
+        for m in range(n):
+            if m == n // 2:
+                o = 0.0 + 0.0j
+            else:
+                re = 0.0
+                im = 0.0
+                for k in range(n):
+                    t = W[r, h[m] - h[k] + n - 1]
+                    x = C[r, k]
+                    re += t.real * x.real - t.imag * x.imag
+                    im += t.real * x.imag + t.imag * x.real
+                z = signed[r, m]
+                o = complex(re - (delta * z.real - 0.0 * z.imag), im - (delta * z.imag + 0.0 * z.real))
+            out[r, m] = complex(K * o.real - 0.0 * o.imag, K * o.imag + 0.0 * o.real)
+    return out
+
+
+@njit(cache=True)
+def smoothed_slope(s, K, delta, width):
+    """``fourier.smoothed_slope``'s numpy arithmetic in one pass: g_w'(s) = K [Phi(x+) + Phi(x-)],
+    x+ = (s - delta)/width, x- = (-s - delta)/width, each flank only where x > -9 (else exactly 0), for s (M, L).
+
+    Phi(x) is exactly 1.0 in double precision for x >= 8.3 (scipy's ndtr: 1 - erfc(x/sqrt 2)/2 rounds to 1), so
+    beyond 9 widths in contact the product K Phi(x) is K itself and the call is skipped (about half the points
+    of a cycle in flange contact); tests/test_multiscale_kernels.py checks Phi = 1 there.
+    """
+    M, L = s.shape
+    out = np.empty((M, L))
+    for i in range(M):
+        for j in range(L):
+            g = 0.0
+            for x in ((s[i, j] - delta) / width, (-s[i, j] - delta) / width):
+                if x >= 9.0:
+                    g += K
+                elif x > -9.0:
+                    g += K * _ndtr(x)
+            out[i, j] = g
+    return out
+
+
+@njit(cache=True)
+def window_transform(st, en, sign, n):
+    """The contact window's transform w (natural order, d = -(N-1)..N-1) and its signed part in FFT order
+    (``fourier.Window``): ``parts.sum(axis=0)`` and ``(sign[:, None] * parts).sum(axis=0)[N/2 - 1 + ifftshift]``
+    of the per-interval ``window_weights``, summed interval by interval as numpy's reduction does; the product
+    with the sign is numpy's complex product with (sign + 0j), signed zeros included."""
+    parts = window_weights(st, en, n)
+    K, L = parts.shape
+    w = parts[0].copy()
+    ws = np.empty(L, dtype=np.complex128)
+    for k in range(K):
+        sg = float(sign[k])
+        for j in range(L):
+            z = parts[k, j]
+            t = complex(sg * z.real - 0.0 * z.imag, sg * z.imag + 0.0 * z.real)
+            if k == 0:
+                ws[j] = t
+            else:
+                w[j] += z
+                ws[j] += t
+    signed = np.empty(n, dtype=np.complex128)
+    for j in range(n):  # ifftshift: FFT index j holds d = j for j < N/2, d = j - N otherwise
+        d = j if j < n // 2 else j - n
+        signed[j] = ws[n - 1 + d]
+    return w, signed
+
+
+@njit(cache=True)
 def window_weights(st, en, n):
-    """``fourier._window_weights`` without its complex temporaries: w(d) = (e^{-i d en} - e^{-i d st}) / (-i d 2 pi).
+    """The contact window's transform per interval, without numpy's complex temporaries:
+    w(d) = (e^{-i d en} - e^{-i d st}) / (-i d 2 pi).
 
     numpy evaluates e^{z} of the purely imaginary z = -i d en as (cos, sin) of d en (glibc cexp at a zero real
     part), and the quotient by the purely imaginary -i 2 pi d as the product with 1 / (-2 pi d) (its complex
-    division, |imag| > |real| branch); this is that arithmetic, term by term.
+    division, |imag| > |real| branch); this is that arithmetic, term by term. Each w(-d) is conj(w(d)) bit for
+    bit (the arguments are negated exactly, glibc's sin is odd and cos even to the last bit, the quotient's sign
+    flips exactly), so only d > 0 is evaluated: half the sines and cosines.
     """
     L = 2 * n - 1
     out = np.empty((st.size, L), dtype=np.complex128)
     two_pi = 2.0 * np.pi
     for i in range(st.size):
-        for j in range(L):
-            d = j - (n - 1)
-            if d == 0:
-                out[i, j] = (en[i] - st[i]) / two_pi
-                continue
+        out[i, n - 1] = (en[i] - st[i]) / two_pi
+        for d in range(1, n):
             md = -float(d)
             ye, ys = md * en[i], md * st[i]
             re = np.cos(ye) - np.cos(ys)
             im = np.sin(ye) - np.sin(ys)
             scl = 1.0 / (md * two_pi)
-            out[i, j] = complex(im * scl, -re * scl)
+            out[i, n - 1 + d] = complex(im * scl, -re * scl)
+            out[i, n - 1 - d] = complex(im * scl, re * scl)
     return out
-
