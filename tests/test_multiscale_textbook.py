@@ -271,3 +271,18 @@ def test_second_difference_is_exact_for_a_quintic_and_small_against_rounding():
     h = 1e-2 * max(np.abs(X).max(), np.abs(Y).max()) / np.abs(Y).max()
     three = ((f(X + h * Y) - 2 * f(X) + f(X - h * Y)) / h**2) @ chi
     assert np.abs(three - want).max() > 1e-6 * scale  # the O(h^2) truncation the stencil removes
+
+
+def test_a_modal_system_refuses_modes_that_are_not_conjugate_pairs():
+    # two pairs; the second pair's partner (mode 3) is off by 1e-6 in one entry, then in its eigenvalue
+    phi = np.array([[1.0, 0.0], [-1j, 0.0], [0.0, 1.0], [0.0, 2j]])
+    chi = np.linalg.inv(np.c_[phi[:, 0], phi[:, 0].conj(), phi[:, 1], phi[:, 1].conj()]).T
+    lam = np.array([1j, -1j, -0.1 + 3j, -0.1 - 3j])
+    P = np.c_[phi[:, 0], phi[:, 0].conj(), phi[:, 1], phi[:, 1].conj()]
+    ModalSystem(lam, P, chi, 1.0, lambda X: 0 * X)
+    bad = P.copy()
+    bad[3, 3] += 1e-6
+    with pytest.raises(ValueError, match="mode 3 is not the conjugate of mode 2"):
+        ModalSystem(lam, bad, chi, 1.0, lambda X: 0 * X)
+    with pytest.raises(ValueError, match="mode 3 is not the conjugate of mode 2"):
+        ModalSystem(lam + np.array([0, 0, 0, 1e-6]), P, chi, 1.0, lambda X: 0 * X)

@@ -104,11 +104,13 @@ class ModalSystem:
         if n2 % 2 or self.phi.shape[1] != n2 or self.chi.shape != self.phi.shape:
             raise ValueError(f"modal system: lam {self.lam.shape}, phi {self.phi.shape}, chi {self.chi.shape} "
                              "inconsistent")
-        for j in range(0, n2, 2):
-            if abs(self.lam[j + 1] - np.conj(self.lam[j])) > 1e-9 * abs(self.lam[j]) or np.abs(
-                self.phi[:, j + 1] - np.conj(self.phi[:, j])
-            ).max() > 1e-9 * np.abs(self.phi[:, j]).max():
-                raise ValueError(f"modal system: mode {j + 1} is not the conjugate of mode {j}")
+        # all pairs at once: a system is built at every new speed of a continuation
+        lam_off = np.abs(self.lam[1::2] - np.conj(self.lam[0::2])) > 1e-9 * np.abs(self.lam[0::2])
+        phi_off = np.abs(self.phi[:, 1::2] - np.conj(self.phi[:, 0::2])).max(axis=0) > 1e-9 * np.abs(
+            self.phi[:, 0::2]).max(axis=0)
+        if np.any(lam_off | phi_off):
+            j = 2 * int(np.flatnonzero(lam_off | phi_off)[0])
+            raise ValueError(f"modal system: mode {j + 1} is not the conjugate of mode {j}")
         r = np.abs(self.chi.T @ self.phi - np.eye(n2)).max()
         if r > 1e-6:
             raise ValueError(f"modal system: chi^T phi deviates from I by {r:.2e} (Eq. 7)")

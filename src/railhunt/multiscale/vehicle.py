@@ -247,6 +247,7 @@ class VehicleSystems:
         self.flange_width = float(flange_width)
         self._cache: dict[float, ModalSystem] = {}
         self._db = None
+        self._kernels = None
 
     def __call__(self, v_kmh: float) -> ModalSystem:
         key = round(float(v_kmh), 9)
@@ -259,8 +260,11 @@ class VehicleSystems:
         return s
 
     def kernels(self):
-        """The model's batch loops (:func:`model_kernels`)."""
-        return model_kernels(self.model)
+        """The model's batch loops (:func:`model_kernels`; looked up once: the lookup hashes paths, and a branch
+        job builds a system at every new speed)."""
+        if self._kernels is None:
+            self._kernels = model_kernels(self.model)
+        return self._kernels
 
     def build(self, v_kmh: float) -> ModalSystem:
         md = self.modes(v_kmh)
