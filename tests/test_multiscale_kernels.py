@@ -182,3 +182,15 @@ def test_deadband_forces_are_the_exact_force_row_by_row(rng):
                                   delta, K)
     for g, (s0, Y, win) in zip(got, rows):
         assert _bits_equal(g, fourier.dead_band_force(s0, Y, K, delta, n, win))
+
+
+def test_signals_are_the_expansions_signal(rng):
+    from railhunt.multiscale.expansion import Expansion
+
+    n, B, P = 64, 6, 2
+    X, cphi = _complex(rng, B, P, n), _complex(rng, P)
+    ex = Expansion.__new__(Expansion)  # _signal needs only the index of -k
+    ex._neg = (-np.arange(n)) % n
+    rows = np.array([5, 0, 3])
+    got = kernels.signals(X, rows, cphi, ex._neg)
+    assert all(_bits_equal(got[r], ex._signal(cphi, X[b])) for r, b in enumerate(rows))

@@ -130,20 +130,20 @@ class DeadBandTerms:
         return fourier.crossing_sum(self.db.K * sign * y**2, cr, self.n)
 
 
-def _smoothed_seconds(items) -> np.ndarray:
-    """:meth:`DeadBandTerms.second` of smoothed dead bands on one fine grid, items (b, terms, c), in one transform
-    each way."""
-    t0 = items[0][1]
+def _smoothed_seconds(ts, C: np.ndarray) -> np.ndarray:
+    """:meth:`DeadBandTerms.second` of smoothed dead bands ``ts`` on one fine grid for the signals C (rows), in
+    one transform each way."""
+    t0 = ts[0]
     nf, n, m = t0.nf, t0.n, t0.m
-    cf = np.zeros((len(items), nf), dtype=complex)
-    cf[:, m % nf] = np.array([c for _, _, c in items])
+    cf = np.zeros((len(ts), nf), dtype=complex)
+    cf[:, m % nf] = C
     y = np.real(fourier.synthesize(cf))
-    todo = [t for _, t, _ in items if t._g2 is None]
+    todo = [t for t in ts if t._g2 is None]
     if todo:  # g_w'' of the stack in one pass (elementwise: the same values as one by one)
         db = t0.db
         for t, g in zip(todo, fourier.smoothed_curvature(np.array([t._sf for t in todo]), db.K, db.delta, db.width)):
             t._g2 = g
-    g2 = np.array([t.g2 for _, t, _ in items])
+    g2 = np.array([t.g2 for t in ts])
     out = fourier.coefficients(g2 * y ** 2)[:, m % nf]
     out[:, n // 2] = 0.0
     return out
@@ -292,30 +292,23 @@ class Expansion:
         B = X1.shape[0]
         d2 = self.sys.second_difference(x0, x1, fx0)
         out = fourier.coefficients(d2.reshape(B, self.n, -1).transpose(0, 2, 1))
-        sec = self._deadband_seconds(X1, dbt)
-        for b in range(B):
-            for d, proj in enumerate(self.sys._db_proj):
-                if (b, d) in sec:
-                    out[b] += np.outer(proj, sec[b, d])
+        for d, bs, v in self._deadband_seconds(X1, dbt):  # each out[b] gets its dead bands in order
+            out[bs] += self.sys._db_proj[d][None, :, None] * v[:, None, :]  # np.outer(proj, v_b) for each b
         return out
 
-    def _deadband_seconds(self, X1: np.ndarray, dbt) -> dict:
-        """{(b, d): coefficients of g_d''(s) y_d^2} for the active dead bands of the batch; the smoothed ones of
-        a dead band share its fine grid and are transformed together (the same transforms row by row)."""
-        out = {}
+    def _deadband_seconds(self, X1: np.ndarray, dbt) -> list:
+        """[(d, bs, V)]: rows V[r] of the coefficients of g_d''(s) y_d^2 for the batch members bs in contact with
+        dead band d; the smoothed ones share its fine grid and are transformed together (row by row the same
+        transforms)."""
+        out = []
         for d, cphi in enumerate(self.sys._db_phi):
-            smooth = []
-            for b in range(X1.shape[0]):
-                t = dbt[b][d]
-                if t.active_d:
-                    c = self._signal(cphi, X1[b])
-                    if t.smooth:
-                        smooth.append((b, t, c))
-                    else:
-                        out[b, d] = t.second(c)
-            if smooth:
-                for (b, _, _), v in zip(smooth, _smoothed_seconds(smooth)):
-                    out[b, d] = v
+            ts = [dbt[b][d] for b in range(X1.shape[0]) if dbt[b][d].active_d]
+            if not ts:
+                continue
+            bs = np.array([b for b in range(X1.shape[0]) if dbt[b][d].active_d])
+            C = kernels.signals(X1, bs, cphi, self._neg)
+            out.append((d, bs, _smoothed_seconds(ts, C) if ts[0].smooth else np.array([t.second(c) for t, c in
+                                                                                         zip(ts, C)])))
         return out
 
     def _harmonic(self, n: int, store: dict) -> np.ndarray:

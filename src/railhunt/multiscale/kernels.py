@@ -79,13 +79,42 @@ def toeplitz_apply(g, index, c, zero_row):
 
 
 @njit(cache=True)
+def _signal_into(X, b, cphi, neg, s, y):
+    """y = harmonics of c . x for batch member b: ``s = einsum("p,pn->n", cphi, X[b])``, y = s + conj(s[neg])
+    (``Expansion._signal``); s is scratch."""
+    P, n = X.shape[1], X.shape[2]
+    for j in range(n):
+        re = 0.0
+        im = 0.0
+        for p in range(P):
+            a, x = cphi[p], X[b, p, j]
+            re += a.real * x.real - a.imag * x.imag
+            im += a.real * x.imag + a.imag * x.real
+        s[j] = complex(re, im)
+    for j in range(n):
+        z = s[neg[j]]
+        y[j] = s[j] + complex(z.real, -z.imag)
+
+
+@njit(cache=True)
+def signals(X, b_rows, cphi, neg):
+    """``Expansion._signal(cphi, X[b])`` for each b of b_rows: (R, N)."""
+    n = X.shape[2]
+    out = np.empty((b_rows.size, n), dtype=np.complex128)
+    s = np.empty(n, dtype=np.complex128)
+    for r in range(b_rows.size):
+        _signal_into(X, b_rows[r], cphi, neg, s, out[r])
+    return out
+
+
+@njit(cache=True)
 def deadband_jvps(G1, g_rows, X, b_rows, cphi, neg):
     """g'(s) y for one smoothed dead band at several batch members: row r is
-    ``toeplitz_apply(G1[g_rows[r]], (d % nf)[toeplitz_index(N)], y, N/2)`` with the harmonics of c . x,
-    ``y = s + conj(s[neg])``, ``s = einsum("p,pn->n", cphi, X[b_rows[r]])`` (``Expansion._signal``), each in the
-    arithmetic of the call it replaces. G1 (R', nf) coefficients of g_w' on the fine grid, X (B, P, N)."""
+    ``toeplitz_apply(G1[g_rows[r]], (d % nf)[toeplitz_index(N)], y, N/2)`` with y the harmonics of c . x
+    at X[b_rows[r]] (:func:`signals`), each in the arithmetic of the call it replaces. G1 (R', nf) coefficients
+    of g_w' on the fine grid, X (B, P, N)."""
     R = g_rows.size
-    P, n = X.shape[1], X.shape[2]
+    n = X.shape[2]
     nf = G1.shape[1]
     h = np.empty(n, dtype=np.int64)  # harmonic of each FFT bin
     for j in range(n):
@@ -94,18 +123,8 @@ def deadband_jvps(G1, g_rows, X, b_rows, cphi, neg):
     s = np.empty(n, dtype=np.complex128)
     y = np.empty(n, dtype=np.complex128)
     for r in range(R):
-        b, gr = b_rows[r], g_rows[r]
-        for j in range(n):
-            re = 0.0
-            im = 0.0
-            for p in range(P):
-                a, x = cphi[p], X[b, p, j]
-                re += a.real * x.real - a.imag * x.imag
-                im += a.real * x.imag + a.imag * x.real
-            s[j] = complex(re, im)
-        for j in range(n):
-            z = s[neg[j]]
-            y[j] = s[j] + complex(z.real, -z.imag)
+        gr = g_rows[r]
+        _signal_into(X, b_rows[r], cphi, neg, s, y)
         for m in range(n):
             if m == n // 2:
                 out[r, m] = 0.0
