@@ -194,3 +194,15 @@ def test_signals_are_the_expansions_signal(rng):
     rows = np.array([5, 0, 3])
     got = kernels.signals(X, rows, cphi, ex._neg)
     assert all(_bits_equal(got[r], ex._signal(cphi, X[b])) for r, b in enumerate(rows))
+
+
+def test_batched_windows_are_the_windows_one_by_one(rng):
+    delta, n = 0.0091, 64
+    for s0 in (0.0, 1.3e-3, -2.0e-3, 0.0095):  # 0.0095: past the flange at rest, in contact over whole cycles
+        Ys = (rng.normal(size=400) + 1j * rng.normal(size=400)) * 10.0 ** rng.uniform(-4.0, -1.5, size=400)
+        Ys[:2] = 0.0, 1e-3j
+        for Y, win in zip(Ys, fourier.Window.batch(s0, Ys, delta, n)):
+            ref = fourier.Window(fourier.contact(s0, complex(Y), delta), n)
+            assert win.geo == ref.geo and win.empty == ref.empty
+            if not ref.empty:
+                assert _bits_equal(win.w, ref.w) and _bits_equal(win.signed, ref.signed)

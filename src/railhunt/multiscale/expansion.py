@@ -59,11 +59,12 @@ class DeadBandTerms:
     from which g_w'' is computed on first use: only the third order needs it).
     """
 
-    def __init__(self, db, s0: float, Y: complex, n: int, fine: int, G1=None, sf=None, G1s=None, g_row=-1):
+    def __init__(self, db, s0: float, Y: complex, n: int, fine: int, G1=None, sf=None, G1s=None, g_row=-1,
+                 win=None):
         self.db, self.s0, self.Y, self.n = db, s0, Y, n
         self.smooth = db.width > 0
         self.m = fourier.harmonics(n)
-        self.win = fourier.Window(fourier.contact(s0, Y, db.delta), n)
+        self.win = fourier.Window(fourier.contact(s0, Y, db.delta), n) if win is None else win
         self.active = not self.win.empty
         self._T1 = None
         if self.smooth:
@@ -382,10 +383,10 @@ class Expansion:
         out = [[None] * len(sysm.deadbands) for _ in range(B)]
         for d, db in enumerate(sysm.deadbands):
             s0 = args[0][d][0]
-            sm = smoothed_terms(db, s0, np.array([args[b][d][1] for b in range(B)]), n, self.fine) if db.width > 0 \
-                else [()] * B
-            for b in range(B):
-                out[b][d] = DeadBandTerms(db, s0, args[b][d][1], n, self.fine, *sm[b])
+            Ys = np.array([args[b][d][1] for b in range(B)])
+            sm = smoothed_terms(db, s0, Ys, n, self.fine) if db.width > 0 else [(None, None, None, -1)] * B
+            for b, win in enumerate(fourier.Window.batch(s0, Ys, db.delta, n)):
+                out[b][d] = DeadBandTerms(db, s0, args[b][d][1], n, self.fine, *sm[b], win=win)
         return out
 
     def terms(self, A, order: int | None = None) -> Terms:

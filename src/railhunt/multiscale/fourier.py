@@ -136,7 +136,7 @@ class Window:
     """The contact window 1_I(theta) of a dead band on an N-point harmonic set (transform cached)."""
 
     def __init__(self, geo: Contact, n: int):
-        self.geo, self.n = geo, n
+        self._geo, self.n = geo, n
         self.empty = not geo.intervals
         self._T = None
         if not self.empty:
@@ -145,6 +145,31 @@ class Window:
             self.w, self.signed = window_transform(np.array([float(iv[0]) for iv in ivs]),
                                                    np.array([float(iv[1]) for iv in ivs]),
                                                    np.array([iv[2] for iv in ivs], dtype=np.int64), n)
+
+    @classmethod
+    def batch(cls, s0: float, Ys: np.ndarray, delta: float, n: int) -> list:
+        """``Window(contact(s0, Y, delta), n)`` for each Y of Ys, the geometry and transforms in one compiled call
+        (:func:`kernels.contact_windows`; the same values); the Contact of each is built on first use."""
+        n_iv, iv, n_cr, cr, W, S = kernels.contact_windows(float(s0), np.asarray(Ys, dtype=complex), float(delta), n)
+        out = []
+        for b in range(len(n_iv)):
+            win = cls.__new__(cls)
+            win.n, win._T, win._geo = n, None, None
+            win._rows = (iv[b, :n_iv[b]], cr[b, :n_cr[b]])
+            win.empty = not n_iv[b]
+            if not win.empty:
+                win.w, win.signed = W[b], S[b]
+            out.append(win)
+        return out
+
+    @property
+    def geo(self) -> Contact:
+        """The contact geometry (:func:`contact`)."""
+        if self._geo is None:
+            iv, cr = self._rows
+            self._geo = Contact(tuple((float(a), float(b), int(c)) for a, b, c in iv),
+                                tuple((float(a), float(b), int(c)) for a, b, c in cr))
+        return self._geo
 
     @property
     def T(self) -> np.ndarray:

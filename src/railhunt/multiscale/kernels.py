@@ -10,6 +10,8 @@ products sequentially, without fused multiply-adds), so the results are bit-iden
 
 from __future__ import annotations
 
+import math
+
 import llvmlite.binding as _llvm
 import numpy as np
 from numba import njit, types
@@ -189,6 +191,61 @@ def smoothed_slope(s, K, delta, width):
                     g += K * _ndtr(x)
             out[i, j] = g
     return out
+
+
+@njit(cache=True)
+def contact_windows(s0, Y, delta, n):
+    """``fourier.contact`` and the ``fourier.Window`` transforms of s(theta) = s0 + Re(Y_b e^{i theta}) against
+    +/- delta for each Y_b, in the scalar arithmetic of ``fourier.contact`` (libm's atan2, acos, sqrt; |Y| as
+    Python's complex abs, a hypot).
+
+    Returns per b the number of contact intervals and their rows (start, end, sign) in ``iv`` (B, 2, 3), the number
+    of crossings and their rows (theta, |s'|, sign) in ``cr`` (B, 4, 3), and the window's transform ``W`` (B, 2N-1)
+    and signed part ``S`` (B, N) (:func:`window_transform`; zero rows without contact).
+    """
+    B = Y.size
+    two_pi = 2.0 * np.pi
+    n_iv = np.zeros(B, dtype=np.int64)
+    n_cr = np.zeros(B, dtype=np.int64)
+    iv = np.zeros((B, 2, 3))
+    cr = np.zeros((B, 4, 3))
+    W = np.zeros((B, 2 * n - 1), dtype=np.complex128)
+    S = np.zeros((B, n), dtype=np.complex128)
+    for b in range(B):
+        r = math.hypot(Y[b].real, Y[b].imag)
+        if r == 0.0:
+            continue
+        psi = math.atan2(Y[b].imag, Y[b].real)
+        for sign in (1, -1):
+            c = (sign * delta - s0) / r
+            if sign * c >= 1.0:  # never reaches the flange on this side
+                continue
+            k = n_iv[b]
+            if sign * c <= -1.0:  # in contact over the whole cycle
+                iv[b, k, 0], iv[b, k, 1], iv[b, k, 2] = 0.0, two_pi, sign
+                n_iv[b] = k + 1
+                continue
+            half = math.acos(c)
+            if sign > 0:
+                start, end = -psi - half, -psi + half
+            else:
+                start, end = -psi + half, -psi + two_pi - half
+            iv[b, k, 0], iv[b, k, 1], iv[b, k, 2] = start, end, sign
+            n_iv[b] = k + 1
+            slope = r * math.sqrt(max(1.0 - c * c, 0.0))
+            j = n_cr[b]
+            cr[b, j, 0], cr[b, j, 1], cr[b, j, 2] = start, slope, sign
+            cr[b, j + 1, 0], cr[b, j + 1, 1], cr[b, j + 1, 2] = end, slope, sign
+            n_cr[b] = j + 2
+        k = n_iv[b]
+        if k > 0:
+            sg = np.empty(k, dtype=np.int64)
+            for i in range(k):
+                sg[i] = int(iv[b, i, 2])
+            w, signed = window_transform(iv[b, :k, 0].copy(), iv[b, :k, 1].copy(), sg, n)
+            W[b] = w
+            S[b] = signed
+    return n_iv, iv, n_cr, cr, W, S
 
 
 @njit(cache=True)
