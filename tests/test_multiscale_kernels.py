@@ -173,11 +173,11 @@ def test_deadband_forces_are_the_exact_force_row_by_row(rng):
     n, delta, K = 64, 0.0091, 1.2e7
     rows = []
     while len(rows) < 200:
-        s0, Y = float(rng.normal() * 1e-3), complex(*rng.normal(size=2) * 0.01)
+        s0, Y = float(rng.normal() * 1e-3) if len(rows) % 4 else 0.0, complex(*rng.normal(size=2) * 0.01)
         win = fourier.Window(fourier.contact(s0, Y, delta), n)
         if not win.empty:
             rows.append((s0, Y, win))
-    C = np.array([fourier.sinusoid_coefficients(s0, Y, n) for s0, Y, _ in rows])
+    C = np.array([fourier.sinusoid_coefficients(s0, Y, n)[[0, 1, -1]] for s0, Y, _ in rows])
     got = kernels.deadband_forces(np.array([w.w for *_, w in rows]), np.array([w.signed for *_, w in rows]), C,
                                   delta, K)
     for g, (s0, Y, win) in zip(got, rows):

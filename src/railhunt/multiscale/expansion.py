@@ -278,10 +278,10 @@ class Expansion:
             ts = [(b, dbt[b][d]) for b in range(len(dbt)) if dbt[b][d].active]
             if not ts:
                 continue
-            C = np.zeros((len(ts), self.n), dtype=complex)  # fourier.sinusoid_coefficients of each s(theta)
+            C = np.empty((len(ts), 3), dtype=complex)  # harmonics 0, 1, -1 of each s(theta), as sinusoid_coefficients
             C[:, 0] = [t.s0 for _, t in ts]
             C[:, 1] = [t.Y / 2 for _, t in ts]
-            C[:, -1] = [np.conj(t.Y) / 2 for _, t in ts]
+            C[:, 2] = [np.conj(t.Y) / 2 for _, t in ts]
             db = ts[0][1].db
             f = kernels.deadband_forces(np.array([t.win.w for _, t in ts]), np.array([t.win.signed for _, t in ts]),
                                         C, float(db.delta), float(db.K))

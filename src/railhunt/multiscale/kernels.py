@@ -114,7 +114,11 @@ def deadband_jvps(G1, g_rows, X, b_rows, cphi, neg):
     """g'(s) y for one smoothed dead band at several batch members: row r is
     ``toeplitz_apply(G1[g_rows[r]], (d % nf)[toeplitz_index(N)], y, N/2)`` with y the harmonics of c . x
     at X[b_rows[r]] (:func:`signals`), each in the arithmetic of the call it replaces. G1 (R', nf) coefficients
-    of g_w' on the fine grid, X (B, P, N)."""
+    of g_w' on the fine grid, X (B, P, N).
+
+    The product's loops are interchanged (k outside, m inside, over the natural-order coefficients w(d),
+    d = -(N-1)..N-1, split into real and imaginary parts) so that the inner loop vectorises; each entry still
+    sums its products over k in order, so the result is toeplitz_apply's to the last bit."""
     R = g_rows.size
     n = X.shape[2]
     nf = G1.shape[1]
@@ -124,30 +128,48 @@ def deadband_jvps(G1, g_rows, X, b_rows, cphi, neg):
     out = np.empty((R, n), dtype=np.complex128)
     s = np.empty(n, dtype=np.complex128)
     y = np.empty(n, dtype=np.complex128)
+    wr = np.empty(2 * n - 1)
+    wi = np.empty(2 * n - 1)
+    are = np.empty(n)
+    aim = np.empty(n)
     for r in range(R):
         gr = g_rows[r]
         _signal_into(X, b_rows[r], cphi, neg, s, y)
+        for d in range(-(n - 1), n):
+            t = G1[gr, d % nf]
+            wr[d + n - 1] = t.real
+            wi[d + n - 1] = t.imag
+        are[:] = 0.0
+        aim[:] = 0.0
+        for k in range(n):
+            xr, xi = y[k].real, y[k].imag
+            base = n - 1 - h[k]  # w index of d = h[m] - h[k] is base + h[m]
+            for m in range(n // 2):  # h[m] = m
+                tr, ti = wr[base + m], wi[base + m]
+                are[m] += tr * xr - ti * xi
+                aim[m] += tr * xi + ti * xr
+            for m in range(n // 2, n):  # h[m] = m - N
+                tr, ti = wr[base + m - n], wi[base + m - n]
+                are[m] += tr * xr - ti * xi
+                aim[m] += tr * xi + ti * xr
         for m in range(n):
-            if m == n // 2:
-                out[r, m] = 0.0
-                continue
-            re = 0.0
-            im = 0.0
-            for k in range(n):
-                t = G1[gr, (h[m] - h[k]) % nf]
-                x = y[k]
-                re += t.real * x.real - t.imag * x.imag
-                im += t.real * x.imag + t.imag * x.real
-            out[r, m] = complex(re, im)
+            out[r, m] = complex(are[m], aim[m])
+        out[r, n // 2] = 0.0
     return out
 
 
 @njit(cache=True)
 def deadband_forces(W, signed, C, delta, K):
-    """``fourier.dead_band_force`` for rows of windows: row r is K (T_r C_r - delta signed_r) with the Nyquist bin
-    zeroed, T_r C_r = ``toeplitz_apply(W[r], toeplitz_index(N), C[r], N/2)``; the products with the real delta
-    and K are numpy's complex products with (delta + 0j) and (K + 0j), signed zeros included."""
-    R, n = C.shape
+    """``fourier.dead_band_force`` for rows of windows: row r is K (T_r c_r - delta signed_r) with the Nyquist bin
+    zeroed, T_r c_r = ``toeplitz_apply(W[r], toeplitz_index(N), c_r, N/2)`` for the sinusoid c_r whose harmonics
+    0, 1 and -1 are C[r] (``fourier.sinusoid_coefficients``); the products with the real delta and K are numpy's
+    complex products with (delta + 0j) and (K + 0j), signed zeros included.
+
+    Only the three nonzero harmonics of c_r are summed, in the order of the full sum: every other product is an
+    exact zero, and adding zeros to a sum that starts at +0 never changes it (in round-to-nearest x + (-x) is +0,
+    so the sum is never -0)."""
+    R = C.shape[0]
+    n = signed.shape[1]
     h = np.empty(n, dtype=np.int64)
     for j in range(n):
         h[j] = j if j < n // 2 else j - n
@@ -159,9 +181,9 @@ def deadband_forces(W, signed, C, delta, K):
             else:
                 re = 0.0
                 im = 0.0
-                for k in range(n):
-                    t = W[r, h[m] - h[k] + n - 1]
-                    x = C[r, k]
+                for q, hk in enumerate((0, 1, -1)):  # FFT bins 0, 1, N - 1
+                    t = W[r, h[m] - hk + n - 1]
+                    x = C[r, q]
                     re += t.real * x.real - t.imag * x.imag
                     im += t.real * x.imag + t.imag * x.real
                 z = signed[r, m]
