@@ -71,7 +71,7 @@ def test_window_weights_are_the_complex_arithmetic(rng):
 
 
 def _contact_numpy(s0, Y, delta):
-    """fourier.contact with numpy scalar functions (the reference of its math-module version)."""
+    """fourier.contact's formulas with numpy's scalar functions: an independent evaluation of the same geometry."""
     r = abs(Y)
     psi = float(np.angle(Y)) if r > 0 else 0.0
     out = []
@@ -80,18 +80,35 @@ def _contact_numpy(s0, Y, delta):
         if -1.0 < sign * c < 1.0:
             half = np.arccos(c)
             se = (-psi - half, -psi + half) if sign > 0 else (-psi + half, -psi + 2 * np.pi - half)
-            out.append((*se, r * np.sqrt(max(1.0 - c * c, 0.0))))
+            out.append((*se, r * np.sqrt(max(1.0 - c * c, 0.0)), sign))
     return out
 
 
-def test_contact_geometry_is_numpys(rng):
+def test_contact_geometry_is_where_the_argument_meets_the_flanges(rng):
+    delta = 0.0091
+    n_partial = 0
     for _ in range(2000):
         Y = complex(*rng.normal(size=2) * 0.01)
         s0 = float(rng.normal() * 1e-3)
-        geo = fourier.contact(s0, Y, 0.0091)
+        geo = fourier.contact(s0, Y, delta)
         partial = [iv for iv in geo.intervals if iv[:2] != (0.0, 2 * np.pi)]  # full contact has no crossings
-        got = [(iv[0], iv[1], cr[1]) for iv, cr in zip(partial, geo.crossings[::2])]
-        assert got == _contact_numpy(s0, Y, 0.0091)
+        got = [(iv[0], iv[1], cr[1], iv[2]) for iv, cr in zip(partial, geo.crossings[::2])]
+        ref = _contact_numpy(s0, Y, delta)
+        # numpy's arccos and angle may take SIMD code (AVX-512) an ulp away from libm's, hence a few ulp of 2 pi
+        assert [g[3] for g in got] == [f[3] for f in ref]
+        if got:
+            np.testing.assert_allclose(np.array(got)[:, :3], np.array(ref)[:, :3], rtol=0,
+                                       atol=8 * np.spacing(2 * np.pi))
+        for start, end, slope, sign in got:
+            n_partial += 1
+            th = np.array([start, end, 0.5 * (start + end)])
+            s = s0 + (Y * np.exp(1j * th)).real
+            np.testing.assert_allclose(s[:2], sign * delta, rtol=0, atol=1e-16)  # crossings of the flange
+            np.testing.assert_allclose(np.abs((1j * Y * np.exp(1j * th[:2])).real), slope, rtol=0,
+                                       atol=1e-16)  # |s'(theta)| there
+            assert sign * (s[2] - sign * delta) > 0  # the interval is the contact side
+            assert 0.0 < end - start < 2 * np.pi
+    assert n_partial > 500  # the draws reach partial contact on both flanks often enough to test
 
 
 def _bits_equal(a, b):

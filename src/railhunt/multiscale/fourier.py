@@ -106,8 +106,9 @@ class Contact:
 def contact(s0: float, Y: complex, delta: float) -> Contact:
     """Exact contact intervals and crossings of the order-0 argument of a dead band.
 
-    Scalar math (libm, as numpy's scalar arctan2/arccos/sqrt: the same values) rather than numpy
-    scalars, which cost microseconds each: this runs for every dead band of every evaluation.
+    Scalar math (libm's atan2/acos/sqrt) rather than numpy scalars, which cost microseconds each: this runs
+    for every dead band of every evaluation (numpy's arctan2 and arccos can take SIMD code, on AVX-512
+    machines, whose last bit differs from libm's; ``kernels.contact_windows`` calls libm too).
     """
     r = abs(Y)
     psi = math.atan2(Y.imag, Y.real) if r > 0 else 0.0
