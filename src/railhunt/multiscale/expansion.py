@@ -59,8 +59,7 @@ class DeadBandTerms:
     from which g_w'' is computed on first use: only the third order needs it).
     """
 
-    def __init__(self, db, s0: float, Y: complex, n: int, fine: int, G1=None, sf=None, G1s=None, g_row=-1,
-                 win=None):
+    def __init__(self, db, s0: float, Y: complex, n: int, fine: int, sf=None, G1s=None, g_row=-1, win=None):
         self.db, self.s0, self.Y, self.n = db, s0, Y, n
         self.smooth = db.width > 0
         self.m = fourier.harmonics(n)
@@ -68,9 +67,11 @@ class DeadBandTerms:
         self.active = not self.win.empty
         self._T1 = None
         if self.smooth:
-            self.active_d = G1 is not None
-            self._G1, self._sf, self._g2 = G1, sf, None
-            self._G1s, self._g_row = G1s, g_row  # the stack G1 is a row of (one per dead band and batch)
+            self.active_d = G1s is not None
+            # G1 is row g_row of the stack G1s (one per dead band and batch), which the batched products read
+            self._G1s, self._g_row = G1s, g_row
+            self._G1 = None if G1s is None else G1s[g_row]
+            self._sf, self._g2 = sf, None
             self.nf = len(sf) if sf is not None else fine
         else:
             self.active_d = self.active
@@ -168,12 +169,11 @@ def _fine_grid(nf: int, n: int) -> tuple[np.ndarray, np.ndarray]:
 def smoothed_terms(db, s0: float, Ys: np.ndarray, n: int, fine: int):
     """Regularised derivative terms of one dead band for several order-0 amplitudes Ys (M,).
 
-    Returns, per amplitude, (G1, sf, G1s, row) with G1 the Fourier coefficients of g_w'(s(theta)) and
-    sf = s(theta) on the fine grid (for g_w''), G1 being row ``row`` of the amplitudes' stack G1s, or
-    (None, None, None, -1) where s stays more than 8 widths inside the clearance (the terms vanish to rounding
-    there).
+    Returns, per amplitude, (sf, G1s, row): sf = s(theta) on the fine grid (for g_w'') and the stack G1s of the
+    Fourier coefficients of g_w'(s(theta)), whose row ``row`` is this amplitude's; or (None, None, -1) where s
+    stays more than 8 widths inside the clearance (the terms vanish to rounding there).
     """
-    out = [(None, None, None, -1)] * len(Ys)
+    out = [(None, None, -1)] * len(Ys)
     near = np.flatnonzero(abs(s0) + np.abs(Ys) > db.delta - 8.0 * db.width)
     if near.size == 0:
         return out
@@ -187,8 +187,20 @@ def smoothed_terms(db, s0: float, Ys: np.ndarray, n: int, fine: int):
     sf = s0 + np.real(Ys[near, None] * E[None, :])
     G1 = fourier.coefficients(fourier.smoothed_slope(sf, db.K, db.delta, db.width))
     for j, i in enumerate(near):
-        out[i] = (G1[j], sf[j], G1, j)
+        out[i] = (sf[j], G1, j)
     return out
+
+
+def _in_contact(dbt, d: int, flag: str):
+    """The batch members b whose terms dbt[b][d] of dead band d have ``flag`` set ("active": the exact window,
+    "active_d": the derivative terms), as an index array, and those terms."""
+    bs = [b for b in range(len(dbt)) if getattr(dbt[b][d], flag)]
+    return np.array(bs, dtype=np.int64), [dbt[b][d] for b in bs]
+
+
+def _add_outer(out: np.ndarray, bs: np.ndarray, proj: np.ndarray, V: np.ndarray) -> None:
+    """out[b] += np.outer(proj, V[r]) for each b = bs[r] (distinct), in one broadcast product."""
+    out[bs] += proj[None, :, None] * V[:, None, :]
 
 
 @dataclass
@@ -258,16 +270,14 @@ class Expansion:
         g = self.sys.jvp(x0, self._physical(xi)).reshape(B, self.n, -1).transpose(0, 2, 1) + self._lamk * xi
         out = fourier.coefficients(g)
         for d, (proj, cphi) in enumerate(zip(self.sys._db_proj, self.sys._db_phi)):
-            ts = [(b, dbt[b][d]) for b in range(B) if dbt[b][d].active_d]
+            bs, ts = _in_contact(dbt, d, "active_d")
             if not ts:
                 continue
-            if ts[0][1].smooth:  # the batch's rows in one call; each out[b] still gets its dead bands in order
-                bs = np.array([b for b, _ in ts])
-                v = kernels.deadband_jvps(ts[0][1]._G1s, np.array([t._g_row for _, t in ts]), X, bs, cphi, self._neg)
-                out[bs] += proj[None, :, None] * v[:, None, :]  # np.outer(proj, v_b) for each b
+            if ts[0].smooth:  # the batch's rows in one call
+                v = kernels.deadband_jvps(ts[0]._G1s, np.array([t._g_row for t in ts]), X, bs, cphi, self._neg)
             else:
-                for b, t in ts:
-                    out[b] += np.outer(proj, t.jvp(self._signal(cphi, X[b])))
+                v = np.array([t.jvp(c) for t, c in zip(ts, kernels.signals(X, bs, cphi, self._neg))])
+            _add_outer(out, bs, proj, v)
         return out
 
     def _add_deadband_forces(self, term: np.ndarray, dbt) -> None:
@@ -275,18 +285,17 @@ class Expansion:
         ``term`` (B, P, N): one compiled call per dead band for the batch members in contact; each term[b] gets
         its dead bands in order, as one by one."""
         for d, proj in enumerate(self.sys._db_proj):
-            ts = [(b, dbt[b][d]) for b in range(len(dbt)) if dbt[b][d].active]
+            bs, ts = _in_contact(dbt, d, "active")
             if not ts:
                 continue
             C = np.empty((len(ts), 3), dtype=complex)  # harmonics 0, 1, -1 of each s(theta), as sinusoid_coefficients
-            C[:, 0] = [t.s0 for _, t in ts]
-            C[:, 1] = [t.Y / 2 for _, t in ts]
-            C[:, 2] = [np.conj(t.Y) / 2 for _, t in ts]
-            db = ts[0][1].db
-            f = kernels.deadband_forces(np.array([t.win.w for _, t in ts]), np.array([t.win.signed for _, t in ts]),
+            C[:, 0] = [t.s0 for t in ts]
+            C[:, 1] = [t.Y / 2 for t in ts]
+            C[:, 2] = [np.conj(t.Y) / 2 for t in ts]
+            db = ts[0].db
+            f = kernels.deadband_forces(np.array([t.win.w for t in ts]), np.array([t.win.signed for t in ts]),
                                         C, float(db.delta), float(db.K))
-            bs = np.array([b for b, _ in ts])
-            term[bs] += proj[None, :, None] * f[:, None, :]  # np.outer(proj, f_b) for each b
+            _add_outer(term, bs, proj, f)
 
     def _second(self, x0: np.ndarray, X1: np.ndarray, x1: np.ndarray, dbt, fx0=None) -> np.ndarray:
         """Fourier coefficients of D^2 F(xi^(0))[xi^(1), xi^(1)] (without the 1/2), (B, P, N); ``fx0``: f_s(x0)."""
@@ -294,7 +303,7 @@ class Expansion:
         d2 = self.sys.second_difference(x0, x1, fx0)
         out = fourier.coefficients(d2.reshape(B, self.n, -1).transpose(0, 2, 1))
         for d, bs, v in self._deadband_seconds(X1, dbt):  # each out[b] gets its dead bands in order
-            out[bs] += self.sys._db_proj[d][None, :, None] * v[:, None, :]  # np.outer(proj, v_b) for each b
+            _add_outer(out, bs, self.sys._db_proj[d], v)
         return out
 
     def _deadband_seconds(self, X1: np.ndarray, dbt) -> list:
@@ -303,10 +312,9 @@ class Expansion:
         transforms)."""
         out = []
         for d, cphi in enumerate(self.sys._db_phi):
-            ts = [dbt[b][d] for b in range(X1.shape[0]) if dbt[b][d].active_d]
+            bs, ts = _in_contact(dbt, d, "active_d")
             if not ts:
                 continue
-            bs = np.array([b for b in range(X1.shape[0]) if dbt[b][d].active_d])
             C = kernels.signals(X1, bs, cphi, self._neg)
             out.append((d, bs, _smoothed_seconds(ts, C) if ts[0].smooth else np.array([t.second(c) for t, c in
                                                                                          zip(ts, C)])))
@@ -384,7 +392,7 @@ class Expansion:
         for d, db in enumerate(sysm.deadbands):
             s0 = args[0][d][0]
             Ys = np.array([args[b][d][1] for b in range(B)])
-            sm = smoothed_terms(db, s0, Ys, n, self.fine) if db.width > 0 else [(None, None, None, -1)] * B
+            sm = smoothed_terms(db, s0, Ys, n, self.fine) if db.width > 0 else [(None, None, -1)] * B
             for b, win in enumerate(fourier.Window.batch(s0, Ys, db.delta, n)):
                 out[b][d] = DeadBandTerms(db, s0, args[b][d][1], n, self.fine, *sm[b], win=win)
         return out

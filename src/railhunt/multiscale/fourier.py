@@ -18,7 +18,6 @@ distributional treatment.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -103,34 +102,18 @@ class Contact:
     crossings: tuple
 
 
-def contact(s0: float, Y: complex, delta: float) -> Contact:
-    """Exact contact intervals and crossings of the order-0 argument of a dead band.
+def _contact_from_rows(iv: np.ndarray, cr: np.ndarray) -> Contact:
+    """A Contact from the rows of :func:`kernels.contact_rows` (start or theta, end or |s'|, sign)."""
+    return Contact(tuple((float(a), float(b), int(c)) for a, b, c in iv),
+                   tuple((float(a), float(b), int(c)) for a, b, c in cr))
 
-    Scalar math (libm's atan2/acos/sqrt) rather than numpy scalars, which cost microseconds each: this runs
-    for every dead band of every evaluation (numpy's arctan2 and arccos can take SIMD code, on AVX-512
-    machines, whose last bit differs from libm's; ``kernels.contact_windows`` calls libm too).
-    """
-    r = abs(Y)
-    psi = math.atan2(Y.imag, Y.real) if r > 0 else 0.0
-    intervals, crossings = [], []
-    if r > 0:
-        for sign in (1, -1):
-            # s > delta  <=>  cos(theta + psi) > (delta - s0)/r;  s < -delta  <=>  cos(..) < (-delta - s0)/r
-            c = (sign * delta - s0) / r
-            if sign * c >= 1.0:  # never reaches the flange on this side
-                continue
-            if sign * c <= -1.0:  # in contact over the whole cycle
-                intervals.append((0.0, TWO_PI, sign))
-                continue
-            half = math.acos(c)  # in (0, pi)
-            if sign > 0:
-                start, end = -psi - half, -psi + half
-            else:
-                start, end = -psi + half, -psi + TWO_PI - half
-            intervals.append((start, end, sign))
-            slope = r * math.sqrt(max(1.0 - c * c, 0.0))
-            crossings += [(start, slope, sign), (end, slope, sign)]
-    return Contact(tuple(intervals), tuple(crossings))
+
+def contact(s0: float, Y: complex, delta: float) -> Contact:
+    """Exact contact intervals and crossings of the order-0 argument of a dead band (:func:`kernels.contact_rows`,
+    which the batched :meth:`Window.batch` calls too)."""
+    iv, cr = np.zeros((2, 3)), np.zeros((4, 3))
+    k, j = kernels.contact_rows(float(s0), complex(Y), float(delta), iv, cr)
+    return _contact_from_rows(iv[:k], cr[:j])
 
 
 class Window:
@@ -167,9 +150,7 @@ class Window:
     def geo(self) -> Contact:
         """The contact geometry (:func:`contact`)."""
         if self._geo is None:
-            iv, cr = self._rows
-            self._geo = Contact(tuple((float(a), float(b), int(c)) for a, b, c in iv),
-                                tuple((float(a), float(b), int(c)) for a, b, c in cr))
+            self._geo = _contact_from_rows(*self._rows)
         return self._geo
 
     @property

@@ -81,6 +81,15 @@ def toeplitz_apply(g, index, c, zero_row):
 
 
 @njit(cache=True)
+def _bin_harmonics(n):
+    """The harmonic of each of N FFT bins: j for j < N/2, j - N otherwise."""
+    h = np.empty(n, dtype=np.int64)
+    for j in range(n):
+        h[j] = j if j < n // 2 else j - n
+    return h
+
+
+@njit(cache=True)
 def _signal_into(X, b, cphi, neg, s, y):
     """y = harmonics of c . x for batch member b: ``s = einsum("p,pn->n", cphi, X[b])``, y = s + conj(s[neg])
     (``Expansion._signal``); s is scratch."""
@@ -122,9 +131,7 @@ def deadband_jvps(G1, g_rows, X, b_rows, cphi, neg):
     R = g_rows.size
     n = X.shape[2]
     nf = G1.shape[1]
-    h = np.empty(n, dtype=np.int64)  # harmonic of each FFT bin
-    for j in range(n):
-        h[j] = j if j < n // 2 else j - n
+    h = _bin_harmonics(n)
     out = np.empty((R, n), dtype=np.complex128)
     s = np.empty(n, dtype=np.complex128)
     y = np.empty(n, dtype=np.complex128)
@@ -170,9 +177,7 @@ def deadband_forces(W, signed, C, delta, K):
     so the sum is never -0)."""
     R = C.shape[0]
     n = signed.shape[1]
-    h = np.empty(n, dtype=np.int64)
-    for j in range(n):
-        h[j] = j if j < n // 2 else j - n
+    h = _bin_harmonics(n)
     out = np.empty((R, n), dtype=np.complex128)
     for r in range(R):
         for m in range(n):
@@ -216,17 +221,48 @@ def smoothed_slope(s, K, delta, width):
 
 
 @njit(cache=True)
-def contact_windows(s0, Y, delta, n):
-    """``fourier.contact`` and the ``fourier.Window`` transforms of s(theta) = s0 + Re(Y_b e^{i theta}) against
-    +/- delta for each Y_b, in the scalar arithmetic of ``fourier.contact`` (libm's atan2, acos, sqrt; |Y| as
-    Python's complex abs, a hypot).
+def contact_rows(s0, Y, delta, iv, cr):
+    """The contact geometry of ``fourier.contact`` for s(theta) = s0 + Re(Y e^{i theta}) against +/- delta, in
+    rows: the intervals (start, end, sign) into ``iv`` (2, 3), the crossings (theta, |s'|, sign) into ``cr``
+    (4, 3); returns their numbers. Scalar libm arithmetic (atan2, acos, sqrt; |Y| as a hypot, as Python's complex
+    abs), not numpy's SIMD versions, whose last bit can differ on AVX-512 machines."""
+    r = math.hypot(Y.real, Y.imag)
+    if r == 0.0:
+        return 0, 0
+    psi = math.atan2(Y.imag, Y.real)
+    k, j = 0, 0
+    for sign in (1, -1):
+        # s > delta  <=>  cos(theta + psi) > (delta - s0)/r;  s < -delta  <=>  cos(..) < (-delta - s0)/r
+        c = (sign * delta - s0) / r
+        if sign * c >= 1.0:  # never reaches the flange on this side
+            continue
+        if sign * c <= -1.0:  # in contact over the whole cycle
+            iv[k, 0], iv[k, 1], iv[k, 2] = 0.0, 2.0 * np.pi, sign
+            k += 1
+            continue
+        half = math.acos(c)  # in (0, pi)
+        if sign > 0:
+            start, end = -psi - half, -psi + half
+        else:
+            start, end = -psi + half, -psi + 2.0 * np.pi - half
+        iv[k, 0], iv[k, 1], iv[k, 2] = start, end, sign
+        k += 1
+        slope = r * math.sqrt(max(1.0 - c * c, 0.0))
+        cr[j, 0], cr[j, 1], cr[j, 2] = start, slope, sign
+        cr[j + 1, 0], cr[j + 1, 1], cr[j + 1, 2] = end, slope, sign
+        j += 2
+    return k, j
 
-    Returns per b the number of contact intervals and their rows (start, end, sign) in ``iv`` (B, 2, 3), the number
-    of crossings and their rows (theta, |s'|, sign) in ``cr`` (B, 4, 3), and the window's transform ``W`` (B, 2N-1)
-    and signed part ``S`` (B, N) (:func:`window_transform`; zero rows without contact).
+
+@njit(cache=True)
+def contact_windows(s0, Y, delta, n):
+    """:func:`contact_rows` and the ``fourier.Window`` transforms for each Y_b of Y.
+
+    Returns per b the number of contact intervals and their rows in ``iv`` (B, 2, 3), the number of crossings and
+    their rows in ``cr`` (B, 4, 3), and the window's transform ``W`` (B, 2N-1) and signed part ``S`` (B, N)
+    (:func:`window_transform`; zero rows without contact).
     """
     B = Y.size
-    two_pi = 2.0 * np.pi
     n_iv = np.zeros(B, dtype=np.int64)
     n_cr = np.zeros(B, dtype=np.int64)
     iv = np.zeros((B, 2, 3))
@@ -234,32 +270,8 @@ def contact_windows(s0, Y, delta, n):
     W = np.zeros((B, 2 * n - 1), dtype=np.complex128)
     S = np.zeros((B, n), dtype=np.complex128)
     for b in range(B):
-        r = math.hypot(Y[b].real, Y[b].imag)
-        if r == 0.0:
-            continue
-        psi = math.atan2(Y[b].imag, Y[b].real)
-        for sign in (1, -1):
-            c = (sign * delta - s0) / r
-            if sign * c >= 1.0:  # never reaches the flange on this side
-                continue
-            k = n_iv[b]
-            if sign * c <= -1.0:  # in contact over the whole cycle
-                iv[b, k, 0], iv[b, k, 1], iv[b, k, 2] = 0.0, two_pi, sign
-                n_iv[b] = k + 1
-                continue
-            half = math.acos(c)
-            if sign > 0:
-                start, end = -psi - half, -psi + half
-            else:
-                start, end = -psi + half, -psi + two_pi - half
-            iv[b, k, 0], iv[b, k, 1], iv[b, k, 2] = start, end, sign
-            n_iv[b] = k + 1
-            slope = r * math.sqrt(max(1.0 - c * c, 0.0))
-            j = n_cr[b]
-            cr[b, j, 0], cr[b, j, 1], cr[b, j, 2] = start, slope, sign
-            cr[b, j + 1, 0], cr[b, j + 1, 1], cr[b, j + 1, 2] = end, slope, sign
-            n_cr[b] = j + 2
-        k = n_iv[b]
+        k, j = contact_rows(s0, Y[b], delta, iv[b], cr[b])
+        n_iv[b], n_cr[b] = k, j
         if k > 0:
             sg = np.empty(k, dtype=np.int64)
             for i in range(k):
@@ -291,9 +303,9 @@ def window_transform(st, en, sign, n):
                 w[j] += z
                 ws[j] += t
     signed = np.empty(n, dtype=np.complex128)
-    for j in range(n):  # ifftshift: FFT index j holds d = j for j < N/2, d = j - N otherwise
-        d = j if j < n // 2 else j - n
-        signed[j] = ws[n - 1 + d]
+    h = _bin_harmonics(n)  # ifftshift: FFT index j holds d = h[j]
+    for j in range(n):
+        signed[j] = ws[n - 1 + h[j]]
     return w, signed
 
 
