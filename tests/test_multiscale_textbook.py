@@ -276,9 +276,9 @@ def test_second_difference_is_exact_for_a_quintic_and_small_against_rounding():
 def test_a_modal_system_refuses_modes_that_are_not_conjugate_pairs():
     # two pairs; the second pair's partner (mode 3) is off by 1e-6 in one entry, then in its eigenvalue
     phi = np.array([[1.0, 0.0], [-1j, 0.0], [0.0, 1.0], [0.0, 2j]])
-    chi = np.linalg.inv(np.c_[phi[:, 0], phi[:, 0].conj(), phi[:, 1], phi[:, 1].conj()]).T
-    lam = np.array([1j, -1j, -0.1 + 3j, -0.1 - 3j])
     P = np.c_[phi[:, 0], phi[:, 0].conj(), phi[:, 1], phi[:, 1].conj()]
+    chi = np.linalg.inv(P).T
+    lam = np.array([1j, -1j, -0.1 + 3j, -0.1 - 3j])
     ModalSystem(lam, P, chi, 1.0, lambda X: 0 * X)
     bad = P.copy()
     bad[3, 3] += 1e-6
