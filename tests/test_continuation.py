@@ -141,6 +141,27 @@ def test_bautin_ends_at_zero_amplitude_and_supercritical_counterpart():
     assert np.all(bs.stable[bs.point_type == "regular"])  # supercritical cycles are stable
 
 
+def test_a_limit_ends_the_branch_on_it_with_its_own_reason():
+    """Bautin branch a^2 = (c + sqrt(c^2 + 4 mu))/2 above its fold, followed up in a with the limit a < 1.1:
+    it ends there (reason "limit", not the domain's "valid"), on the bound to the location's precision, with
+    every point inside; a seed beyond the limit is refused, and says why."""
+    c, a_lim = 1.0, 1.1
+    P = bautin(c, a_min=1e-3)
+    P.limit = lambda u, mu: u[0] < a_lim
+    u0, mu0 = np.array([0.9]), -c * 0.9**2 + 0.9**4
+    br = follow(P, u0, mu0, (-1, 1), direction=+1, ds=0.02)
+    assert br.info["stop"] == "limit" and br.point_type[-1] == "end"
+    assert [sp.info["reason"] for sp in br.specials("end")][-1] == "limit"
+    assert abs(br.u[-1, 0] - a_lim) < 1e-5 and abs(br.lam[-1] - (-c * a_lim**2 + a_lim**4)) < 1e-4
+    assert np.all(br.u[:, 0] < a_lim)
+    # the other way it passes the fold and ends at the domain's boundary a = a_min as before
+    back = follow(P, u0, mu0, (-1, 1), direction=-1, ds=0.02)
+    assert back.info["stop"] == "valid" and back.specials("fold")
+    bs = find_branches(P, [([1.2], -c * 1.2**2 + 1.2**4)], (-1, 1))
+    assert len(bs) == 0 and bs.seed_log[0]["status"] == "outside_domain"
+    assert "beyond the problem's limit" in bs.seed_log[0]["message"]
+
+
 # --------------------------------------------------------------------------- (2) reversal
 def test_fold_passed_and_reversed_returns_to_same_points():
     P = bautin()

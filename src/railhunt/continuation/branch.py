@@ -29,7 +29,7 @@ class SpecialPoint:
         maximal/minimal), ``stable_before``/``stable_after`` (neighbouring points
         along the branch), ``located``; for Hopf points ``omega`` (|Im| of the
         crossing pair) and ``to_unstable``; for ends ``reason`` ("start",
-        "lam_range", "valid", "max_steps", "newton_failed", "joined").
+        "lam_range", "valid", "limit", "max_steps", "newton_failed", "joined").
     """
 
     kind: str

@@ -9,8 +9,9 @@ coordinates, docs/continuation.md):
    ``max_turn`` and the corrector moved less than ds from the predictor;
    otherwise ds is halved and the step retried. At ds_min a corrector failure
    records a failed point and stops this direction (no endless loop);
-4. boundaries: leaving the valid domain or lam_range is located on the step
-   (bisection / Brent) and the branch ends there with an ``"end"`` point;
+4. boundaries: leaving the valid domain, the problem's limit or lam_range is
+   located on the step (bisection / Brent) and the branch ends there with an
+   ``"end"`` point (reason ``"valid"``, ``"limit"``, ``"lam_range"``);
 5. events: sign changes of the fold, Hopf and branch-point test functions
    (``detect``) are located and inserted as labelled points;
 6. closed loop (back to the start, angles mod 2 pi) or joining a ``known``
@@ -237,8 +238,10 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
                     new = point_data(sc, Xn, cur.tau, stab_tol, cinfo["residual"])
                 except NUMERIC_ERRORS as e:
                     cinfo["reason"] = f"point data failed: {e}"
-        elif not sc.valid(X_pred):
-            leaves_domain = True  # the residual may be undefined outside the domain
+        elif not sc.in_domain(X_pred):
+            # the residual may be undefined outside the domain; the limit lies where it is defined, but a
+            # predictor, unlike a corrected point, may be where it is not (beyond the speeds of the problem)
+            leaves_domain = True
 
         if new is not None and not leaves_domain:
             turned = new.tau @ cur.tau < cos_max
@@ -281,7 +284,7 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
                 ds = max(0.5 * ds, ds_min)
                 continue
             end = chart.point(s_end) if s_end > 1e-12 * ds else None
-            end_reason = "valid"
+            end_reason = sc.exit_reason(X_out) if X_out is not None else "valid"
             if end is None:
                 s_end = 0.0
         if end is not None:

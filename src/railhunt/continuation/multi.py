@@ -198,7 +198,8 @@ def seed_loop(seeds, lam_range, *, duplicate_of, known, add, tol: float, xtol: f
             log.info("seed %d: %s", k, msg)
             continue
         if not seed.problem.is_valid(u, lam):
-            entry.update(status="outside_domain", message=f"solution u = {u.tolist()} at lam = {lam} is not valid")
+            why = "beyond the problem's limit" if seed.problem.exit_reason(u, lam) == "limit" else "not valid"
+            entry.update(status="outside_domain", message=f"solution u = {u.tolist()} at lam = {lam} is {why}")
             continue
         dup = duplicate_of(seed, u, lam)
         if dup is not None:

@@ -48,6 +48,10 @@ class Problem:
     valid : callable ``(u, lam) -> bool``, optional
         The domain of the problem (e.g. amplitudes > 0). A branch stops with an
         ``"end"`` point on the boundary (located by bisection) when it leaves it.
+    limit : callable ``(u, lam) -> bool``, optional
+        A bound within the domain beyond which the problem means nothing (e.g. a
+        displacement the model is not valid at): True inside. A branch ends there as
+        at the domain's boundary, but its end's reason is ``"limit"``, not ``"valid"``.
     periodic : tuple of int
         Indices of angle components (period 2 pi) for deduplication, closed-loop
         detection and table output. During continuation angles stay unwrapped.
@@ -66,6 +70,7 @@ class Problem:
     monitor: Callable[[np.ndarray, float], float] | None = None
     names: tuple[str, ...] = ()
     valid: Callable[[np.ndarray, float], bool] | None = None
+    limit: Callable[[np.ndarray, float], bool] | None = None
     periodic: tuple[int, ...] = ()
     u_scale: float | Sequence[float] = 1.0
     lam_scale: float = 1.0
@@ -121,9 +126,17 @@ class Problem:
             return float(np.linalg.norm(u))
         return float(self.monitor(u, lam))
 
+    def in_domain(self, u: np.ndarray, lam: float) -> bool:
+        """True inside the problem's domain (always True without ``valid``); the ``limit`` is not asked."""
+        return self.valid is None or bool(self.valid(u, lam))
+
     def is_valid(self, u: np.ndarray, lam: float) -> bool:
-        """True inside the problem's domain (always True without ``valid``)."""
-        return True if self.valid is None else bool(self.valid(u, lam))
+        """True inside the problem's domain and its ``limit`` (always True without either)."""
+        return self.in_domain(u, lam) and (self.limit is None or bool(self.limit(u, lam)))
+
+    def exit_reason(self, u: np.ndarray, lam: float) -> str:
+        """Why (u, lam) is outside: ``"limit"`` beyond the limit, else ``"valid"`` (the domain)."""
+        return "limit" if self.limit is not None and not self.limit(u, lam) else "valid"
 
     # ------------------------------------------------------------------ bookkeeping
     def scales(self, n: int) -> np.ndarray:
@@ -197,3 +210,11 @@ class Scaled:
     def valid(self, X) -> bool:
         u, lam = self.unscale(X)
         return self.p.is_valid(u, lam)
+
+    def in_domain(self, X) -> bool:
+        u, lam = self.unscale(X)
+        return self.p.in_domain(u, lam)
+
+    def exit_reason(self, X) -> str:
+        u, lam = self.unscale(X)
+        return self.p.exit_reason(u, lam)
