@@ -231,17 +231,23 @@ def test_continuation_passes_fold_and_returns_when_reversed():
     assert back.u[-1, 0] ** 2 > 0.5  # back on the upper, stable branch
 
 
-@pytest.mark.slow
-def test_vehicle_fold_passed_and_reversed(model_linear, p_I):
-    """Case I, linear creep, first order: the fold of the large cycle near 281 km/h (flange contact)."""
+def _case_I_linear_systems(model_linear, p_I):
+    """Case I, linear creep: the modal systems over 265-305 km/h (the large cycle's fold near 281 km/h)."""
     from railhunt import linear
-    from railhunt.params import P_INDEX
     from railhunt.multiscale import stage
 
     rl = linear.root_locus(model_linear, p_I, np.arange(360.0, 390.1, 10.0))
     h = linear.hunting_speed(model_linear, p_I, rl)
     table = stage.modes_table(model_linear, p_I, h.v_cr_kmh, h.phi, np.arange(265.0, 306.0, 5.0), 5.0)
-    systems, _ = stage.systems_from_table(model_linear, p_I, table, {"flange_width_m": 1e-4})
+    return stage.systems_from_table(model_linear, p_I, table, {"flange_width_m": 1e-4})[0]
+
+
+@pytest.mark.slow
+def test_vehicle_fold_passed_and_reversed(model_linear, p_I):
+    """Case I, linear creep, first order: the fold of the large cycle near 281 km/h (flange contact)."""
+    from railhunt.params import P_INDEX
+
+    systems = _case_I_linear_systems(model_linear, p_I)
     sp = steady.SteadyProblem(systems, 1, 32, 0, a_scale=1e-3, a_min=1e-4, monitor_index=0, lam_scale=100.0)
     pr = sp.problem(3)
     kw = dict(ds=0.05, ds_min=1e-6, ds_max=0.5, tol=1e-7, xtol=1e-6, detect=("fold",), max_steps=200)
@@ -260,6 +266,40 @@ def test_vehicle_fold_passed_and_reversed(model_linear, p_I):
         if lam < 291.0:
             assert ct.on_branch(pr, fwd, u, lam, tol=1e-3, newton_tol=1e-7, xtol=1e-6)
     assert back.stable[-1]
+
+
+@pytest.mark.slow
+def test_vehicle_branch_ends_at_the_physical_limit(model_linear, p_I):
+    """The flange excursion is the order-0 motion's largest |y| of any wheelset in clearances (checked on a fine
+    phase grid of the physical motion itself), and a branch followed towards larger cycles ends where it reaches
+    ``y_limit_delta``, with the reason "limit" and every point inside."""
+    systems = _case_I_linear_systems(model_linear, p_I)
+    u0, v0 = steady.polar_to_chart(15.92e-3, 8.24e-3, -2.6426, 0), 291.8
+    free = steady.SteadyProblem(systems, 1, 32, 0, a_scale=1e-3, a_min=1e-4, monitor_index=0, lam_scale=100.0)
+    sysm = systems(v0)
+    theta = np.linspace(0.0, 2 * np.pi, 8192, endpoint=False)
+    xi = free.amplitudes(u0)[:, None] * np.exp(1j * theta)[None, :]
+    X = sysm.physical(xi)  # (N, n): the order-0 perturbation
+    s = np.array([X @ np.asarray(db.c) + db.s0 for db in sysm.deadbands])
+    direct = np.max(np.abs(s), axis=1) / np.array([db.delta for db in sysm.deadbands])
+    e0 = free.flange_excursion(u0, v0)
+    assert 1.0 < e0 < 3.0 and abs(e0 - direct.max()) < 1e-6 * e0
+    assert free.problem(3).limit is None  # no limit unless asked for
+    # the stable large cycle: its excursion grows (slowly: the flange holds it) as the speed falls to the fold
+    kw = dict(ds=0.05, ds_min=1e-6, ds_max=0.5, tol=1e-7, xtol=1e-6, detect=("fold",), max_steps=200)
+    up = ct.follow(free.problem(3), u0, v0, (270.0, 300.0), direction=+1, **kw)
+    assert up.info["stop"] == "lam_range"
+    u1, v1 = up.u[-1], float(up.lam[-1])
+    e1 = free.flange_excursion(u1, v1)
+    assert e1 < e0
+    limit = 0.5 * (e0 + e1)
+    sp = steady.SteadyProblem(systems, 1, 32, 0, a_scale=1e-3, a_min=1e-4, monitor_index=0, lam_scale=100.0,
+                              y_limit_delta=limit)
+    br = ct.follow(sp.problem(3), u1, v1, (270.0, 300.0), direction=-1, **kw)
+    assert br.info["stop"] == "limit", br.info["stop"]
+    assert v0 < br.lam[-1] < v1
+    exc = np.array([sp.flange_excursion(u, lam) for u, lam in zip(br.u, br.lam)])
+    assert np.all(exc <= limit) and abs(exc[-1] - limit) < 1e-6 * limit
 
 
 @pytest.mark.slow

@@ -26,7 +26,9 @@ def _from_shipped(cfg):
         (CycleSettings, CycleSettings.from_config(integration_section(cfg["simulate"]))),
         (RampSettings, RampSettings.from_config(cfg["ramp"])),
         (validate.ValidateSettings, validate.ValidateSettings.from_config(cfg["validate"])),
-        (branches.BranchSettings, branches.BranchSettings.from_config(cfg["branches"], cfg["expansion"])),
+        # as workflow/rules/common.smk builds it: with the physical limit of the simulate section
+        (branches.BranchSettings, branches.BranchSettings.from_config(
+            {**cfg["branches"], "y_limit_delta": cfg["simulate"]["y_limit_delta"]}, cfg["expansion"])),
         (AutoSettings, AutoSettings.from_config(cfg["crosscheck"]["auto"])),
     ]
 

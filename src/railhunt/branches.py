@@ -79,6 +79,7 @@ class BranchSettings:
     fold_tol_kmh: float = 0.01
     max_switches: int = 4
     diagnostics_order: int = 3
+    y_limit_delta: float = 3.0
 
     @classmethod
     def from_config(cls, d: dict, expansion: dict | None = None) -> BranchSettings:
@@ -650,7 +651,7 @@ def steady_problems(systems, order: int, settings: BranchSettings, monitor_index
 
     mk = lambda pivot: steady.SteadyProblem(  # noqa: E731
         systems, order, settings.n_phase, pivot, settings.a_scale_m, settings.a_min_m, monitor_index,
-        settings.lam_scale_kmh, offset=offset, fine=settings.fine_grid)
+        settings.lam_scale_kmh, offset=offset, fine=settings.fine_grid, y_limit_delta=settings.y_limit_delta)
     return {0: mk(0), 1: mk(1)} if P > 1 else {0: mk(0)}
 
 

@@ -151,9 +151,11 @@ def sim_file_input(wc):
 
 # rules/branches.smk
 def branch_settings(wc=None):
-    """The ``branches`` section without ``orders``: which orders are computed is not a setting of any one
-    order's continuation, so adding an order must not rerun the others."""
-    return {k: v for k, v in config["branches"].items() if k != "orders"}
+    """The ``branches`` section without ``orders`` (which orders are computed is not a setting of any one
+    order's continuation, so adding an order must not rerun the others), with the physical limit of the
+    wheelset displacement, ``simulate.y_limit_delta``: the branches are not followed past it."""
+    return {**{k: v for k, v in config["branches"].items() if k != "orders"},
+            "y_limit_delta": config["simulate"]["y_limit_delta"]}
 
 
 def fig_order():

@@ -153,12 +153,18 @@ class SteadyProblem:
         Eq. 36a) is the monitor; default the norm of the amplitudes.
     lam_scale : float
         Scale of lam for the continuation's arclength.
+    y_limit_delta : float
+        The physical limit (the problem's ``limit``): the order-0 flange argument of every dead band,
+        max over the phase |s0 + Re(Y e^{i theta})| = |s0| + |Y|, at most this many of its clearances.
+        Beyond it the flange spring pushes with several wheel loads and the model means nothing (the
+        direct integration stops at the same bound); inf: no limit.
     """
 
     def __init__(self, systems, order: int, n_phase: int = 64, pivot: int = 0, a_scale: float = 1e-3,
                  a_min: float = 1e-5, monitor_index: int | None = None, lam_scale: float = 1.0, offset=None,
-                 fine: int = 4096):
+                 fine: int = 4096, y_limit_delta: float = np.inf):
         self.fine = int(fine)
+        self.y_limit_delta = float(y_limit_delta)
         self.systems, self.order, self.n_phase, self.pivot = systems, int(order), int(n_phase), int(pivot)
         self.a_scale, self.a_min, self.monitor_index, self.lam_scale = a_scale, a_min, monitor_index, lam_scale
         self.offset = offset  # callable lam -> equilibrium value of the monitored state (default 0)
@@ -191,6 +197,17 @@ class SteadyProblem:
     def valid(self, u, lam) -> bool:
         return bool(u[0] > self.a_min)
 
+    def flange_excursion(self, u, lam) -> float:
+        """max over the dead bands of (|s0| + |Y|) / delta: the order-0 flange argument's largest excursion in
+        clearances (:meth:`ModalSystem.deadband_arguments`); 0 without dead bands."""
+        sysm = self.expansion(lam).sys
+        return max(((abs(s0) + abs(Y)) / db.delta
+                    for db, (s0, Y) in zip(sysm.deadbands, sysm.deadband_arguments(self.amplitudes(u)))), default=0.0)
+
+    def within_limit(self, u, lam) -> bool:
+        """The problem's ``limit``: every flange argument within ``y_limit_delta`` clearances."""
+        return not np.isfinite(self.y_limit_delta) or self.flange_excursion(u, lam) <= self.y_limit_delta
+
     def amplitudes(self, u) -> np.ndarray:
         return chart_amplitudes(np.asarray(u, float), self.pivot, len(u) if len(u) == 1 else 2)
 
@@ -214,7 +231,8 @@ class SteadyProblem:
         from ..continuation import Problem
 
         return Problem(residual=self.residual, jacobian=self.jacobian, monitor=self.monitor, names=self.names(n),
-                       valid=self.valid, u_scale=self.a_scale, lam_scale=self.lam_scale)
+                       valid=self.valid, limit=self.within_limit if np.isfinite(self.y_limit_delta) else None,
+                       u_scale=self.a_scale, lam_scale=self.lam_scale)
 
     def point(self, u, lam) -> dict:
         """Amplitudes, phase difference, frequency offset and the sizes of the orders at a steady state."""
