@@ -126,7 +126,8 @@ calibration:
 simulate:                    # direct integration of the full 62-state model (railhunt.simulate)
   dt_s: 1.0e-3               # RK4 step (s); the wheel-rail contact modes (~1300 rad/s) need dt <= ~2e-3 for stability
   save_every: 2              # record every 2nd step (2 ms)
-  y_limit_delta: 3.0         # |y| of any wheelset beyond 3 flange clearances stops the run (flange force 4.8 x wheel load)
+  y_limit_delta: 3.0         # |y| of any wheelset beyond 3 flange clearances stops the run (flange force 4.8 x wheel load);
+                             # the steady-state branches end there too (order-0 |y| of any wheelset)
   start_above_kmh: 50.0      # initial kind "cycle": converge at v_cr + 50 km/h, then step the speed down
   step_down_kmh: 10.0        # largest speed step on the way down (km/h)
   rrd_every: 2               # .rrd time series and moving point: every 2nd recorded sample

@@ -851,7 +851,7 @@ properties:
         minimum: 1
         maximum: 100
         default: 3.0
-        description: a run stops with an error when any |y_w| exceeds this many flange clearances delta (1)
+        description: a run stops with an error when any |y_w| exceeds this many flange clearances delta (1); the steady-state branches end where an order-0 wheelset amplitude reaches it
       start_above_kmh:
         type: number
         exclusiveMinimum: 0
