@@ -205,8 +205,9 @@ class SteadyProblem:
                     for db, (s0, Y) in zip(sysm.deadbands, sysm.deadband_arguments(self.amplitudes(u)))), default=0.0)
 
     def within_limit(self, u, lam) -> bool:
-        """The problem's ``limit``: every flange argument within ``y_limit_delta`` clearances."""
-        return not np.isfinite(self.y_limit_delta) or self.flange_excursion(u, lam) <= self.y_limit_delta
+        """The problem's ``limit``: every flange argument within ``y_limit_delta`` clearances (:meth:`problem`
+        sets no limit for an infinite one, so that no evaluation asks it)."""
+        return self.flange_excursion(u, lam) <= self.y_limit_delta
 
     def amplitudes(self, u) -> np.ndarray:
         return chart_amplitudes(np.asarray(u, float), self.pivot, len(u) if len(u) == 1 else 2)
