@@ -97,6 +97,26 @@ def test_modulation_equations_match_reduced_system_below_flange_contact(case_I_h
     assert errs[0] < 0.1 * ymax and errs[1] < 0.05 * ymax
 
 
+@pytest.mark.parametrize("width", [1e-4, 0.0])
+def test_first_order_evaluation_leaves_out_the_derivative_terms(case_I_heuristic, width):
+    """The first order's forcing is F^(1) alone, so its evaluation builds no derivative terms of the dead bands
+    (the smoothed flange's fine-grid transforms, the exact one's product matrices); S_1 is the same to the last
+    bit as in an evaluation to the third order, which has them."""
+    c = case_I_heuristic
+    systems = vehicle.VehicleSystems(c["model"], c["p"], c["modes"], flange_width=width)
+    ex = Expansion(systems(380.0), 3, 64, 2048)
+    A = np.array([0.006 + 0.0j, 0.002 * np.exp(0.4j)])  # y_w11 amplitude 12 mm: every flange in contact
+    t1, t3 = ex.terms(A, 1), ex.terms(A, 3)
+    assert all(d.active for d in t1.contacts) and not any(d.active_d for d in t1.contacts)
+    assert all(d.active_d for d in t3.contacts)
+    assert t1.S[0].tobytes() == t3.S[0].tobytes()
+    # and the batched first order is the first order one by one
+    Ab = np.array([A, 1.1 * A, 0.5 * A])
+    S = ex.secular(Ab, 1)
+    for b in range(3):
+        assert S[b].tobytes() == ex.secular(Ab[b:b + 1], 1)[0].tobytes()
+
+
 def test_chart_and_polar_forms_agree_on_the_vehicle(case_I_heuristic):
     c = case_I_heuristic
     # the two forms differ by a common phase shift (theta_1 = 0 vs theta_2 = 0), under which the

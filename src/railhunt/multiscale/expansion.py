@@ -59,7 +59,8 @@ class DeadBandTerms:
     from which g_w'' is computed on first use: only the third order needs it).
     """
 
-    def __init__(self, db, s0: float, Y: complex, n: int, fine: int, sf=None, G1s=None, g_row=-1, win=None):
+    def __init__(self, db, s0: float, Y: complex, n: int, fine: int, sf=None, G1s=None, g_row=-1, win=None,
+                 derivatives: bool = True):
         self.db, self.s0, self.Y, self.n = db, s0, Y, n
         self.smooth = db.width > 0
         self.m = fourier.harmonics(n)
@@ -74,16 +75,17 @@ class DeadBandTerms:
             self._sf, self._g2 = sf, None
             self.nf = len(sf) if sf is not None else fine
         else:
-            self.active_d = self.active
-            if self.active:
-                self._T1 = db.K * self.win.T
+            self.active_d = self.active and derivatives
 
     @property
     def T1(self) -> np.ndarray:
-        """The product matrix of g'(s(theta)) on the N harmonics (smoothed: built on first use)."""
-        if self._T1 is None and self.smooth and self.active_d:
-            self._T1 = self._G1[_fine_grid(self.nf, self.n)[1]]
-            self._T1[self.n // 2, :] = 0.0
+        """The product matrix of g'(s(theta)) on the N harmonics (built on first use)."""
+        if self._T1 is None and self.active_d:
+            if self.smooth:
+                self._T1 = self._G1[_fine_grid(self.nf, self.n)[1]]
+                self._T1[self.n // 2, :] = 0.0
+            else:
+                self._T1 = self.db.K * self.win.T
         return self._T1
 
     @property
@@ -242,6 +244,11 @@ class Expansion:
         self.order = int(order)
         self.plan = symbolic.plan(self.order)
         self._forcing = _numeric_forcing(self.order)
+        # whether an evaluation to order k needs the derivative terms D F, D^2 F: its forcing F^(1..k) has them,
+        # or the slow derivatives D_j P_1 of X_1..X_(k-1) (each a D F)
+        self._derivatives = {k: any(dorder > 0 for terms in self._forcing[:k] for _, dorder, _ in terms)
+                             or any(nd[0] == "DP" for j in range(1, k) for nd in self.plan.X_needs[j])
+                             for k in range(1, self.order + 1)}
         self.n = int(n_phase)
         self.m = fourier.harmonics(self.n)
         self.theta = fourier.phase_grid(self.n)
@@ -342,7 +349,7 @@ class Expansion:
         X0 = np.zeros((B, P, n), dtype=complex)
         X0[:, :, 1] = Ab
         x0 = self._physical(xi0)
-        contacts = self._deadband_terms(Ab)
+        contacts = self._deadband_terms(Ab, self._derivatives[order])
         store: dict = {}
         X, xi = [X0], [xi0]
         S = np.zeros((B, order, P), dtype=complex)
@@ -383,8 +390,9 @@ class Expansion:
                 xi.append(fourier.synthesize(Xk))
         return dict(S=S, X=X, xi=xi, store=store, contacts=contacts)
 
-    def _deadband_terms(self, Ab: np.ndarray) -> list:
-        """DeadBandTerms per amplitude set and dead band (the smoothed ones vectorised over the batch)."""
+    def _deadband_terms(self, Ab: np.ndarray, derivatives: bool = True) -> list:
+        """DeadBandTerms per amplitude set and dead band (the smoothed ones vectorised over the batch); without
+        ``derivatives`` only their forces (an evaluation whose forcing has no D F: the first order)."""
         sysm, n = self.sys, self.n
         B = Ab.shape[0]
         args = [sysm.deadband_arguments(a) for a in Ab]
@@ -392,9 +400,11 @@ class Expansion:
         for d, db in enumerate(sysm.deadbands):
             s0 = args[0][d][0]
             Ys = np.array([args[b][d][1] for b in range(B)])
-            sm = smoothed_terms(db, s0, Ys, n, self.fine) if db.width > 0 else [(None, None, -1)] * B
+            smooth = db.width > 0 and derivatives
+            sm = smoothed_terms(db, s0, Ys, n, self.fine) if smooth else [(None, None, -1)] * B
             for b, win in enumerate(fourier.Window.batch(s0, Ys, db.delta, n)):
-                out[b][d] = DeadBandTerms(db, s0, args[b][d][1], n, self.fine, *sm[b], win=win)
+                out[b][d] = DeadBandTerms(db, s0, args[b][d][1], n, self.fine, *sm[b], win=win,
+                                          derivatives=derivatives)
         return out
 
     def terms(self, A, order: int | None = None) -> Terms:
