@@ -114,7 +114,7 @@ class ModalSystem:
         r = np.abs(self.chi.T @ self.phi - np.eye(n2)).max()
         if r > 1e-6:
             raise ValueError(f"modal system: chi^T phi deviates from I by {r:.2e} (Eq. 7)")
-        self.b = np.tile([1, -1], n2 // 2)
+        self.b = np.array([1, -1] * (n2 // 2))  # (np.tile is slow for its size: a system is built per speed)
         # the b = +1 member of each pair carries the modulation equations (Sec. 4, p = 1, 3)
         self.sel = np.arange(0, n2, 2)
         self.chi_sel_T = self.chi[:, self.sel].T.copy()

@@ -248,6 +248,7 @@ class VehicleSystems:
         self._cache: dict[float, ModalSystem] = {}
         self._db = None
         self._kernels = None
+        self._pattern = None  # (nonzero mask, indptr, indices) of the last A (CSR rows for the compiled loops)
 
     def __call__(self, v_kmh: float) -> ModalSystem:
         key = round(float(v_kmh), 9)
@@ -272,8 +273,10 @@ class VehicleSystems:
         kern, c0 = self.kernels(), self.c0
         x_eq, A = md.x_eq.copy(), md.A
         nz = A != 0.0
-        indptr = np.concatenate([[0], np.cumsum(nz.sum(axis=1))]).astype(np.int64)
-        indices = np.nonzero(nz)[1].astype(np.int64)
+        if self._pattern is None or not np.array_equal(nz, self._pattern[0]):  # A's sparsity: the same at every speed
+            self._pattern = (nz, np.concatenate([[0], np.cumsum(nz.sum(axis=1))]).astype(np.int64),
+                             np.nonzero(nz)[1].astype(np.int64))
+        _, indptr, indices = self._pattern
         data = A[nz].astype(np.float64)
 
         def f_smooth(X):
