@@ -40,3 +40,24 @@ def test_missing_values_are_equal_only_when_asked():
     assert rundiff.diff(a, b, 0.0, 0.0, set(), missing_equal=True) == []
     # a number against a missing value is still a difference
     assert len(rundiff.diff({"x": 1.0}, {"x": None}, 0.0, 0.0, set(), missing_equal=True)) == 1
+
+
+def test_a_hash_that_reads_as_a_number_is_text_in_json(tmp_path, capsys):
+    # "6e54103473015571" reads as an infinite float and inf - inf is NaN: equal hashes were reported as different
+    for side, h in (("a", "6e54103473015571"), ("b", "6e54103473015571")):
+        (tmp_path / side).mkdir()
+        (tmp_path / side / "r.json").write_text(json.dumps({"param_hash": h, "v": float("inf")}))
+    assert rundiff.compare(tmp_path / "a", tmp_path / "b") == 0
+    # two all-digit hashes beyond 2**53 are the same float but not the same text
+    (tmp_path / "b" / "r.json").write_text(json.dumps({"param_hash": "9007199254740993", "v": float("inf")}))
+    (tmp_path / "a" / "r.json").write_text(json.dumps({"param_hash": "9007199254740992", "v": float("inf")}))
+    assert rundiff.compare(tmp_path / "a", tmp_path / "b") == 1
+    assert "/param_hash" in capsys.readouterr().out
+
+
+def test_csv_cells_compare_as_numbers(tmp_path):
+    for side, cell in (("a", "1.0"), ("b", "1.00")):
+        (tmp_path / side).mkdir()
+        (tmp_path / side / "t.csv").write_text(f"v,w\n{cell},inf\n")
+    assert rundiff.compare(tmp_path / "a", tmp_path / "b") == 0
+    assert len(rundiff.diff({"v": "1.0"}, {"v": "1.00"}, 0.0, 0.0, set(), strings_are_numbers=False)) == 1

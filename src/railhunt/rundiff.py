@@ -3,7 +3,8 @@
     python -m railhunt.rundiff RESULTS_A RESULTS_B [--rtol 0] [--atol 0] [--ignore KEY ...] [--missing-equal]
 
 Walks both trees, pairs the JSON and CSV files by relative path and compares them value by value: numbers within
-``atol + rtol |a|``, everything else exactly. Prints one line per file that differs (the largest difference and
+``atol + rtol |a|`` (a CSV cell is read as a number when it is one; a JSON string is text, e.g. a hash that reads
+as a float), everything else exactly; identical values are always equal. Prints one line per file that differs (the largest difference and
 where), the files only one side has, and a summary; exits 1 if anything differs. ``param_hash`` and
 ``railhunt_version`` are compared too unless ``--ignore``d (a refactor that changes what a hash covers is then
 visible as such). ``--missing-equal``: NaN, an empty CSV cell and JSON null are the same missing value (for
@@ -49,8 +50,12 @@ def _missing(x) -> bool:
 
 
 def diff(a, b, rtol: float, atol: float, ignore: set[str], where: str = "",
-         missing_equal: bool = False) -> list[tuple[float, str, str]]:
-    """(size, location, description) of every difference between two parsed documents."""
+         missing_equal: bool = False, strings_are_numbers: bool = True) -> list[tuple[float, str, str]]:
+    """(size, location, description) of every difference between two parsed documents.
+
+    ``strings_are_numbers``: a string that reads as a number is compared as one (the cells of a CSV file); False
+    for JSON, whose strings are text (a hash such as "6e54103473015571" reads as an infinite float).
+    """
     out: list[tuple[float, str, str]] = []
     if missing_equal and _missing(a) and _missing(b):
         return out
@@ -61,17 +66,20 @@ def diff(a, b, rtol: float, atol: float, ignore: set[str], where: str = "",
             if k not in a or k not in b:
                 out.append((math.inf, f"{where}/{k}", "only in " + ("B" if k not in a else "A")))
             else:
-                out += diff(a[k], b[k], rtol, atol, ignore, f"{where}/{k}", missing_equal)
+                out += diff(a[k], b[k], rtol, atol, ignore, f"{where}/{k}", missing_equal, strings_are_numbers)
         return out
     if isinstance(a, list) and isinstance(b, list):
         if len(a) != len(b):
             out.append((math.inf, where, f"length {len(a)} != {len(b)}"))
         for i, (x, y) in enumerate(zip(a, b)):
-            out += diff(x, y, rtol, atol, ignore, f"{where}[{i}]", missing_equal)
+            out += diff(x, y, rtol, atol, ignore, f"{where}[{i}]", missing_equal, strings_are_numbers)
         return out
-    x, y = _num(a), _num(b)
+    if type(a) is type(b) and a == b:  # identical (infinities included: their difference is NaN)
+        return out
+    as_number = strings_are_numbers or not (isinstance(a, str) or isinstance(b, str))
+    x, y = (_num(a), _num(b)) if as_number else (None, None)
     if x is not None and y is not None:
-        if math.isnan(x) and math.isnan(y):
+        if (math.isnan(x) and math.isnan(y)) or x == y:
             return out
         d = abs(x - y)
         if not d <= atol + rtol * abs(x):
@@ -92,7 +100,8 @@ def compare(root_a: Path, root_b: Path, rtol: float = 0.0, atol: float = 0.0, ig
         print(f"only in {'A' if rel in files_a else 'B'}: {rel}")
         bad += 1
     for rel in sorted(files_a & files_b):
-        d = diff(_load(root_a / rel), _load(root_b / rel), rtol, atol, ignore, missing_equal=missing_equal)
+        d = diff(_load(root_a / rel), _load(root_b / rel), rtol, atol, ignore, missing_equal=missing_equal,
+                 strings_are_numbers=rel.suffix == ".csv")
         if d:
             size, where, what = max(d, key=lambda t: t[0])
             print(f"{rel}: {len(d)} differences; largest (relative {size:.3g}) at {where}: {what}")
