@@ -4,11 +4,12 @@
 
 Walks both trees, pairs the JSON and CSV files by relative path and compares them value by value: numbers within
 ``atol + rtol |a|`` (a CSV cell is read as a number when it is one; a JSON string is text, e.g. a hash that reads
-as a float), everything else exactly; identical values are always equal. Prints one line per file that differs (the largest difference and
-where), the files only one side has, and a summary; exits 1 if anything differs. ``param_hash`` and
-``railhunt_version`` are compared too unless ``--ignore``d (a refactor that changes what a hash covers is then
-visible as such). ``--missing-equal``: NaN, an empty CSV cell and JSON null are the same missing value (for
-a change of how a table writes a value that was not computed, which is then not reported as a difference).
+as a float), everything else exactly; identical values are always equal. Prints one line per file that differs
+(the largest difference and where), the files only one side has, and a summary; exits 1 if anything differs.
+``param_hash`` and ``railhunt_version`` are compared too unless ``--ignore``d (a refactor that changes what a
+hash covers is then visible as such). ``--missing-equal``: NaN, an empty CSV cell and JSON null are the same
+missing value (for a change of how a table writes a value that was not computed, which is then not reported as
+a difference).
 """
 
 from __future__ import annotations
