@@ -75,12 +75,10 @@ def diff(a, b, rtol: float, atol: float, ignore: set[str], where: str = "",
         for i, (x, y) in enumerate(zip(a, b)):
             out += diff(x, y, rtol, atol, ignore, f"{where}[{i}]", missing_equal, strings_are_numbers)
         return out
-    if type(a) is type(b) and a == b:  # identical (infinities included: their difference is NaN)
-        return out
     as_number = strings_are_numbers or not (isinstance(a, str) or isinstance(b, str))
     x, y = (_num(a), _num(b)) if as_number else (None, None)
     if x is not None and y is not None:
-        if (math.isnan(x) and math.isnan(y)) or x == y:
+        if (math.isnan(x) and math.isnan(y)) or x == y:  # x == y: equal infinities too (their difference is NaN)
             return out
         d = abs(x - y)
         if not d <= atol + rtol * abs(x):
