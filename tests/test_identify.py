@@ -3,21 +3,24 @@ against the linear stage, the frozen vehicles against their two targets, the com
 
 from __future__ import annotations
 
+import copy
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from railhunt import comparison, linear, params, published, runsummary
 from railhunt import config as rh_config
 from railhunt.identify import fit as F
 from railhunt.identify import space as S
-from railhunt.identify import stage, vehicle
+from railhunt.identify import frozen, stage, vehicle
 from railhunt.identify.speeds import NoCrossing, SpeedWindow, critical_speed
 from railhunt.params import ConfigError
 
 REPO = Path(__file__).resolve().parents[1]
+IDENTIFIED = REPO / "config" / "identified"
 
 
 # --------------------------------------------------------------------------- the fit on known problems
@@ -155,16 +158,134 @@ def test_speed_gradient_matches_differences(model_linear, cfg):
 @pytest.mark.slow
 def test_frozen_identified_vehicles_reproduce_the_two_fitted_speeds(model_linear, cfg, name):
     """config/identified/<name>.yaml: the fit's solutions, frozen; the linear stage gives 377 and 644 km/h."""
-    overlay = rh_config.read_yaml(REPO / "config" / "identified" / f"{name}.yaml")
-    merged = rh_config.validate(rh_config.deep_merge(cfg, overlay))
-    assert merged["run"] == name
-    assert {e["source"] for k, e in merged["parameters"].items() if k in overlay["parameters"]} == {"ident"}
+    overlay = rh_config.read_yaml(IDENTIFIED / f"{name}.yaml")
+    veh = frozen.identified_vehicles(cfg, IDENTIFIED)[name]
+    fitted = stage.space_of(stage.IdentifySettings.from_config(cfg["identify"]), cfg["parameters"]).keys
+    assert {veh["parameters"][k]["source"] for k in fitted} == {"ident"}
+    assert set(overlay["parameters"]) == set(cfg["parameters"]) - set(frozen.SHARED)
     grid = params.speed_grid(cfg["linear"]["rootlocus_kmh"])
     for key in cfg["identify"]["targets"]:
         _, case, creep = key.split("/")
-        r = linear.run_linear(model_linear, params.case_vector(merged, case), grid, cfg["linear"])
+        r = linear.run_linear(model_linear, params.vector(params.resolve(veh["parameters"], veh["cases"][case])),
+                              grid, cfg["linear"])
         assert r["summary"]["v_cr_kmh"] == pytest.approx(published.value(key), abs=0.05)
         assert r["summary"]["stable_below_v_cr"]
+
+
+@pytest.mark.slow
+def test_no_linear_critical_speed_depends_on_the_shared_parameters(model, cfg):
+    """The flange's parameters, which the identified vehicles take from the config: every linear critical speed
+    (either creep law, either case) is the same to the last bit when each is moved across its physical range;
+    the creep saturation mu, which the vehicles keep, moves the heuristic ones."""
+    grid = params.speed_grid(cfg["linear"]["rootlocus_kmh"])
+
+    def v_cr(c, case):
+        return linear.run_linear(model, params.case_vector(c, case), grid, cfg["linear"])["summary"]["v_cr_kmh"]
+
+    moved = {"K_ry": 50.0e6, "delta": 5.0e-3, "flange_width": 1.0e-3, "mu": 0.15}
+    assert set(moved) - {"mu"} == set(frozen.SHARED)
+    for case in ("I", "II"):
+        base = v_cr(cfg, case)
+        for k, v in moved.items():
+            c = copy.deepcopy(cfg)
+            c["parameters"][k]["value"] = v
+            if k in frozen.SHARED:
+                assert v_cr(c, case) == base, (k, case)
+            elif model.creep == "heuristic":
+                assert abs(v_cr(c, case) - base) > 1.0, (k, case)
+
+
+def _edited(cfg, **values):
+    """``cfg`` with ``parameters.<k>`` or ``cases.<c>.<k>`` (given as ``c__k``) set to ``values``."""
+    c = copy.deepcopy(cfg)
+    for key, v in values.items():
+        case, _, k = key.rpartition("__")
+        (c["cases"][case] if case else c["parameters"])[k]["value"] = v
+    return c
+
+
+def test_a_config_edit_leaves_the_identified_vehicles_as_fitted(cfg):
+    """A Case II damping or a printed mass edited in the config: every identified vehicle keeps the value it
+    was fitted with, and says so; the flange's values are the config's in every run."""
+    before = frozen.identified_vehicles(cfg, IDENTIFIED)
+    edit = _edited(cfg, II__C_sx=12.0e3, m_c=36.0e3, delta=8.0e-3)
+    after = frozen.identified_vehicles(edit, IDENTIFIED)
+    fitted = stage.space_of(stage.IdentifySettings.from_config(cfg["identify"]), cfg["parameters"]).keys
+    for name, veh in after.items():
+        assert veh["cases"]["II"]["C_sx"]["value"] == before[name]["cases"]["II"]["C_sx"]["value"] == 10.0e3
+        assert veh["parameters"]["m_c"]["value"] == 34.0e3
+        assert veh["parameters"]["delta"]["value"] == 8.0e-3 != before[name]["parameters"]["delta"]["value"]
+        assert params.resolve(veh["parameters"], veh["cases"]["I"]) == {
+            **params.resolve(before[name]["parameters"], before[name]["cases"]["I"]), "delta": 8.0e-3}
+        assert frozen.differences(veh, edit, fitted) == [
+            {"key": "parameters.m_c", "frozen": 34.0e3, "config": 36.0e3},
+            {"key": "cases.II.C_sx", "frozen": 10.0e3, "config": 12.0e3}]
+        assert frozen.differences(before[name], cfg, fitted) == []
+
+
+def _write_overlay(tmp_path, cfg, drop=(), add=None):
+    """id1's frozen overlay with ``drop`` (``parameters.k`` or ``cases.c.k``) removed and ``add`` merged in."""
+    o = rh_config.read_yaml(IDENTIFIED / "id1.yaml")
+    for d in drop:
+        *where, k = d.split(".")
+        node = o
+        for w in where:
+            node = node[w]
+        del node[k]
+    o = rh_config.deep_merge(o, add or {})
+    (tmp_path / "id1.yaml").write_text(yaml.safe_dump(o))
+    return {**cfg, "identify": {**cfg["identify"], "runs": ["id1"]}}
+
+
+@pytest.mark.parametrize("drop, add, match", [
+    (["parameters.m_c"], None, r"id1.yaml: parameters: no m_c: an identified vehicle holds every parameter but "
+                               r"K_ry, delta, flange_width"),
+    (["cases.II.C_sx"], None, r"id1.yaml: cases.II: no C_sx: an identified vehicle holds the dampings"),
+    (["cases"], None, r"id1.yaml: cases.I: no C_pz, C_sx, C_sy, C_sz"),
+    ([], {"parameters": {"delta": {"value": 8.0e-3, "source": "std"}}},
+     r"id1.yaml: parameters.delta: no linear critical speed depends on it"),
+    ([], {"analysis": {"cases": ["I"]}}, r"id1.yaml: an identified overlay holds `run: id1`, `parameters` and "
+                                         r"`cases` only, got keys \['analysis', 'cases', 'parameters', 'run'\]"),
+    ([], {"parameters": {"m_c": {"value": -1.0}}}, r"identify.runs: id1: .*parameters.m_c.value = -1.0"),
+])
+def test_an_incomplete_or_wrong_frozen_overlay_is_refused(tmp_path, cfg, drop, add, match):
+    c = _write_overlay(tmp_path, cfg, drop, add)
+    with pytest.raises(ConfigError, match=match):
+        frozen.identified_vehicles(c, tmp_path)
+
+
+def test_the_fit_refuses_a_parameter_no_critical_speed_depends_on(cfg):
+    st = stage.IdentifySettings.from_config({**cfg["identify"], "free": {"K_ry": {"range": [5.0e6, 50.0e6]}}})
+    with pytest.raises(ConfigError, match=r"identify.free: 'K_ry': no linear critical speed depends on it"):
+        stage.space_of(st, cfg["parameters"])
+
+
+def test_an_overlay_written_by_the_fit_reads_back_as_the_same_vehicle(tmp_path, cfg):
+    """``overlay_text`` writes the fitted values to six digits and every other value exactly (1e+07, .inf)."""
+    st = stage.IdentifySettings.from_config(cfg["identify"])
+    space = stage.space_of(st, cfg["parameters"])
+    u = np.linspace(0.1, 0.9, space.dim)
+    u[space.names.index("K_px")] = space.groups[space.names.index("K_px")].unit(1.0e7)
+    sol = {"rank": 0, "start": 3, "values": space.values(u), "speeds_kmh": {"v_cr/I/linear": 377.0}}
+    (tmp_path / "id1.yaml").write_text(stage.overlay_text("id1", sol, space, cfg["parameters"], cfg["cases"]))
+    veh = frozen.identified_vehicles({**cfg, "identify": {**cfg["identify"], "runs": ["id1"]}}, tmp_path)["id1"]
+    for k, e in cfg["parameters"].items():
+        if k in space.keys:
+            assert veh["parameters"][k]["value"] == pytest.approx(sol["values"][k], rel=5e-6)
+            assert veh["parameters"][k]["source"] == "ident"
+        else:
+            assert veh["parameters"][k] == e, k
+    assert veh["parameters"]["K_px"]["value"] == 1.0e7
+    assert veh["parameters"]["R_y"]["value"] == math.inf
+    assert veh["cases"] == cfg["cases"]
+
+
+@pytest.mark.parametrize("v, digits, text", [
+    (1.0e7, 6, "1.0e+07"), (6446620.3, 6, "6.44662e+06"), (34000.0, None, "34000.0"), (1.0e-5, None, "1.0e-05"),
+    (math.inf, None, ".inf"), (0.0091, None, "0.0091"), (34000, None, "34000"), ("derived", None, "derived")])
+def test_yaml_numbers_read_back_as_numbers(v, digits, text):
+    assert frozen.yaml_number(v, digits) == text
+    assert yaml.safe_load(text) == (v if digits is None else float(f"{v:.6g}"))
 
 
 # --------------------------------------------------------------------------- the comparison

@@ -56,17 +56,21 @@ def test_the_long_jobs_and_the_stages_they_wait_for_start_first(full_dry_run):
     assert set(prio("fig10") + prio("table1") + prio("report")) == {0}
 
 
-def test_identified_runs_take_their_parameters_from_the_frozen_overlays(cfg):
-    from railhunt.identify.frozen import identified_parameters
+def test_identified_runs_take_their_vehicles_from_the_frozen_overlays(cfg):
+    """Every parameter and case damping of an identified run is its overlay's, but the flange's (the config's)."""
+    from railhunt.identify.frozen import SHARED, identified_vehicles
 
-    got = identified_parameters(cfg, paths.CONFIG_DIR / "identified")
+    got = identified_vehicles(cfg, paths.CONFIG_DIR / "identified")
     assert set(got) == set(cfg["identify"]["runs"])
-    for name, pars in got.items():
+    for name, veh in got.items():
         overlay = yaml.safe_load((paths.CONFIG_DIR / "identified" / f"{name}.yaml").read_text())
         for k, e in overlay["parameters"].items():
-            assert pars[k]["value"] == e["value"] and pars[k]["source"] == "ident"
-        untouched = set(pars) - set(overlay["parameters"])
-        assert all(pars[k] == cfg["parameters"][k] for k in untouched)
+            assert veh["parameters"][k]["value"] == e["value"] and veh["parameters"][k]["source"] == e["source"]
+        for c, entries in overlay["cases"].items():
+            assert {k: e["value"] for k, e in entries.items()} == {
+                k: e["value"] for k, e in veh["cases"][c].items() if k != "description"}
+        assert set(veh["parameters"]) - set(overlay["parameters"]) == set(SHARED)
+        assert all(veh["parameters"][k] == cfg["parameters"][k] for k in SHARED)
 
 
 def test_a_broken_identified_overlay_stops_the_workflow(tmp_path):

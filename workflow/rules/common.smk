@@ -34,19 +34,20 @@ CREEPS = list(config["analysis"]["creep_laws"])
 
 
 try:
-    # the identified vehicles: run names with their own parameters (config/identified/<name>.yaml)
-    from railhunt.identify.frozen import identified_parameters
+    # the identified vehicles: run names with their own parameters and case dampings (config/identified/<name>.yaml)
+    from railhunt.identify.frozen import identified_vehicles
 
-    ID_PARAMETERS = identified_parameters(config, REPO / "config" / "identified")
+    ID_VEHICLES = identified_vehicles(config, REPO / "config" / "identified")
 except ConfigError as _e:
     sys.stderr.write(f"{_e}\n")
     raise SystemExit(1)
 IDENT = config["identify"]
 #: the (case, creep law) pairs of the v_nl sensitivity (default: every analysed pair)
 VNL_COMBOS = [tuple(x) for x in IDENT["sensitivity"].get("combinations", [[c, k] for c in CASES for k in CREEPS])]
-ID_RUNS = list(ID_PARAMETERS)
-#: the parameter section of every run this workflow can make: the configured run and the identified vehicles
-RUN_PARAMETERS = {RUN: config["parameters"], **ID_PARAMETERS}
+ID_RUNS = list(ID_VEHICLES)
+#: the vehicle of every run this workflow can make, its ``parameters`` and ``cases`` sections: the configured
+#: run's are the config's, an identified vehicle's are its own (an edit of the config leaves them as fitted)
+RUN_VEHICLES = {RUN: {"parameters": config["parameters"], "cases": config["cases"]}, **ID_VEHICLES}
 
 
 # Scheduling: of the jobs that are ready, Snakemake starts the one with the highest priority first. These are rough
@@ -64,7 +65,7 @@ def branch_priority(wc):
 
 
 wildcard_constraints:
-    run="|".join(RUN_PARAMETERS),
+    run="|".join(RUN_VEHICLES),
     case="|".join(CASES),
     creep="linear|heuristic",
 
@@ -84,7 +85,7 @@ def module_code_inputs(module):
 def model_run(run: str) -> str:
     """The run whose `model` stage generates the code a run uses: an identified run shares the base run's
     (the model depends on the source and the model switches only, never on parameter values)."""
-    return RUN if run in ID_PARAMETERS else run
+    return RUN if run in ID_VEHICLES else run
 
 
 def manifest(creep=None):
@@ -112,12 +113,22 @@ VARIANT_MODELS = {**rh_variants.model_keys(config), study_options().key(): study
 
 def run_parameters(wc):
     """The ``parameters`` section of the run ``wc.run`` (an identified run has its own)."""
-    return RUN_PARAMETERS[wc.run]
+    return RUN_VEHICLES[wc.run]["parameters"]
+
+
+def run_case(wc, case=None):
+    """The ``cases`` entry of case ``case`` (default ``wc.case``) of the run ``wc.run``."""
+    return RUN_VEHICLES[wc.run]["cases"][case or wc.case]
+
+
+def run_config(wc, *sections):
+    """The run's vehicle (``parameters``, ``cases``) and the config's ``sections``: a stage's config slice."""
+    return {**RUN_VEHICLES[wc.run], **{k: config[k] for k in sections}}
 
 
 def case_parameters(wc):
     """Resolved parameter values of one case of a run: the only parameter slice a case's rules see."""
-    return rh_params.resolve(RUN_PARAMETERS[wc.run], config["cases"][wc.case])
+    return rh_params.resolve(run_parameters(wc), run_case(wc))
 
 
 def grid(spec):
@@ -279,7 +290,7 @@ def _needs_auto(*_):
 # rules/identify.smk (T1: rules/validate.smk)
 def _identify_cfg(wc):
     """The identification's config slice (fit and summary): the run's parameters, cases, linear, identify."""
-    return {"parameters": RUN_PARAMETERS[wc.run], **{k: config[k] for k in ("cases", "linear", "identify")}}
+    return run_config(wc, "linear", "identify")
 
 
 def _summary_inputs(wc):

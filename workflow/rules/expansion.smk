@@ -17,7 +17,7 @@ rule expansion:
         settings=lambda wc: config["expansion"],
         v_range_kmh=lambda wc: config["branches"]["v_range_kmh"],
         budget_s=config["budget_s"]["expansion"],
-        diagnostics=lambda wc: wc.run not in ID_PARAMETERS,  # identified runs: mode tracking only
+        diagnostics=lambda wc: wc.run not in ID_VEHICLES,  # identified runs: mode tracking only
     priority: PRIORITY["expansion"]
     log:
         "logs/{run}/expansion_{case}_{creep}.log",

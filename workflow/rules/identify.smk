@@ -1,10 +1,7 @@
 # Identification of the paper's vehicle (target `identify`; docs/parameters.md): the unprinted parameters and
 # k_creep fitted to the paper's two linear-creep critical speeds, then every identified vehicle run through the
-# whole pipeline (run names `identify.runs`, parameters from config/identified/<name>.yaml), and the sensitivity
+# whole pipeline (run names `identify.runs`, each vehicle as fitted: config/identified/<name>.yaml), and the sensitivity
 # of the nonlinear critical speed to every unprinted parameter.
-from railhunt.identify.frozen import read_overlay
-
-
 rule identify:
     """Target: the fit, its solutions and the pipeline's predictions for every identified vehicle."""
     input:
@@ -50,7 +47,7 @@ rule identify_summary:
         overlays=directory("results/{run}/identify/overlays"),
     params:
         cfg=_identify_cfg,
-        frozen=lambda wc: {n: read_overlay(REPO / "config" / "identified", n)["parameters"] for n in ID_RUNS},
+        frozen=lambda wc: ID_VEHICLES,
         grid_kmh=lambda wc: grid(config["linear"]["rootlocus_kmh"]),
     priority: PRIORITY["identify_summary"]
     log:
@@ -68,7 +65,7 @@ rule vnl_sensitivity:
         "results/{run}/identify/vnl_sensitivity_{case}_{creep}.json",
     params:
         parameters=run_parameters,
-        case=lambda wc: config["cases"][wc.case],
+        case=run_case,
         identify=lambda wc: config["identify"],
         linear=lambda wc: config["linear"],
         grid_kmh=lambda wc: grid(config["linear"]["rootlocus_kmh"]),

@@ -51,7 +51,7 @@ rule calibration:
     output:
         "results/{run}/calibration.json",
     params:
-        cfg=lambda wc: {"parameters": RUN_PARAMETERS[wc.run], **{k: config[k] for k in ("cases", "linear", "calibration")}},
+        cfg=lambda wc: run_config(wc, "linear", "calibration"),
     log:
         "logs/{run}/calibrate.log",
     script:

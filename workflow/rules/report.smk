@@ -15,7 +15,7 @@ rule report:
         tex=expand("results/{{run}}/paper/{name}.tex", name=rh_article.SOURCES),
     params:
         parameters=run_parameters,
-        case_params=lambda wc: {c: config["cases"][c] for c in CASES},
+        case_params=lambda wc: {c: run_case(wc, c) for c in CASES},
         settings=lambda wc: rh_article.config_settings(config),
         cases=CASES,
         creeps=CREEPS,

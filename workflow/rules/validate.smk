@@ -39,7 +39,7 @@ rule table1:
     output:
         report(f"results/{{run}}/{T1['case']}/{T1['creep']}/table1.csv", category="Validation"),
     params:
-        parameters=lambda wc: rh_params.resolve(RUN_PARAMETERS[wc.run], config["cases"][T1["case"]]),
+        parameters=lambda wc: rh_params.resolve(run_parameters(wc), run_case(wc, T1["case"])),
         settings=lambda wc: {k: VAL[k] for k in ("newton_tol", "table1")},  # what validate.table1 uses
         simulate=lambda wc: sim_settings(),
         branches=branch_settings,  # orders 1 and 2 only, whatever else is computed
@@ -79,7 +79,7 @@ rule sensitivity:
     output:
         "results/{run}/sensitivity.json",
     params:
-        cfg=lambda wc: {"parameters": RUN_PARAMETERS[wc.run], **{k: config[k] for k in ("cases", "analysis", "linear")}},
+        cfg=lambda wc: run_config(wc, "analysis", "linear"),
         grid_kmh=lambda wc: grid(config["linear"]["rootlocus_kmh"]),
     priority: PRIORITY["sensitivity"]
     log:

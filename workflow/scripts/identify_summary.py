@@ -30,8 +30,8 @@ with stagerun.start(sm, "identify_summary", frozen=sorted(sm.params.frozen)) as 
     out = Path(sm.output.overlays)
     out.mkdir(parents=True, exist_ok=True)
     for name, sol in zip(cfg["identify"]["runs"], stage.run_order(res, len(cfg["identify"]["runs"]))):
-        atomic_write_text(out / f"{name}.yaml", stage.overlay_text(name, sol, space, cfg["parameters"]))
-    keys = [k for g in space.groups for k in g.keys]
+        atomic_write_text(out / f"{name}.yaml", stage.overlay_text(name, sol, space, cfg["parameters"], cfg["cases"]))
+    keys = list(space.keys)
     speed_keys = list(res["solutions"][0]["speeds_kmh"]) if res["solutions"] else []
     rows = [{"rank": s["rank"], "start": s["start"], "distance_to_baseline": s["distance_to_baseline"],
              **{_col(k): s["speeds_kmh"][k] for k in speed_keys}, **{k: s["values"][k] for k in keys}}

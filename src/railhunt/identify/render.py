@@ -98,6 +98,8 @@ def markdown(ident: Mapping, vnl: Mapping[str, Mapping], runs: list[str]) -> lis
             f"{n}: targets {'reproduced' if f['reproduces_targets'] else 'NOT reproduced'}, RMS distance "
             f"{_g(f['distance_to_nearest'], '{:.3f}')} to solution {f['nearest_solution_rank']}"
             for n, f in fr.items()) + "."]
+        edits = frozen_edits(fr)
+        L += [edits] if edits else []
     if vnl:
         head, rows = sensitivity_rows(vnl)
         L += ["", "### Which unprinted parameter moves the nonlinear critical speed", "",
@@ -106,6 +108,21 @@ def markdown(ident: Mapping, vnl: Mapping[str, Mapping], runs: list[str]) -> lis
               "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         L += ["| " + " | ".join(r) + " |" for r in rows]
     return L
+
+
+def frozen_edits(frozen: Mapping) -> str:
+    """The config values that differ from those the frozen vehicles were fitted with: one sentence, or ''."""
+    diffs: dict[tuple, list[str]] = {}
+    for n, f in frozen.items():
+        for d in f.get("differs_from_config", []):
+            diffs.setdefault((d["key"], d["frozen"], d["config"]), []).append(n)
+    if not diffs:
+        return ""
+    each = [f"{k} = {_g(a, '{:.6g}')} in {', '.join(ns)} (the config: {_g(b, '{:.6g}')})"
+            for (k, a, b), ns in diffs.items()]
+    return ("The identified vehicles keep the values they were fitted with, which the config now has otherwise: "
+            + "; ".join(each) + ". The fit above is the config's; to run its solutions, freeze them again "
+            "(`docs/parameters.md`).")
 
 
 _tex = tex_escape

@@ -50,6 +50,11 @@ class FitSpace:
         return tuple(g.name for g in self.groups)
 
     @property
+    def keys(self) -> tuple[str, ...]:
+        """Every config key the space sets, group by group."""
+        return tuple(k for g in self.groups for k in g.keys)
+
+    @property
     def dim(self) -> int:
         return len(self.groups)
 

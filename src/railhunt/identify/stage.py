@@ -20,6 +20,7 @@ from .. import linear, published
 from ..params import ConfigError
 from ..settings import from_section
 from . import fit as F
+from . import frozen as frozen_mod
 from .space import FitSpace
 from .speeds import NoCrossing, SpeedWindow
 from .vehicle import SpeedTargets, Target, case_vector
@@ -78,7 +79,13 @@ def targets(settings: IdentifySettings) -> list[Target]:
 
 
 def space_of(settings: IdentifySettings, parameters: Mapping) -> FitSpace:
-    return FitSpace.from_config(settings.free, parameters)
+    """The fit's space; a parameter no linear critical speed depends on (the flange's) cannot be one of its keys."""
+    space = FitSpace.from_config(settings.free, parameters)
+    unseen = [k for k in space.keys if k in frozen_mod.SHARED]
+    if unseen:
+        raise ConfigError(f"identify.free: {unseen[0]!r}: no linear critical speed depends on it, so the fit "
+                          "cannot identify it (identify.sensitivity.extra measures what it does)")
+    return space
 
 
 def sensitivity_space(settings: IdentifySettings, section: Mapping, parameters: Mapping) -> FitSpace:
@@ -184,7 +191,9 @@ def summarise(models: Mapping, cfg: Mapping, records: list[dict], frozen: Mappin
     """The study's result (JSON-able): every start, the verified distinct solutions with their predictions,
     identifiability, the run order, and the frozen overlays against the fit.
 
-    ``frozen`` maps a run name to the ``parameters`` section of its overlay (``config/identified/<name>.yaml``).
+    ``frozen`` maps a run name to its frozen vehicle, ``{"parameters", "cases"}``
+    (:func:`railhunt.identify.frozen.identified_vehicles`). Each is checked with its own values, and its values
+    that the config now has otherwise are listed (``differs_from_config``): the fit above is the config's.
     """
     st = IdentifySettings.from_config(cfg["identify"])
     space = space_of(st, cfg["parameters"])
@@ -217,16 +226,17 @@ def summarise(models: Mapping, cfg: Mapping, records: list[dict], frozen: Mappin
         xs = [sol["speeds_kmh"][k] for sol in solutions if sol["speeds_kmh"][k] is not None]
         preds[k] = _stats(xs, published.value(k))
     frozen_check = {}
-    for name, pars in frozen.items():
-        merged = _merge_parameters(cfg["parameters"], pars)
-        u = space.unit_of(merged)
+    for name, veh in frozen.items():
+        u = space.unit_of(veh["parameters"])
         near = min(solutions, key=lambda sol: F.rms_distance(u, sol["u"])) if solutions else None
-        v = pipeline_speeds(models, merged, cfg["cases"], st.targets, grid_kmh, lin)
+        # the frozen vehicle as it was fitted: its own parameters and case dampings
+        v = pipeline_speeds(models, veh["parameters"], veh["cases"], st.targets, grid_kmh, lin)
         frozen_check[name] = {"speeds_kmh": v, "u": u.tolist(),
                               "nearest_solution_rank": None if near is None else near["rank"],
                               "distance_to_nearest": None if near is None else F.rms_distance(u, near["u"]),
                               "reproduces_targets": all(v[k] is not None and abs(v[k] - t.v_kmh) <= lin["tol_kmh"]
-                                                        + st.tol_kmh for k, t in zip(st.targets, tg))}
+                                                        + st.tol_kmh for k, t in zip(st.targets, tg)),
+                              "differs_from_config": frozen_mod.differences(veh, cfg, fitted=space.keys)}
     n_conv = sum(bool(r.get("converged")) for r in records)
     return {
         "status": "ok" if solutions else "no_solution",
@@ -246,36 +256,34 @@ def _stats(xs: list[float], paper) -> dict:
             "paper": paper}
 
 
-def _merge_parameters(base: Mapping, overlay: Mapping) -> dict:
-    out = {k: dict(v) for k, v in base.items()}
-    for k, v in overlay.items():
-        if k not in out:
-            raise ConfigError(f"identified overlay: parameters.{k} is not a parameter of the config")
-        out[k].update(v)
-    return out
-
-
-def overlay_text(name: str, solution: dict, space: FitSpace, parameters: Mapping) -> str:
-    """The config overlay (YAML) of one solution: run name and the free parameters, tagged ``ident``."""
+def overlay_text(name: str, solution: dict, space: FitSpace, parameters: Mapping, cases: Mapping) -> str:
+    """The config overlay (YAML) of one solution, a whole frozen vehicle (:mod:`railhunt.identify.frozen`): run
+    name, the free parameters (tagged ``ident``, six significant digits), then every other parameter but the
+    shared ones and every case damping as the fit had them (exactly, with their own tags)."""
     speeds = ", ".join(f"{k} = {v:.2f}" for k, v in solution["speeds_kmh"].items())
     L = [f"# Identified vehicle {name}: the unprinted parameters and k_creep fitted to the paper's linear-creep",
          "# critical speeds only; every other number is a prediction. The linear stage gives (km/h):",
          f"# {speeds}.",
          f"# Written by `snakemake identify_fit` (solution rank {solution['rank']}, start {solution['start']}).",
+         "# The fitted values, then every other value as the fit had them: an edit of the config leaves this",
+         f"# vehicle as it was fitted. The flange's {', '.join(frozen_mod.SHARED)} (no critical speed sees them) are",
+         "# the config's.",
          f"#   snakemake --configfile config/identified/{name}.yaml   runs the whole pipeline on it",
          f"run: {name}", "parameters:"]
-    for g in space.groups:
-        for k in g.keys:
-            v = solution["values"][k]
-            unit = parameters[k].get("unit", "")
-            L.append(f"  {k}: {{value: {_yaml_float(v)}, source: {SOURCE}}}   # {unit}; baseline "
-                     f"{_yaml_float(float(parameters[k]['value']))}")
+    for k in space.keys:
+        unit = parameters[k].get("unit", "")
+        L.append(f"  {k}: {{value: {frozen_mod.yaml_number(solution['values'][k], 6)}, source: {SOURCE}}}   # "
+                 f"{unit}; baseline {frozen_mod.yaml_number(float(parameters[k]['value']), 6)}")
+
+    def entry(k, e):
+        return f"{k}: {{value: {frozen_mod.yaml_number(e['value'])}, source: {e['source']}}}"
+
+    L += [f"  {entry(k, e)}" for k, e in parameters.items() if k not in space.keys and k not in frozen_mod.SHARED]
+    L.append("cases:")
+    for c, entries in cases.items():
+        L.append(f"  {c}:")
+        L += [f"    {entry(k, e)}" for k, e in entries.items() if k != "description"]
     return "\n".join(L) + "\n"
-
-
-def _yaml_float(v: float) -> str:
-    s = f"{v:.6g}"
-    return s if ("." in s or "e" in s or "inf" in s) else s + ".0"
 
 
 def run_order(summary: dict, n: int) -> list[dict]:
