@@ -299,7 +299,7 @@ identify:                    # which vehicle did the paper compute? (target `ide
   homotopy_steps: 4          # the goal moves from the start's own speeds to the targets in this many steps
   window_kmh: {start: 60.0, stop: 1200.0, step: 20.0}   # where critical speeds are searched
   distinct_rms: 0.05         # solutions closer than this (RMS over unit coordinates) count as one
-  runs: [id1, id2, id3, id4] # frozen solutions (config/identified/<name>.yaml) run through the whole pipeline
+  runs: [id1, id2, id3, id4] # whole vehicles frozen as fitted (config/identified/<name>.yaml), run through the pipeline
   report: true               # the report (and `all`) include the fit, the runs' predictions and the v_nl sensitivity
   sensitivity:               # one-at-a-time v_cr and v_nl (bisection) sensitivity to every unprinted parameter
     step_of_range: 0.1       # each group moved by a tenth of its range

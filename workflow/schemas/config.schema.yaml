@@ -1604,7 +1604,7 @@ properties:
         maxItems: 20
         uniqueItems: true
         items: {type: string, pattern: '^[A-Za-z0-9_-]+$'}
-        description: frozen solutions config/identified/<name>.yaml run through the whole pipeline
+        description: frozen vehicles config/identified/<name>.yaml (whole, as fitted) run through the whole pipeline
       report:
         type: boolean
         description: the run's report (and `all`) include the identification, its runs' predictions and the v_nl sensitivity
