@@ -223,6 +223,18 @@ def test_a_config_edit_leaves_the_identified_vehicles_as_fitted(cfg):
         assert frozen.differences(before[name], cfg, fitted) == []
 
 
+def test_the_report_says_which_frozen_values_the_config_has_otherwise():
+    from railhunt.identify import render
+
+    d = [{"key": "cases.II.C_sx", "frozen": 10.0e3, "config": 12.0e3}]
+    fr = {"id1": {"differs_from_config": d}, "id2": {"differs_from_config": d}, "id3": {"differs_from_config": []}}
+    assert render.frozen_edits(fr) == (
+        "The identified vehicles keep the values they were fitted with, which the config now has otherwise: "
+        "cases.II.C_sx = 10000 in id1, id2 (the config: 12000). The fit above is the config's; to run its "
+        "solutions, freeze them again (`docs/parameters.md`).")
+    assert render.frozen_edits({"id1": {"differs_from_config": []}}) == ""
+
+
 def _write_overlay(tmp_path, cfg, drop=(), add=None):
     """id1's frozen overlay with ``drop`` (``parameters.k`` or ``cases.c.k``) removed and ``add`` merged in."""
     o = rh_config.read_yaml(IDENTIFIED / "id1.yaml")

@@ -78,7 +78,7 @@ def identified_vehicles(cfg: Mapping, directory: Path | str) -> dict[str, dict]:
 def differences(vehicle: Mapping, cfg: Mapping, fitted=()) -> list[dict]:
     """The frozen values of ``vehicle`` other than ``fitted`` that the config now has otherwise.
 
-    Returns ``[{"key": "cases.II.C_sx", "frozen": 12000.0, "config": 10000.0}, ...]``: what an edit of the
+    Returns ``[{"key": "cases.II.C_sx", "frozen": 10000.0, "config": 12000.0}, ...]``: what an edit of the
     config changed and the identified vehicle kept.
     """
     out = []
