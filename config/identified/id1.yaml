@@ -3,8 +3,8 @@
 # v_cr/I/linear = 377.00, v_cr/II/linear = 644.00, v_cr/I/heuristic = 371.27, v_cr/II/heuristic = 643.07.
 # Written by `snakemake identify_fit` (solution rank 0, start 23).
 # The fitted values, then every other value as the fit had them: an edit of the config leaves this
-# vehicle as it was fitted. The flange's K_ry, delta, flange_width (no critical speed sees them) are
-# the config's.
+# vehicle as it was fitted. The flange's K_ry, delta, flange_width, which no linear critical speed
+# depends on, are the config's.
 #   snakemake --configfile config/identified/id1.yaml   runs the whole pipeline on it
 run: id1
 parameters:

@@ -4,7 +4,7 @@ An identified vehicle is the vehicle the fit saw: the fitted values (tagged ``id
 linear critical speeds depend on, as the fit had them, the case dampings included. So an edit of the config's
 parameters or cases (a Case II damping, a printed mass) leaves the identified vehicles as they were fitted, still
 giving the fitted speeds; to follow an edit, refit (``snakemake identify_fit``) and freeze the new overlays.
-Only the flange's values, which no critical speed depends on (:data:`SHARED`), come from the config.
+Only the flange's values, which no linear critical speed depends on (:data:`SHARED`), come from the config.
 
 An overlay holds ``run: <name>``, ``parameters`` (every key but the shared ones) and ``cases`` (every damping of
 every case of the config); it is merged over the config and validated like any config, so every identified

@@ -266,8 +266,8 @@ def overlay_text(name: str, solution: dict, space: FitSpace, parameters: Mapping
          f"# {speeds}.",
          f"# Written by `snakemake identify_fit` (solution rank {solution['rank']}, start {solution['start']}).",
          "# The fitted values, then every other value as the fit had them: an edit of the config leaves this",
-         f"# vehicle as it was fitted. The flange's {', '.join(frozen_mod.SHARED)} (no critical speed sees them) are",
-         "# the config's.",
+         f"# vehicle as it was fitted. The flange's {', '.join(frozen_mod.SHARED)}, which no linear critical speed",
+         "# depends on, are the config's.",
          f"#   snakemake --configfile config/identified/{name}.yaml   runs the whole pipeline on it",
          f"run: {name}", "parameters:"]
     for k in space.keys:
