@@ -45,9 +45,10 @@ IDENT = config["identify"]
 #: the (case, creep law) pairs of the v_nl sensitivity (default: every analysed pair)
 VNL_COMBOS = [tuple(x) for x in IDENT["sensitivity"].get("combinations", [[c, k] for c in CASES for k in CREEPS])]
 ID_RUNS = list(ID_VEHICLES)
-#: the vehicle of every run this workflow can make, its ``parameters`` and ``cases`` sections: the configured
-#: run's are the config's, an identified vehicle's are its own (an edit of the config leaves them as fitted)
-RUN_VEHICLES = {RUN: {"parameters": config["parameters"], "cases": config["cases"]}, **ID_VEHICLES}
+#: the vehicle of every run this workflow can make, its ``parameters`` and ``cases`` sections: an identified
+#: vehicle's are its own (an edit of the config leaves them as fitted), the configured run's the config's, also
+#: when it is an identified one (`--configfile config/identified/id1.yaml edit.yaml`: the edit is meant for it)
+RUN_VEHICLES = {**ID_VEHICLES, RUN: {"parameters": config["parameters"], "cases": config["cases"]}}
 
 
 # Scheduling: of the jobs that are ready, Snakemake starts the one with the highest priority first. These are rough
