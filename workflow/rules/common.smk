@@ -127,9 +127,10 @@ def run_config(wc, *sections):
     return {**RUN_VEHICLES[wc.run], **{k: config[k] for k in sections}}
 
 
-def case_parameters(wc):
-    """Resolved parameter values of one case of a run: the only parameter slice a case's rules see."""
-    return rh_params.resolve(run_parameters(wc), run_case(wc))
+def case_parameters(wc, case=None):
+    """Resolved parameter values of case ``case`` (default ``wc.case``) of a run: the only parameter slice a
+    case's rules see."""
+    return rh_params.resolve(run_parameters(wc), run_case(wc, case))
 
 
 def grid(spec):

@@ -39,7 +39,7 @@ rule table1:
     output:
         report(f"results/{{run}}/{T1['case']}/{T1['creep']}/table1.csv", category="Validation"),
     params:
-        parameters=lambda wc: rh_params.resolve(run_parameters(wc), run_case(wc, T1["case"])),
+        parameters=lambda wc: case_parameters(wc, T1["case"]),
         settings=lambda wc: {k: VAL[k] for k in ("newton_tol", "table1")},  # what validate.table1 uses
         simulate=lambda wc: sim_settings(),
         branches=branch_settings,  # orders 1 and 2 only, whatever else is computed

@@ -79,13 +79,13 @@ def differences(vehicle: Mapping, cfg: Mapping, fitted=()) -> list[dict]:
     """The frozen values of ``vehicle`` other than ``fitted`` that the config now has otherwise.
 
     Returns ``[{"key": "cases.II.C_sx", "frozen": 10000.0, "config": 12000.0}, ...]``: what an edit of the
-    config changed and the identified vehicle kept.
+    config changed and the identified vehicle kept (never a flange value: the vehicle has the config's).
     """
     out = []
 
     def compare(where, frozen: Mapping, now: Mapping):
         for k, e in frozen.items():
-            if k in fitted or k in SHARED or k == "description" or k not in now:
+            if k in fitted or k == "description" or k not in now:
                 continue
             a, b = e["value"], now[k]["value"]
             if a != b:
