@@ -33,6 +33,7 @@ from railhunt import config, dofs, linear, params  # noqa: E402
 from railhunt.model import load, symbolic  # noqa: E402
 from railhunt.simulate import CycleSettings, perturbed_state, rk4, run_to_cycle  # noqa: E402
 from railhunt.simulate.ramp import RampSettings, speed_ramp  # noqa: E402
+from railhunt.simulate.section import integration_section  # noqa: E402
 
 
 @njit
@@ -104,10 +105,13 @@ def bench_rhs(creep, p, n_calls, rng):
 
     f_lam = sp.lambdify([symbolic.state_symbols(), symbolic.param_symbols(), symbolic.V], exprs)
     t_build = time.perf_counter() - t0
-    lam_val = np.array(f_lam(x, p, V), dtype=float)
-    lam_err = np.max(np.abs(lam_val - m.f(x, p, V, c))) / np.max(np.abs(lam_val))
-    n_lam = 300
-    t_lam = best_of(lambda: [f_lam(x, p, V) for _ in range(n_lam)], repeat=3) / n_lam
+    # numpy's select evaluates every branch, the flange's smoothed ones divide by flange_width = 0 (unused there);
+    # the warning would print the whole generated expression
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lam_val = np.array(f_lam(x, p, V), dtype=float)
+        lam_err = np.max(np.abs(lam_val - m.f(x, p, V, c))) / np.max(np.abs(lam_val))
+        n_lam = 300
+        t_lam = best_of(lambda: [f_lam(x, p, V) for _ in range(n_lam)], repeat=3) / n_lam
     return dict(creep=creep, t_gen_us=t_gen * 1e6, t_hand_us=t_hand * 1e6, t_py_call_us=t_py * 1e6,
                 t_lambdify_us=t_lam * 1e6, lambdify_build_s=t_build, agree_rel=worst, agree_rel_component=worst_comp,
                 lambdify_rel=lam_err)
@@ -127,7 +131,7 @@ def bench_rk4(creep, p, dt, sim_s):
 
 def bench_ramp(p, cfg, quick):
     m = load("linear")
-    s = CycleSettings.from_config(cfg["simulate"])
+    s = CycleSettings.from_config(integration_section(cfg["simulate"]))  # the named runs are no settings
     rs = RampSettings.from_config(cfg["ramp"])
     rate = rs.rate_kmh_per_s * (10 if quick else 1)
     v0 = 377.0 + rs.start_above_kmh

@@ -1,0 +1,29 @@
+"""benchmarks/bench_simulate.py: its speed ramp runs on the config as shipped."""
+
+from __future__ import annotations
+
+import importlib.util
+
+import pytest
+
+from railhunt import paths
+
+
+def _bench():
+    spec = importlib.util.spec_from_file_location("bench_simulate", paths.REPO / "benchmarks" / "bench_simulate.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.mark.slow
+def test_the_ramp_benchmark_runs_on_the_shipped_config(cfg, p_I, model_linear):
+    """The config's ``simulate`` section also names runs and a figure; the ramp takes only its integration
+    settings (the benchmark stopped with "simulate.figure04 = ...: unknown setting" before)."""
+    r = _bench().bench_ramp(p_I, cfg, quick=True)
+    assert r["rate_kmh_per_s"] == pytest.approx(10 * cfg["ramp"]["rate_kmh_per_s"])
+    assert r["v_start_kmh"] == pytest.approx(377.0 + cfg["ramp"]["start_above_kmh"])
+    # Case I, linear creep: the cycle collapses below the hunting speed (about 310 km/h at the default rate)
+    assert 250.0 < r["v_nl_kmh"] < 377.0
+    assert r["sim_s"] == pytest.approx((r["v_start_kmh"] - r["v_nl_kmh"]) / r["rate_kmh_per_s"])
+    assert r["wall_s"] > 0.0
