@@ -19,6 +19,18 @@ from railhunt.model import load
 from railhunt.paths import case_dir
 from railhunt.simulate import CycleSettings
 from railhunt.simulate.ramp import RampSettings, run_ramp
+from railhunt.simulate.section import integration_section
+
+
+def variants(cfg) -> dict:
+    """(cycle, ramp) settings per variant: the config's, half the RK4 step, twice the bisection hold."""
+    base = CycleSettings.from_config(integration_section(cfg["simulate"]))  # the named runs are no settings
+    rs0 = RampSettings.from_config(cfg["ramp"])
+    return {
+        "config": (base, rs0),
+        "dt/2": (dataclasses.replace(base, dt=base.dt / 2, save_every=2 * base.save_every), rs0),
+        "hold x2": (base, RampSettings(**{**rs0.__dict__, "hold_s": 2 * rs0.hold_s})),
+    }
 
 
 def main(argv=None):
@@ -27,20 +39,13 @@ def main(argv=None):
     ap.add_argument("--creep", action="append")
     a = ap.parse_args(argv)
     cfg = config.load()
-    base = CycleSettings.from_config(cfg["simulate"])
-    rs0 = RampSettings.from_config(cfg["ramp"])
-    variants = {
-        "config": (base, rs0),
-        "dt/2": (dataclasses.replace(base, dt=base.dt / 2, save_every=2 * base.save_every), rs0),
-        "hold x2": (base, RampSettings(**{**rs0.__dict__, "hold_s": 2 * rs0.hold_s})),
-    }
     for case in a.case or ["I", "II"]:
         p = params.case_vector(cfg, case)
         for creep in a.creep or ["linear", "heuristic"]:
             m = load(creep)
             lin = case_dir(cfg["run"], case, creep) / "linear.json"
             v_cr = read_json(lin)["v_cr_kmh"]
-            for name, (s, rs) in variants.items():
+            for name, (s, rs) in variants(cfg).items():
                 t0 = time.perf_counter()
                 out = run_ramp(m, p, v_cr, s, rs)
                 print(f"case {case:2s} {creep:9s} {name:8s}: v_nl {out['v_nl_kmh']:.3f} (r) "

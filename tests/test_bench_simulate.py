@@ -1,4 +1,4 @@
-"""benchmarks/bench_simulate.py: its speed ramp runs on the config as shipped."""
+"""benchmarks/bench_simulate.py and check_ramp_convergence.py: their settings come from the config as shipped."""
 
 from __future__ import annotations
 
@@ -27,3 +27,15 @@ def test_the_ramp_benchmark_runs_on_the_shipped_config(cfg, p_I, model_linear):
     assert 250.0 < r["v_nl_kmh"] < 377.0
     assert r["sim_s"] == pytest.approx((r["v_start_kmh"] - r["v_nl_kmh"]) / r["rate_kmh_per_s"])
     assert r["wall_s"] > 0.0
+
+
+def test_the_ramp_convergence_check_builds_its_variants_from_the_shipped_config(cfg):
+    spec = importlib.util.spec_from_file_location("check_ramp_convergence",
+                                                  paths.REPO / "benchmarks" / "check_ramp_convergence.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    v = mod.variants(cfg)
+    (base, rs), (half, rs_half), (same, rs_long) = v["config"], v["dt/2"], v["hold x2"]
+    assert base.dt == pytest.approx(cfg["simulate"]["dt_s"]) and half.dt == pytest.approx(base.dt / 2)
+    assert half.save_every == 2 * base.save_every and rs_half == rs
+    assert same == base and rs_long.hold_s == pytest.approx(2 * cfg["ramp"]["hold_s"])
