@@ -131,7 +131,7 @@ def bench_rk4(creep, p, dt, sim_s):
 
 def bench_ramp(p, cfg, quick):
     m = load("linear")
-    s = CycleSettings.from_config(integration_section(cfg["simulate"]))  # the named runs are no settings
+    s = CycleSettings.from_config(integration_section(cfg["simulate"]))  # the named runs are not settings
     rs = RampSettings.from_config(cfg["ramp"])
     rate = rs.rate_kmh_per_s * (10 if quick else 1)
     v0 = 377.0 + rs.start_above_kmh

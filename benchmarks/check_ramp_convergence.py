@@ -24,7 +24,7 @@ from railhunt.simulate.section import integration_section
 
 def variants(cfg) -> dict:
     """(cycle, ramp) settings per variant: the config's, half the RK4 step, twice the bisection hold."""
-    base = CycleSettings.from_config(integration_section(cfg["simulate"]))  # the named runs are no settings
+    base = CycleSettings.from_config(integration_section(cfg["simulate"]))  # the named runs are not settings
     rs0 = RampSettings.from_config(cfg["ramp"])
     return {
         "config": (base, rs0),
