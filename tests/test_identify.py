@@ -401,3 +401,46 @@ def test_run_summary_of_a_table_with_nan_cells_is_valid_json(tmp_path):
     out = runsummary.from_parsed({}, rows)
     assert out["table1"][0]["y_max_sim_m"] is None and out["table1"][0]["v_kmh"] == 525.5
     json.dumps(out, allow_nan=False)
+
+
+def _two_predictions(n: int) -> dict:
+    free = [{"name": k, "keys": [k], "baseline": b, "range": r, "scale": "log"}
+            for k, b, r in (("K_py", 5e6, (5e5, 1e7)), ("conicity", 0.025, (0.01, 0.3)))]
+    return {"n_distinct_verified": n, "free": free,
+            "targets": {"v_cr/I/linear": 377.0, "v_cr/II/linear": 644.0}, "tol_kmh": 0.01,
+            "identifiability": [{"parameter": "K_py", "span": 0.9}, {"parameter": "conicity", "span": 0.2}],
+            "predictions": {"v_cr/I/heuristic": {"n": n, "median": 366.94, "min": 336.2, "max": 376.04,
+                                                 "paper": 376},
+                            "v_cr/II/heuristic": {"n": n, "median": 642.57, "min": 591.4, "max": 703.46,
+                                                  "paper": 641}}}
+
+
+def test_the_report_findings_sum_up_the_identification_in_one_statement():
+    """The findings hold one statement of the identification; its section lists the statements one by one (the
+    report said each of them twice, twenty lines apart)."""
+    from railhunt.identify import render
+
+    assert render.summary(_two_predictions(20)) == (
+        "The identification (next section): 20 distinct vehicles reproduce both fitted speeds: two critical speeds "
+        "do not identify the vehicle; not fitted, they predict v_cr/I/heuristic = 366.9 km/h (median; 336.2 to 376.0 "
+        "over the 20 vehicles; paper 376) and v_cr/II/heuristic = 642.6 km/h (median; 591.4 to 703.5 over the 20 "
+        "vehicles; paper 641).")
+    one = render.summary(_two_predictions(1))
+    assert one.startswith("The identification (next section): 1 vehicle reproduces both fitted speeds (one "
+                          "solution says nothing about identifiability); not fitted, it predicts ")
+    assert "v_cr/I/heuristic = 366.9 km/h (paper 376)" in one
+    none = {**_two_predictions(0), "predictions": {}}
+    assert render.summary(none) == ("The identification (next section) found no vehicle inside the physical ranges "
+                                    "that reproduces both fitted speeds.")
+    section = "\n".join(render.markdown({**_two_predictions(20), "n_starts": 32, "n_converged": 20, "status": "ok",
+                                         "solutions": []}, {}, []))
+    for finding in render.findings(_two_predictions(20), {}):
+        assert section.count(finding) == 1
+
+
+def test_a_prediction_from_one_vehicle_has_no_median():
+    from railhunt.identify import render
+
+    found = render.findings(_two_predictions(1), {})
+    assert "Predicted, not fitted: v_cr/I/heuristic = 366.9 km/h (one vehicle) against the paper's 376." in found
+    assert not any("over the 1 vehicles" in f for f in found)

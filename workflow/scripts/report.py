@@ -36,7 +36,7 @@ with stage_log(sm.log[0], "report", run=run):
         sections += [""] + variants_table.render_markdown(read_json(files["variants"]))
     if ident is not None:
         sections = id_render.markdown(ident, vnl, list(sm.params.id_runs)) + [""] + sections
-        found += id_render.findings(ident, vnl)
+        found.append(id_render.summary(ident))  # the section below lists its findings one by one
     text = report.render_markdown(res, rows, figs, prov, findings=found, sections=sections,
                                   with_identified=bool(ids))
     atomic_write_text(sm.output.md, text)

@@ -44,6 +44,22 @@ def sensitivity_rows(vnl: Mapping[str, Mapping], n: int = 5) -> tuple[list[str],
     return head, rows
 
 
+def _wide(ident: Mapping) -> list[str]:
+    """The free parameters that span more than half their range over the solutions."""
+    return [d["parameter"] for d in ident["identifiability"] if d["span"] > 0.5]
+
+
+def _verdict(ident: Mapping) -> str:
+    """What the spread of the solutions says (two or more solutions)."""
+    return ("two critical speeds do not identify the vehicle" if _wide(ident) else
+            "every free parameter is pinned to within half its range")
+
+
+def _spread(p: Mapping) -> str:
+    """A prediction's spread over the vehicles: median and range, or that there is one vehicle."""
+    return "one vehicle" if p["n"] == 1 else f"median; {p['min']:.1f} to {p['max']:.1f} over the {p['n']} vehicles"
+
+
 def findings(ident: Mapping, vnl: Mapping[str, Mapping]) -> list[str]:
     """Statements about the identification, each with its numbers."""
     out = []
@@ -55,16 +71,14 @@ def findings(ident: Mapping, vnl: Mapping[str, Mapping]) -> list[str]:
                    f"{ident.get('tol_kmh', 0.01):g} km/h; one solution says nothing about identifiability (more "
                    "starts, identify.n_starts, would show the spread).")
     elif n:
-        wide = [d["parameter"] for d in ident["identifiability"] if d["span"] > 0.5]
-        verdict = ("two critical speeds do not identify the vehicle" if wide else
-                   "every free parameter is pinned to within half its range")
+        wide = _wide(ident)
         out.append(f"{n} distinct vehicles inside the physical ranges reproduce both fitted speeds {fitted} to "
                    f"{ident.get('tol_kmh', 0.01):g} km/h; {len(wide)} of the {len(free)} free parameters span more "
-                   f"than half their range over them ({', '.join(wide) or 'none'}): {verdict}.")
+                   f"than half their range over them ({', '.join(wide) or 'none'}): {_verdict(ident)}.")
     for k, p in ident["predictions"].items():
         if p["n"]:
-            out.append(f"Predicted, not fitted: {k} = {p['median']:.1f} km/h (median; {p['min']:.1f} to {p['max']:.1f} "
-                       f"over the {p['n']} vehicles) against the paper's {p['paper']}.")
+            out.append(f"Predicted, not fitted: {k} = {p['median']:.1f} km/h ({_spread(p)}) against the paper's "
+                       f"{p['paper']}.")
     for ck, vs in vnl.items():
         top = [r for r in vs["rows"] if r["d_v_nl_kmh"] is not None][:3]
         if top:
@@ -72,6 +86,21 @@ def findings(ident: Mapping, vnl: Mapping[str, Mapping]) -> list[str]:
                 f"{r['parameter']} ({r['d_v_nl_kmh']:+.1f} km/h per {100 * vs['step_of_range']:.0f} % of its range; "
                 f"v_cr {r['d_v_cr_kmh']:+.1f})" for r in top) + ".")
     return out
+
+
+def summary(ident: Mapping) -> str:
+    """The identification in one statement for the report's findings (its section lists them one by one)."""
+    n = ident["n_distinct_verified"]
+    if not n:
+        return ("The identification (next section) found no vehicle inside the physical ranges that reproduces both "
+                "fitted speeds.")
+    said = ("1 vehicle reproduces both fitted speeds (one solution says nothing about identifiability)" if n == 1
+            else f"{n} distinct vehicles reproduce both fitted speeds: {_verdict(ident)}")
+    pred = [f"{k} = {p['median']:.1f} km/h ({_spread(p) + '; ' if n > 1 else ''}paper {p['paper']})"
+            for k, p in ident["predictions"].items() if p["n"]]
+    predict = "it predicts" if n == 1 else "they predict"
+    return f"The identification (next section): {said}" + (f"; not fitted, {predict} " + " and ".join(pred)
+                                                           if pred else "") + "."
 
 
 def markdown(ident: Mapping, vnl: Mapping[str, Mapping], runs: list[str]) -> list[str]:
