@@ -39,13 +39,14 @@ def main(argv=None):
     ap.add_argument("--creep", action="append")
     a = ap.parse_args(argv)
     cfg = config.load()
+    settings = variants(cfg)
     for case in a.case or ["I", "II"]:
         p = params.case_vector(cfg, case)
         for creep in a.creep or ["linear", "heuristic"]:
             m = load(creep)
             lin = case_dir(cfg["run"], case, creep) / "linear.json"
             v_cr = read_json(lin)["v_cr_kmh"]
-            for name, (s, rs) in variants(cfg).items():
+            for name, (s, rs) in settings.items():
                 t0 = time.perf_counter()
                 out = run_ramp(m, p, v_cr, s, rs)
                 print(f"case {case:2s} {creep:9s} {name:8s}: v_nl {out['v_nl_kmh']:.3f} (r) "

@@ -49,10 +49,13 @@ def _wide(ident: Mapping) -> list[str]:
     return [d["parameter"] for d in ident["identifiability"] if d["span"] > 0.5]
 
 
-def _verdict(ident: Mapping) -> str:
-    """What the spread of the solutions says (two or more solutions)."""
-    return ("two critical speeds do not identify the vehicle" if _wide(ident) else
+def _verdict(wide: list[str]) -> str:
+    """What the spread of two or more solutions says, given the parameters that span more than half their range."""
+    return ("two critical speeds do not identify the vehicle" if wide else
             "every free parameter is pinned to within half its range")
+
+
+_ONE_SOLUTION = "one solution says nothing about identifiability"
 
 
 def _spread(p: Mapping) -> str:
@@ -68,13 +71,13 @@ def findings(ident: Mapping, vnl: Mapping[str, Mapping]) -> list[str]:
     fitted = f"({', '.join(f'{k} = {v:g}' for k, v in ident['targets'].items())} km/h)"
     if n == 1:
         out.append(f"1 vehicle inside the physical ranges reproduces both fitted speeds {fitted} to "
-                   f"{ident.get('tol_kmh', 0.01):g} km/h; one solution says nothing about identifiability (more "
-                   "starts, identify.n_starts, would show the spread).")
+                   f"{ident.get('tol_kmh', 0.01):g} km/h; {_ONE_SOLUTION} (more starts, identify.n_starts, would "
+                   "show the spread).")
     elif n:
         wide = _wide(ident)
         out.append(f"{n} distinct vehicles inside the physical ranges reproduce both fitted speeds {fitted} to "
                    f"{ident.get('tol_kmh', 0.01):g} km/h; {len(wide)} of the {len(free)} free parameters span more "
-                   f"than half their range over them ({', '.join(wide) or 'none'}): {_verdict(ident)}.")
+                   f"than half their range over them ({', '.join(wide) or 'none'}): {_verdict(wide)}.")
     for k, p in ident["predictions"].items():
         if p["n"]:
             out.append(f"Predicted, not fitted: {k} = {p['median']:.1f} km/h ({_spread(p)}) against the paper's "
@@ -94,8 +97,8 @@ def summary(ident: Mapping) -> str:
     if not n:
         return ("The identification (next section) found no vehicle inside the physical ranges that reproduces both "
                 "fitted speeds.")
-    said = ("1 vehicle reproduces both fitted speeds (one solution says nothing about identifiability)" if n == 1
-            else f"{n} distinct vehicles reproduce both fitted speeds: {_verdict(ident)}")
+    said = (f"1 vehicle reproduces both fitted speeds ({_ONE_SOLUTION})" if n == 1
+            else f"{n} distinct vehicles reproduce both fitted speeds: {_verdict(_wide(ident))}")
     pred = [f"{k} = {p['median']:.1f} km/h ({_spread(p) + '; ' if n > 1 else ''}paper {p['paper']})"
             for k, p in ident["predictions"].items() if p["n"]]
     predict = "it predicts" if n == 1 else "they predict"
