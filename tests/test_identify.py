@@ -444,3 +444,14 @@ def test_a_prediction_from_one_vehicle_has_no_median():
     found = render.findings(_two_predictions(1), {})
     assert "Predicted, not fitted: v_cr/I/heuristic = 366.9 km/h (one vehicle) against the paper's 376." in found
     assert not any("over the 1 vehicles" in f for f in found)
+
+
+def test_the_fit_sentence_counts_one_solution_in_the_singular():
+    from railhunt.identify import render
+
+    def fit_line(n):
+        ident = {**_two_predictions(n), "n_starts": 2, "n_converged": n, "status": "ok", "solutions": []}
+        return render.markdown(ident, {}, [])[2]
+
+    assert "1 converged, 1 distinct solution confirmed by the linear stage itself" in fit_line(1)
+    assert "20 converged, 20 distinct solutions confirmed by the linear stage itself" in fit_line(20)

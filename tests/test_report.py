@@ -112,7 +112,18 @@ def test_table1_finding_counts_what_each_approximation_finds():
     res = {"per_case": {report.PAPER_TABLE1: {"table1": rows}}}
     (line,) = [s for s in report.findings(res, None, nl=[]) if s.startswith("Table 1")]
     assert line.startswith("Table 1 (Case II, heuristic creep) at 525.5 and 550 km/h: 2 stable cycles; the first "
-                           "approximation finds 1 of them, the second 1 of them, with errors +2.0 to +2.0 %")
+                           "approximation finds 1 of them, the second 1 of them, with errors of +2.0 % against "
+                           "direct integration.")
+    # neither finds a cycle (the smoke run's small grids): said so, without an empty range of errors
+    for r in rows:
+        r.update(y_max_first_m="", y_max_second_m="", err_second_pct="")
+    (line,) = [s for s in report.findings(res, None, nl=[]) if s.startswith("Table 1")]
+    assert line.endswith("2 stable cycles; neither approximation finds any of them.")
+    rows[0].update(y_max_second_m="0.01", err_second_pct="2.5")
+    rows[1].update(y_max_second_m="0.011", err_second_pct="-1.0")
+    (line,) = [s for s in report.findings(res, None, nl=[]) if s.startswith("Table 1")]
+    assert line.endswith("the first approximation finds none, the second all, with errors of -1.0 to +2.5 % "
+                         "against direct integration.")
 
 
 def test_branches_table_counts_the_folds_at_a_corner():

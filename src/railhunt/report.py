@@ -436,10 +436,14 @@ def findings(results: dict, sens: dict | None, parameters: dict | None = None, n
         e2 = [float(r["err_second_pct"]) for r in paper_rows if r["err_second_pct"] not in ("", None)]
         found = {k: sum(r[f"y_max_{k}_m"] not in ("", None) for r in paper_rows) for k in ("first", "second")}
         n = len(paper_rows)
-        say = {k: "all" if found[k] == n else f"{found[k]} of them" for k in found}
+        say = {k: "all" if found[k] == n else "none" if found[k] == 0 else f"{found[k]} of them" for k in found}
         case, creep = PAPER_TABLE1
         speeds = " and ".join(f"{v:g}" for v in published.TABLE1_SPEEDS)
-        out.append(f"Table 1 (Case {case}, {creep} creep) at {speeds} km/h: {n} stable cycles; the first "
-                   f"approximation finds {say['first']}, the second {say['second']}, with errors "
-                   + (f"{min(e2):+.1f} to {max(e2):+.1f} %" if e2 else "-") + " against direct integration.")
+        if not any(found.values()):
+            what = "neither approximation finds any of them."
+        else:
+            err = (f"{e2[0]:+.1f} %" if len(set(e2)) == 1 else f"{min(e2):+.1f} to {max(e2):+.1f} %")
+            what = (f"the first approximation finds {say['first']}, the second {say['second']}"
+                    + (f", with errors of {err} against direct integration." if e2 else "."))
+        out.append(f"Table 1 (Case {case}, {creep} creep) at {speeds} km/h: {n} stable cycles; {what}")
     return out

@@ -112,8 +112,8 @@ def markdown(ident: Mapping, vnl: Mapping[str, Mapping], runs: list[str]) -> lis
          f"The unprinted parameters ({len(ident['free'])} groups, ranges and sources in `docs/parameters.md`) fitted "
          f"to the paper's two linear-creep critical speeds only ({', '.join(ident['targets'])}); multi-start bounded "
          f"least squares (scipy's dogbox) from {ident['n_starts']} starts (the baseline and a scrambled Sobol' "
-         f"sequence): {ident['n_converged']} converged, {ident['n_distinct_verified']} distinct solutions "
-         "confirmed by the linear stage itself "
+         f"sequence): {ident['n_converged']} converged, {ident['n_distinct_verified']} distinct "
+         f"solution{'' if ident['n_distinct_verified'] == 1 else 's'} confirmed by the linear stage itself "
          f"(`{ident.get('status')}`{': ' + ident['reason'] if ident.get('reason') else ''}). "
          + (f"The runs {', '.join(runs)} are the solution nearest the textbook baseline, then the most different "
             "ones; each went through the whole pipeline (`config/identified/<run>.yaml`)." if runs else
