@@ -11,7 +11,8 @@ these). The revision runs first, then the tree, in one invocation, so that both 
 Per job: wall time from Snakemake's metadata (start and end of the job), CPU time from the stage log's
 last line (``process CPU``: the job's interpreter from start to the written result); per rule the sums,
 and the ratio tree / revision. A ratio below 1 is a speed-up. Rules whose logs carry no CPU time (the
-revision predates it, or the rule runs no railhunt stage) show ``-``.
+revision predates it, or the rule runs no railhunt stage) show ``-``. Last, every outcome of a stage (v_nl, labels,
+branch counts...) that differs between the two sides' results (``python -m railhunt.rundiff --outcomes``).
 """
 
 from __future__ import annotations
@@ -164,6 +165,11 @@ def main(argv=None) -> int:
         print(f"\n{args.rev} against the working tree, {' '.join(args.target)}"
               f"{' (smoke)' if args.smoke else ''}, {args.cores} cores:\n")
         print("\n".join(table(base, new)))
+        # what a change that is not exact moved: the stages' outcomes (every number is in railhunt.rundiff)
+        from railhunt import rundiff
+
+        print("\nWhat the stages found, revision (A) against tree (B):\n", flush=True)
+        rundiff.compare_outcomes(root / "revision" / "results", root / "tree" / "results")
     return 0
 
 

@@ -61,3 +61,52 @@ def test_csv_cells_compare_as_numbers(tmp_path):
         (tmp_path / side / "t.csv").write_text(f"v,w\n{cell},inf\n")
     assert rundiff.compare(tmp_path / "a", tmp_path / "b") == 0
     assert len(rundiff.diff({"v": "1.0"}, {"v": "1.00"}, 0.0, 0.0, set(), strings_are_numbers=False)) == 1
+
+
+def _outcome(v_nl, b_kmh, n_branches=4, crit="subcritical", coexisting=12, rows=(1.0, 2.0)):
+    return {"status": "found", "v_nl_kmh": v_nl, "n_branches": n_branches, "rows": list(rows),
+            "labels": {"A": {"v_kmh": 349.9, "branch": 1}, "B": {"v_kmh": b_kmh, "branch": 1}},
+            "hopf_points": [{"kind": "critical", "criticality": crit}],
+            "coexisting_below_v_cr": {"total": coexisting, "stable": 4, "v_kmh": 340.0}}
+
+
+def test_outcomes_compare_what_the_stages_found_not_every_bit(tmp_path, capsys):
+    for side, doc in (("a", _outcome(330.68, 334.18)), ("b", _outcome(330.68 + 4e-8, 334.18, rows=(1.1, 2.0)))):
+        (tmp_path / side / "II").mkdir(parents=True)
+        (tmp_path / side / "II" / "bifurcation_order3.json").write_text(json.dumps(doc))
+    # the rows and a v_nl 4e-8 km/h apart: numbers differ, outcomes do not
+    assert rundiff.compare(tmp_path / "a", tmp_path / "b") == 1
+    assert rundiff.compare_outcomes(tmp_path / "a", tmp_path / "b") == 0
+    assert "8 outcome facts in 1 files compared, 0 changed" in capsys.readouterr().out
+    assert rundiff.compare_outcomes(tmp_path / "a", tmp_path / "b", kmh=1e-9) == 1
+    assert "v_nl_kmh 330.68 -> " in capsys.readouterr().out
+    (tmp_path / "b" / "II" / "bifurcation_order3.json").write_text(json.dumps(
+        _outcome(329.85, 334.19, n_branches=5, crit="supercritical", coexisting=15)))
+    assert rundiff.compare_outcomes(tmp_path / "a", tmp_path / "b") == 1
+    out = capsys.readouterr().out.splitlines()
+    assert "II/bifurcation_order3.json: v_nl_kmh 330.68 -> 329.85 (-0.83)" in out
+    assert "II/bifurcation_order3.json: n_branches 4 -> 5 (+1)" in out
+    assert "II/bifurcation_order3.json: label B 334.18 -> 334.19 (+0.01)" in out
+    assert "II/bifurcation_order3.json: hopf critical 0 'subcritical' -> 'supercritical'" in out
+    assert "II/bifurcation_order3.json: coexisting total 12 -> 15 (+3)" in out
+    assert out[-1].endswith("5 changed or unpaired (speeds within 1e-06 km/h)")
+
+
+def test_outcomes_report_a_label_or_a_file_only_one_side_has(tmp_path, capsys):
+    a, b = _outcome(330.68, 334.18), _outcome(330.68, 334.18)
+    del b["labels"]["B"]
+    for side, doc in (("a", a), ("b", b)):
+        (tmp_path / side).mkdir()
+        (tmp_path / side / "r.json").write_text(json.dumps(doc))
+    (tmp_path / "b" / "new.json").write_text(json.dumps({"v_nl_kmh": 1.0}))
+    assert rundiff.compare_outcomes(tmp_path / "a", tmp_path / "b") == 1
+    out = capsys.readouterr().out
+    assert "r.json: label B 334.18 -> None" in out and "only in B: new.json" in out
+
+
+def test_a_negative_speed_tolerance_is_refused(tmp_path, capsys):
+    import pytest
+
+    with pytest.raises(SystemExit):
+        rundiff.main([str(tmp_path), str(tmp_path), "--outcomes", "--kmh", "-1"])
+    assert "--kmh = -1.0: must be a finite number >= 0" in capsys.readouterr().err

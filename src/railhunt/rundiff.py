@@ -10,6 +10,15 @@ as a float), everything else exactly; identical values are always equal. Prints 
 hash covers is then visible as such). ``--missing-equal``: NaN, an empty CSV cell and JSON null are the same
 missing value (for a change of how a table writes a value that was not computed, which is then not reported as
 a difference).
+
+    python -m railhunt.rundiff RESULTS_A RESULTS_B --outcomes [--kmh 1e-6]
+
+compares only what a stage found, the facts a reader of the report sees: the critical and nonlinear critical
+speeds, the Hopf frequency, each stage's status, the number of branches, the labels A-D, the Hopf points'
+criticality, the coexisting steady states and the identified vehicles (``OUTCOMES``); speeds (km/h) and
+frequencies (Hz) within ``--kmh``.
+One line per fact that changed. This is the comparison for a change that moves the last bits (another CPU,
+another order of floating-point operations): those move every number, and the question is which results they move.
 """
 
 from __future__ import annotations
@@ -110,6 +119,63 @@ def compare(root_a: Path, root_b: Path, rtol: float = 0.0, atol: float = 0.0, ig
     return 1 if bad else 0
 
 
+# the facts of a stage's JSON result that the report states: top-level keys, speeds in km/h and frequencies in Hz
+# compared within the tolerance, the rest exactly; ``labels`` compares each label's speed, ``hopf_points`` each
+# Hopf point's criticality, ``coexisting_below_v_cr`` its counts
+OUTCOMES = ("status", "v_cr_kmh", "f_hopf_hz", "v_nl_kmh", "v_nl_bisect_kmh", "n_branches", "labels", "hopf_points",
+            "coexisting_below_v_cr", "n_distinct_verified")
+
+
+def outcome_facts(doc) -> dict:
+    """{name: value} of the ``OUTCOMES`` in one parsed JSON result (absent keys are not facts)."""
+    if not isinstance(doc, dict):
+        return {}
+    out = {}
+    for key in OUTCOMES:
+        v = doc.get(key)
+        if key not in doc:
+            continue
+        if key == "labels" and isinstance(v, dict):
+            out.update({f"label {name}": (d or {}).get("v_kmh") for name, d in v.items()})
+        elif key == "hopf_points" and isinstance(v, list):
+            out.update({f"hopf {h.get('kind')} {i}": h.get("criticality") for i, h in enumerate(v)})
+        elif key == "coexisting_below_v_cr" and isinstance(v, dict):
+            out.update({f"coexisting {k}": v.get(k) for k in ("total", "stable")})
+        else:
+            out[key] = v
+    return out
+
+
+def _changed(name: str, a, b, kmh: float) -> bool:
+    x, y = _num(a), _num(b)
+    if x is not None and y is not None and (name.endswith(("_kmh", "_hz")) or name.startswith("label")):
+        return not (x == y or abs(x - y) <= kmh)
+    return a != b
+
+
+def compare_outcomes(root_a: Path, root_b: Path, kmh: float = 1e-6) -> int:
+    """Print every outcome fact (:data:`OUTCOMES`) that differs between the JSON results of two trees; 1 if any."""
+    files_a = {p.relative_to(root_a) for p in root_a.rglob("*.json")}
+    files_b = {p.relative_to(root_b) for p in root_b.rglob("*.json")}
+    changed = n_facts = 0
+    for rel in sorted(files_a ^ files_b):
+        print(f"only in {'A' if rel in files_a else 'B'}: {rel}")
+        changed += 1
+    for rel in sorted(files_a & files_b):
+        fa, fb = outcome_facts(_load(root_a / rel)), outcome_facts(_load(root_b / rel))
+        n_facts += len(fa.keys() | fb.keys())
+        for name in sorted(fa.keys() | fb.keys()):
+            a, b = fa.get(name), fb.get(name)
+            if _changed(name, a, b, kmh):
+                x, y = _num(a), _num(b)
+                by = f" ({y - x:+.3g})" if x is not None and y is not None else ""
+                print(f"{rel}: {name} {a!r} -> {b!r}{by}")
+                changed += 1
+    print(f"{n_facts} outcome facts in {len(files_a & files_b)} files compared, {changed} changed or unpaired "
+          f"(speeds within {kmh:g} km/h)")
+    return 1 if changed else 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=(__doc__ or "").split("\n")[0])  # no docstring under -OO
     ap.add_argument("a", type=Path)
@@ -118,7 +184,14 @@ def main(argv=None) -> int:
     ap.add_argument("--atol", type=float, default=0.0)
     ap.add_argument("--ignore", nargs="*", default=[], help="keys not compared (e.g. param_hash)")
     ap.add_argument("--missing-equal", action="store_true", help="NaN, empty cell and null are the same")
+    ap.add_argument("--outcomes", action="store_true", help="compare only what the stages found (OUTCOMES)")
+    ap.add_argument("--kmh", type=float, default=1e-6,
+                    help="with --outcomes: speeds (km/h) and frequencies (Hz) equal within this")
     args = ap.parse_args(argv)
+    if args.kmh < 0 or not math.isfinite(args.kmh):
+        ap.error(f"--kmh = {args.kmh}: must be a finite number >= 0")
+    if args.outcomes:
+        return compare_outcomes(args.a, args.b, args.kmh)
     return compare(args.a, args.b, args.rtol, args.atol, args.ignore, args.missing_equal)
 
 
