@@ -136,3 +136,19 @@ def test_branches_table_counts_the_folds_at_a_corner():
     lines = report.render_branches({"per_case": {("I", "linear"): {"bifurcation_order2": bif}}})
     assert lines[-3].endswith("| corners |")
     assert lines[-1] == "| I | linear | 2 | 4 (2 / 2) | critical 377.00 km/h: degenerate | B 331.2 | 2 |"
+
+
+def test_a_number_only_one_identified_vehicle_has_is_not_a_range():
+    """'25.3 (all 1)' and '(25.3 to 25.3, nearest 21.3 away)' read as a range of one; said as one value."""
+    one = {"values": {"id1": 25.3, "id2": None}, "n": 1, "median": 25.3, "min": 25.3, "max": 25.3}
+    many = {"values": {"id1": 25.3, "id2": 30.0}, "n": 2, "median": 27.65, "min": 25.3, "max": 30.0}
+    assert comparison.fmt_identified(one, "% (about)") == "25.3 (n = 1)"
+    assert comparison.fmt_identified(many, "% (about)") == "27.6 [25.3, 30.0] (n = 2)"
+    row = comparison.Row("err", "Table 1 error", "% (about)", "Table 1", 4.0, 17.3, one, "")
+    assert comparison._removed(row, 1.0) == (" The one identified vehicle with a value here stays above it (25.3, "
+                                             "21.3 away): the two fitted speeds do not fix this number.")
+    row.identified = many
+    assert comparison._removed(row, 1.0) == (" The identified vehicles stay above it (25.3 to 30.0, nearest 21.3 "
+                                             "away): the two fitted speeds do not fix this number.")
+    row.paper = 26.0
+    assert comparison._removed(row, 1.0).startswith(" The identified vehicles span the paper's value (25.3 to 30.0)")

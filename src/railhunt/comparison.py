@@ -92,6 +92,8 @@ def fmt_identified(st: dict | None, unit: str) -> str:
     if st is None:
         return MISSING
     if st["n"]:
+        if st["n"] == 1:
+            return f"{_fmt(st['median'], unit)} (n = 1)"
         if st["min"] == st["max"]:
             return f"{_fmt(st['median'], unit)} (all {st['n']})"
         return f"{_fmt(st['median'], unit)} [{_fmt(st['min'], unit)}, {_fmt(st['max'], unit)}] (n = {st['n']})"
@@ -107,12 +109,16 @@ def _removed(p: Row, tol: float) -> str:
     if not st["n"]:
         return " The identified vehicles give no value here."
     lo, hi = st["min"], st["max"]
+    one = st["n"] == 1
+    # one value (the other identified runs have none here): no range, no "nearest"
+    who, span = ("The one identified vehicle with a value here", _fmt(lo, p.unit)) if one else \
+        ("The identified vehicles", f"{_fmt(lo, p.unit)} to {_fmt(hi, p.unit)}")
     if lo - tol <= p.paper <= hi + tol:
-        return (f" The identified vehicles span the paper's value ({_fmt(lo, p.unit)} to {_fmt(hi, p.unit)}): "
-                "the difference is the vehicle.")
+        verb = "meets" if one else "span"
+        return f" {who} {verb} the paper's value ({span}): the difference is the vehicle."
     side = "above" if lo > p.paper else "below"
     gap = lo - p.paper if lo > p.paper else p.paper - hi
-    return (f" The identified vehicles stay {side} it ({_fmt(lo, p.unit)} to {_fmt(hi, p.unit)}, nearest "
+    return (f" {who} {'stays' if one else 'stay'} {side} it ({span}, {'' if one else 'nearest '}"
             f"{_fmt(gap, p.unit)} away): the two fitted speeds do not fix this number.")
 
 
