@@ -124,6 +124,12 @@ def test_table1_finding_counts_what_each_approximation_finds():
     (line,) = [s for s in report.findings(res, None, nl=[]) if s.startswith("Table 1")]
     assert line.endswith("the first approximation finds none, the second all, with errors of -1.0 to +2.5 % "
                          "against direct integration.")
+    # only the first finds one: no errors of the second to give
+    for r in rows:
+        r.update(y_max_second_m="", err_second_pct="")
+    rows[0]["y_max_first_m"] = "0.01"
+    (line,) = [s for s in report.findings(res, None, nl=[]) if s.startswith("Table 1")]
+    assert line.endswith("the first approximation finds 1 of them, the second none.")
 
 
 def test_branches_table_counts_the_folds_at_a_corner():

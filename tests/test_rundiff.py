@@ -110,3 +110,13 @@ def test_a_negative_speed_tolerance_is_refused(tmp_path, capsys):
     with pytest.raises(SystemExit):
         rundiff.main([str(tmp_path), str(tmp_path), "--outcomes", "--kmh", "-1"])
     assert "--kmh = -1.0: must be a finite number >= 0" in capsys.readouterr().err
+
+
+def test_a_results_directory_that_does_not_exist_is_refused(tmp_path, capsys):
+    import pytest
+
+    (tmp_path / "a").mkdir()
+    for extra in ([], ["--outcomes"]):
+        with pytest.raises(SystemExit):
+            rundiff.main([str(tmp_path / "a"), str(tmp_path / "nope"), *extra])
+        assert f"{tmp_path / 'nope'}: no such results directory" in capsys.readouterr().err

@@ -442,8 +442,8 @@ def findings(results: dict, sens: dict | None, parameters: dict | None = None, n
         if not any(found.values()):
             what = "neither approximation finds any of them."
         else:
-            err = (f"{e2[0]:+.1f} %" if len(set(e2)) == 1 else f"{min(e2):+.1f} to {max(e2):+.1f} %")
+            err = "" if not e2 else f"{e2[0]:+.1f} %" if len(set(e2)) == 1 else f"{min(e2):+.1f} to {max(e2):+.1f} %"
             what = (f"the first approximation finds {say['first']}, the second {say['second']}"
-                    + (f", with errors of {err} against direct integration." if e2 else "."))
+                    + (f", with errors of {err} against direct integration." if err else "."))
         out.append(f"Table 1 (Case {case}, {creep} creep) at {speeds} km/h: {n} stable cycles; {what}")
     return out

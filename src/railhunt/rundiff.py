@@ -132,9 +132,9 @@ def outcome_facts(doc) -> dict:
         return {}
     out = {}
     for key in OUTCOMES:
-        v = doc.get(key)
         if key not in doc:
             continue
+        v = doc[key]
         if key == "labels" and isinstance(v, dict):
             out.update({f"label {name}": (d or {}).get("v_kmh") for name, d in v.items()})
         elif key == "hopf_points" and isinstance(v, list):
@@ -188,6 +188,9 @@ def main(argv=None) -> int:
     ap.add_argument("--kmh", type=float, default=1e-6,
                     help="with --outcomes: speeds (km/h) and frequencies (Hz) equal within this")
     args = ap.parse_args(argv)
+    for root in (args.a, args.b):
+        if not root.is_dir():
+            ap.error(f"{root}: no such results directory")
     if args.kmh < 0 or not math.isfinite(args.kmh):
         ap.error(f"--kmh = {args.kmh}: must be a finite number >= 0")
     if args.outcomes:
