@@ -85,6 +85,27 @@ def test_amplitudes_of_a_table_point_follow_eq_21b():
     assert A[0] == pytest.approx(0.002 * np.exp(0.5j)) and A[1] == pytest.approx(0.001)
 
 
+def test_table1_pairs_cycles_by_their_complex_amplitudes_one_to_one():
+    """An identified vehicle at 525.5 km/h (Case II, heuristic creep; branch tables at 525.5 km/h, amplitudes in m):
+    in phase and in antiphase, the two modes' amplitudes are alike, y_max is not (11.7 against 0.2 mm). Paired by
+    a1 and a2 alone, both second-order cycles went to the in-phase first-order one (a 6138 % "error")."""
+    def cyc(a1, a2, theta, y):
+        return {"a1": a1 * 1e-3, "a2": a2 * 1e-3, "theta": theta, "y_max_m": y * 1e-3}
+
+    first = [cyc(5.847, 5.835, 0.007, 11.681), cyc(6.096, 5.941, -3.122, 0.196), cyc(11.832, 0.120, 2.745, 11.723)]
+    second = [cyc(5.272, 5.293, 0.005, 10.769), cyc(5.500, 5.394, -3.124, 0.140)]
+    pairs = validate.pair_cycles(second, first)
+    assert [(q1, q2) for q1, q2 in pairs] == [(first[0], second[0]), (first[1], second[1]), (first[2], None)]
+    # one to one: a first-order cycle nearest to two second-order ones is paired with the nearer only
+    twin = [second[0], cyc(5.30, 5.30, 0.005, 10.8)]
+    pairs = validate.pair_cycles(twin, first[:1])
+    assert [q1 is not None for q1, _ in pairs] == [False, True] and len(pairs) == 2
+    # beyond the tolerance no pair: each is listed alone
+    pairs = validate.pair_cycles([cyc(8.0, 8.0, 0.0, 15.0)], first[:1])
+    assert pairs == [(None, pairs[0][1]), (first[0], None)]
+    assert validate.pair_cycles([], []) == []
+
+
 def test_relative_speeds_keep_the_place_between_v_nl_and_v_cr():
     rel = validate.relative_speeds([480.0, 560.5, 641.0], 480.0, 641.0, 330.0, 350.0)
     assert rel == pytest.approx([330.0, 340.0, 350.0])

@@ -355,24 +355,40 @@ def relative_speeds(speeds_kmh, paper_v_nl: float, paper_v_cr: float, v_nl: floa
     return [v_nl + (s - paper_v_nl) / (paper_v_cr - paper_v_nl) * (v_cr - v_nl) for s in speeds_kmh]
 
 
-def _match(pt: dict, candidates: list[dict], tol_rel: float = 0.25):
-    """The candidate steady state nearest in (a1, a2) to ``pt`` (relative distance below ``tol_rel``)."""
-    best, bd = None, math.inf
-    for q in candidates:
-        d = math.hypot(q["a1"] - pt["a1"], q["a2"] - pt["a2"]) / max(math.hypot(pt["a1"], pt["a2"]), 1e-12)
-        if d < bd:
-            best, bd = q, d
-    return (best, bd) if bd <= tol_rel else (None, bd)
+def pair_cycles(second: list[dict], first: list[dict], tol_rel: float = 0.25) -> list[tuple]:
+    """Pairs (q1, q2) of the same stable cycle in the first and second approximations at one speed.
+
+    Two cycles are the same when their complex modal amplitudes (:func:`amplitudes_of`) differ, up to a common
+    phase (:func:`phase_distance`), by at most ``tol_rel`` of the second's. The phase difference of the two modes
+    is part of the comparison: two cycles with the same a1 and a2, one in phase and one in antiphase, are different
+    cycles (y_max 11.7 and 0.2 mm in one identified vehicle). Each cycle is paired at most once, nearest pairs
+    first. Returns the second's cycles in their order (q1 None where none matches), then the first's unpaired ones
+    (q2 None).
+    """
+    cand = []
+    for i2, q2 in enumerate(second):
+        A2 = amplitudes_of(q2)
+        scale = max(float(np.linalg.norm(A2)), 1e-12)
+        cand += [(phase_distance(amplitudes_of(q1), A2) / scale, i2, i1) for i1, q1 in enumerate(first)]
+    match: dict = {}
+    used1: set = set()
+    for d, i2, i1 in sorted(cand):
+        if d <= tol_rel and i2 not in match and i1 not in used1:
+            match[i2] = i1
+            used1.add(i1)
+    pairs = [(first[match[i2]] if i2 in match else None, q2) for i2, q2 in enumerate(second)]
+    return pairs + [(q1, None) for i1, q1 in enumerate(first) if i1 not in used1]
 
 
 def table1(model, p, rows_by_order: dict, problems_by_order: dict, speeds: list[tuple[str, float]],
            sim: CycleSettings, vs: ValidateSettings, log=None) -> list[dict]:
     """Rows of Table 1: every stable cycle of the first and second approximations at each speed.
 
-    ``speeds``: (label, v_kmh). For each stable cycle of the second approximation the matching first-order
-    cycle (nearest modal amplitudes) is looked up; a cycle only one approximation finds is reported with the
-    other's columns empty ("not found"). The direct integration starts on the second-order reconstruction
-    (the first-order one where only order 1 finds the cycle) and runs to convergence.
+    ``speeds``: (label, v_kmh). Each stable cycle of the second approximation is paired with the same cycle of
+    the first (:func:`pair_cycles`: complex modal amplitudes, the modes' phase difference included, one to one);
+    a cycle only one approximation finds is reported with the other's columns empty ("not found"). The direct
+    integration starts on the second-order reconstruction (the first-order one where only order 1 finds the
+    cycle) and runs to convergence.
     """
     from .simulate import SimulationError, run_to_cycle
 
@@ -381,14 +397,7 @@ def table1(model, p, rows_by_order: dict, problems_by_order: dict, speeds: list[
     for label, v in speeds:
         found = {k: [refine(problems_by_order[k], pt, vs.newton_tol) for pt in crossings(rows_by_order[k], v, True)]
                  for k in (1, 2)}
-        pairs = []
-        used1 = set()
-        for q2 in found[2]:
-            q1, d = _match(q2, found[1])
-            if q1 is not None:
-                used1.add(id(q1))
-            pairs.append((q1, q2))
-        pairs += [(q1, None) for q1 in found[1] if id(q1) not in used1]
+        pairs = pair_cycles(found[2], found[1])
         for n, (q1, q2) in enumerate(pairs, 1):
             start = q2 if q2 is not None else q1
             order = 2 if q2 is not None else 1
