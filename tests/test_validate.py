@@ -106,6 +106,14 @@ def test_table1_pairs_cycles_by_their_complex_amplitudes_one_to_one():
     assert validate.pair_cycles([], []) == []
 
 
+def test_a_cycle_on_two_overlapping_pieces_is_one_cycle():
+    q = {"a1": 0.0339, "a2": 0.0335, "theta": -3.088, "y_max_m": 0.0018}
+    shifted = dict(q, theta=q["theta"] + 1e-9)  # the same root from the other piece
+    other = dict(q, theta=2.856)
+    assert validate.distinct_cycles([q, shifted, other]) == [q, other]
+    assert validate.distinct_cycles([]) == []
+
+
 def test_relative_speeds_keep_the_place_between_v_nl_and_v_cr():
     rel = validate.relative_speeds([480.0, 560.5, 641.0], 480.0, 641.0, 330.0, 350.0)
     assert rel == pytest.approx([330.0, 340.0, 350.0])

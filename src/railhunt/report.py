@@ -301,7 +301,8 @@ def render_table1(rows: list[dict] | None) -> list[str]:
          "Every stable cycle of the first and second approximations at the paper's speeds and at the speeds that "
          "sit at the same relative place between our nonlinear and linear critical speeds; direct integration "
          "started on the second-order (else first-order) reconstruction. Errors relative to the direct "
-         "integration.", "",
+         "integration. A row is one cycle: the two approximations' cycles are paired by their modal amplitudes and "
+         "the phase between the two modes (in phase and in antiphase are different cycles).", "",
          "| speed | v (km/h) | cycle | direct integration (mm) | first approx. (mm) | error | second approx. (mm) | "
          "error |",
          "|---|---|---|---|---|---|---|---|"]

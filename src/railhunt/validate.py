@@ -355,6 +355,17 @@ def relative_speeds(speeds_kmh, paper_v_nl: float, paper_v_cr: float, v_nl: floa
     return [v_nl + (s - paper_v_nl) / (paper_v_cr - paper_v_nl) * (v_cr - v_nl) for s in speeds_kmh]
 
 
+def distinct_cycles(cycles: list[dict], tol_rel: float = 1e-6) -> list[dict]:
+    """The cycles without repeats: where two pieces of a branch overlap, one cycle crosses the speed on both
+    (complex modal amplitudes within ``tol_rel``, up to a common phase; the first is kept)."""
+    out: list[dict] = []
+    for q in cycles:
+        A = amplitudes_of(q)
+        if all(phase_distance(amplitudes_of(k), A) > tol_rel * max(float(np.linalg.norm(A)), 1e-12) for k in out):
+            out.append(q)
+    return out
+
+
 def pair_cycles(second: list[dict], first: list[dict], tol_rel: float = 0.25) -> list[tuple]:
     """Pairs (q1, q2) of the same stable cycle in the first and second approximations at one speed.
 
@@ -395,8 +406,8 @@ def table1(model, p, rows_by_order: dict, problems_by_order: dict, speeds: list[
     c = model.coefficients(p)
     out = []
     for label, v in speeds:
-        found = {k: [refine(problems_by_order[k], pt, vs.newton_tol) for pt in crossings(rows_by_order[k], v, True)]
-                 for k in (1, 2)}
+        found = {k: distinct_cycles([refine(problems_by_order[k], pt, vs.newton_tol)
+                                     for pt in crossings(rows_by_order[k], v, True)]) for k in (1, 2)}
         pairs = pair_cycles(found[2], found[1])
         for n, (q1, q2) in enumerate(pairs, 1):
             start = q2 if q2 is not None else q1
