@@ -98,24 +98,28 @@ def diff(a, b, rtol: float, atol: float, ignore: set[str], where: str = "",
     return out
 
 
+def _pair_files(root_a: Path, root_b: Path, suffixes: tuple) -> tuple[list[Path], int]:
+    """The relative paths with a suffix in ``suffixes`` that both trees have (sorted), and how many only one has
+    (each printed as ``only in A/B: path``)."""
+    files_a = {p.relative_to(root_a) for p in root_a.rglob("*") if p.suffix in suffixes}
+    files_b = {p.relative_to(root_b) for p in root_b.rglob("*") if p.suffix in suffixes}
+    for rel in sorted(files_a ^ files_b):
+        print(f"only in {'A' if rel in files_a else 'B'}: {rel}")
+    return sorted(files_a & files_b), len(files_a ^ files_b)
+
+
 def compare(root_a: Path, root_b: Path, rtol: float = 0.0, atol: float = 0.0, ignore=(),
             missing_equal: bool = False) -> int:
     ignore = set(ignore)
-    files_a = {p.relative_to(root_a) for p in root_a.rglob("*") if p.suffix in (".json", ".csv")}
-    files_b = {p.relative_to(root_b) for p in root_b.rglob("*") if p.suffix in (".json", ".csv")}
-    bad = 0
-    for rel in sorted(files_a ^ files_b):
-        print(f"only in {'A' if rel in files_a else 'B'}: {rel}")
-        bad += 1
-    for rel in sorted(files_a & files_b):
+    both, bad = _pair_files(root_a, root_b, (".json", ".csv"))
+    for rel in both:
         d = diff(_load(root_a / rel), _load(root_b / rel), rtol, atol, ignore, missing_equal=missing_equal,
                  strings_are_numbers=rel.suffix == ".csv")
         if d:
             size, where, what = max(d, key=lambda t: t[0])
             print(f"{rel}: {len(d)} differences; largest (relative {size:.3g}) at {where}: {what}")
             bad += 1
-    n = len(files_a & files_b)
-    print(f"{n} files compared, {bad} differ or are unpaired (rtol {rtol:g}, atol {atol:g})")
+    print(f"{len(both)} files compared, {bad} differ or are unpaired (rtol {rtol:g}, atol {atol:g})")
     return 1 if bad else 0
 
 
@@ -155,13 +159,9 @@ def _changed(name: str, a, b, kmh: float) -> bool:
 
 def compare_outcomes(root_a: Path, root_b: Path, kmh: float = 1e-6) -> int:
     """Print every outcome fact (:data:`OUTCOMES`) that differs between the JSON results of two trees; 1 if any."""
-    files_a = {p.relative_to(root_a) for p in root_a.rglob("*.json")}
-    files_b = {p.relative_to(root_b) for p in root_b.rglob("*.json")}
-    changed = n_facts = 0
-    for rel in sorted(files_a ^ files_b):
-        print(f"only in {'A' if rel in files_a else 'B'}: {rel}")
-        changed += 1
-    for rel in sorted(files_a & files_b):
+    both, changed = _pair_files(root_a, root_b, (".json",))
+    n_facts = 0
+    for rel in both:
         fa, fb = outcome_facts(_load(root_a / rel)), outcome_facts(_load(root_b / rel))
         n_facts += len(fa.keys() | fb.keys())
         for name in sorted(fa.keys() | fb.keys()):
@@ -171,7 +171,7 @@ def compare_outcomes(root_a: Path, root_b: Path, kmh: float = 1e-6) -> int:
                 by = f" ({y - x:+.3g})" if x is not None and y is not None else ""
                 print(f"{rel}: {name} {a!r} -> {b!r}{by}")
                 changed += 1
-    print(f"{n_facts} outcome facts in {len(files_a & files_b)} files compared, {changed} changed or unpaired "
+    print(f"{n_facts} outcome facts in {len(both)} files compared, {changed} changed or unpaired "
           f"(speeds within {kmh:g} km/h)")
     return 1 if changed else 0
 

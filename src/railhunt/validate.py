@@ -355,13 +355,19 @@ def relative_speeds(speeds_kmh, paper_v_nl: float, paper_v_cr: float, v_nl: floa
     return [v_nl + (s - paper_v_nl) / (paper_v_cr - paper_v_nl) * (v_cr - v_nl) for s in speeds_kmh]
 
 
+def cycle_distance(q: dict, ref: dict) -> float:
+    """Distance of two table points' complex modal amplitudes (:func:`amplitudes_of`), up to a common phase
+    (:func:`phase_distance`), relative to those of ``ref``."""
+    A = amplitudes_of(ref)
+    return phase_distance(amplitudes_of(q), A) / max(float(np.linalg.norm(A)), 1e-12)
+
+
 def distinct_cycles(cycles: list[dict], tol_rel: float = 1e-6) -> list[dict]:
     """The cycles without repeats: where two pieces of a branch overlap, one cycle crosses the speed on both
-    (complex modal amplitudes within ``tol_rel``, up to a common phase; the first is kept)."""
+    (:func:`cycle_distance` within ``tol_rel``; the first is kept)."""
     out: list[dict] = []
     for q in cycles:
-        A = amplitudes_of(q)
-        if all(phase_distance(amplitudes_of(k), A) > tol_rel * max(float(np.linalg.norm(A)), 1e-12) for k in out):
+        if all(cycle_distance(k, q) > tol_rel for k in out):
             out.append(q)
     return out
 
@@ -369,18 +375,14 @@ def distinct_cycles(cycles: list[dict], tol_rel: float = 1e-6) -> list[dict]:
 def pair_cycles(second: list[dict], first: list[dict], tol_rel: float = 0.25) -> list[tuple]:
     """Pairs (q1, q2) of the same stable cycle in the first and second approximations at one speed.
 
-    Two cycles are the same when their complex modal amplitudes (:func:`amplitudes_of`) differ, up to a common
-    phase (:func:`phase_distance`), by at most ``tol_rel`` of the second's. The phase difference of the two modes
+    Two cycles are the same when their complex modal amplitudes differ by at most ``tol_rel`` of the second's
+    (:func:`cycle_distance`). The phase difference of the two modes
     is part of the comparison: two cycles with the same a1 and a2, one in phase and one in antiphase, are different
     cycles (y_max 11.7 and 0.2 mm in one identified vehicle). Each cycle is paired at most once, nearest pairs
     first. Returns the second's cycles in their order (q1 None where none matches), then the first's unpaired ones
     (q2 None).
     """
-    cand = []
-    for i2, q2 in enumerate(second):
-        A2 = amplitudes_of(q2)
-        scale = max(float(np.linalg.norm(A2)), 1e-12)
-        cand += [(phase_distance(amplitudes_of(q1), A2) / scale, i2, i1) for i1, q1 in enumerate(first)]
+    cand = [(cycle_distance(q1, q2), i2, i1) for i2, q2 in enumerate(second) for i1, q1 in enumerate(first)]
     match: dict = {}
     used1: set = set()
     for d, i2, i1 in sorted(cand):
