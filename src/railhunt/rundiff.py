@@ -11,12 +11,14 @@ hash covers is then visible as such). ``--missing-equal``: NaN, an empty CSV cel
 missing value (for a change of how a table writes a value that was not computed, which is then not reported as
 a difference).
 
-    python -m railhunt.rundiff RESULTS_A RESULTS_B --outcomes [--kmh 1e-6]
+    python -m railhunt.rundiff RESULTS_A RESULTS_B --outcomes [--kmh 1e-6] [--pct 1e-6]
 
 compares only what a stage found, the facts a reader of the report sees: the critical and nonlinear critical
 speeds, the Hopf frequency, each stage's status, the number of branches, the labels A-D, the Hopf points'
-criticality, the coexisting steady states and the identified vehicles (``OUTCOMES``); speeds (km/h) and
-frequencies (Hz) within ``--kmh``.
+criticality, the coexisting steady states and the identified vehicles (``OUTCOMES``); Table 1's rows (which
+cycles the integration and each approximation find, and the approximations' errors), the identification's
+predictions and frozen vehicles, and the sensitivity tables' speeds (:func:`outcome_facts`). Speeds (km/h) and
+frequencies (Hz) are compared within ``--kmh``, Table 1's errors (%) within ``--pct``, the rest exactly.
 One line per fact that changed. This is the comparison for a change that moves the last bits (another CPU,
 another order of floating-point operations): those move every number, and the question is which results they move.
 """
@@ -98,11 +100,11 @@ def diff(a, b, rtol: float, atol: float, ignore: set[str], where: str = "",
     return out
 
 
-def _pair_files(root_a: Path, root_b: Path, suffixes: tuple) -> tuple[list[Path], int]:
-    """The relative paths with a suffix in ``suffixes`` that both trees have (sorted), and how many only one has
-    (each printed as ``only in A/B: path``)."""
-    files_a = {p.relative_to(root_a) for p in root_a.rglob("*") if p.suffix in suffixes}
-    files_b = {p.relative_to(root_b) for p in root_b.rglob("*") if p.suffix in suffixes}
+def _pair_files(root_a: Path, root_b: Path, keep) -> tuple[list[Path], int]:
+    """The relative paths of the files ``keep(path)`` selects that both trees have (sorted), and how many only one
+    has (each printed as ``only in A/B: path``)."""
+    files_a = {p.relative_to(root_a) for p in root_a.rglob("*") if keep(p)}
+    files_b = {p.relative_to(root_b) for p in root_b.rglob("*") if keep(p)}
     for rel in sorted(files_a ^ files_b):
         print(f"only in {'A' if rel in files_a else 'B'}: {rel}")
     return sorted(files_a & files_b), len(files_a ^ files_b)
@@ -111,7 +113,7 @@ def _pair_files(root_a: Path, root_b: Path, suffixes: tuple) -> tuple[list[Path]
 def compare(root_a: Path, root_b: Path, rtol: float = 0.0, atol: float = 0.0, ignore=(),
             missing_equal: bool = False) -> int:
     ignore = set(ignore)
-    both, bad = _pair_files(root_a, root_b, (".json", ".csv"))
+    both, bad = _pair_files(root_a, root_b, lambda p: p.suffix in (".json", ".csv"))
     for rel in both:
         d = diff(_load(root_a / rel), _load(root_b / rel), rtol, atol, ignore, missing_equal=missing_equal,
                  strings_are_numbers=rel.suffix == ".csv")
@@ -129,9 +131,45 @@ def compare(root_a: Path, root_b: Path, rtol: float = 0.0, atol: float = 0.0, ig
 OUTCOMES = ("status", "v_cr_kmh", "f_hopf_hz", "v_nl_kmh", "v_nl_bisect_kmh", "n_branches", "labels", "hopf_points",
             "coexisting_below_v_cr", "n_distinct_verified")
 
+#: Table 1's columns that are outcomes: whether the integration ends on a cycle, which approximation has none there
+#: (its note), and each approximation's error against the integration
+TABLE1_FACTS = ("sim_status", "note_first", "note_second", "err_first_pct", "err_second_pct")
 
-def outcome_facts(doc) -> dict:
-    """{name: value} of the ``OUTCOMES`` in one parsed JSON result (absent keys are not facts)."""
+
+def _cell(x):
+    """A Table 1 value as the same fact from the CSV file and from a JSON copy: numbers as floats, an empty
+    cell as None."""
+    if x is None or x == "":
+        return None
+    v = _num(x)
+    return x if v is None else v
+
+
+def _table1_facts(rows: list[dict]) -> dict:
+    """Per row of Table 1 (keyed by its speed and cycle), the :data:`TABLE1_FACTS`; and the number of rows."""
+    out: dict = {"table1 rows": len(rows)}
+    for r in rows:
+        cycle = _cell(r.get("cycle"))
+        key = f"table1 {r.get('speed')} cycle {int(cycle) if isinstance(cycle, float) else cycle}"
+        out.update({f"{key} {k}": _cell(r.get(k)) for k in TABLE1_FACTS})
+    return out
+
+
+def _csv_rows(doc: list) -> list[dict]:
+    """The rows of a parsed CSV table (header first) as dicts."""
+    return [dict(zip(doc[0], row)) for row in doc[1:]] if doc else []
+
+
+def outcome_facts(doc, name: str = "") -> dict:
+    """{fact: value} of one parsed result (``name``: its file name; absent keys are not facts).
+
+    The stages' JSON results give their :data:`OUTCOMES`. Besides those: Table 1 (``table1.csv`` and a run
+    summary's copy ``table1``), the identification's ``predictions`` (count, median and range of each predicted
+    speed) and ``frozen`` vehicles (whether each reproduces the targets), and the sensitivity tables (the speeds of
+    every ``rows`` entry of a v_nl sensitivity and its ``baseline``; the linear study's ``base`` and ``swapped``).
+    """
+    if name == "table1.csv" and isinstance(doc, list):
+        return _table1_facts(_csv_rows(doc))
     if not isinstance(doc, dict):
         return {}
     out = {}
@@ -140,39 +178,58 @@ def outcome_facts(doc) -> dict:
             continue
         v = doc[key]
         if key == "labels" and isinstance(v, dict):
-            out.update({f"label {name}": (d or {}).get("v_kmh") for name, d in v.items()})
+            out.update({f"label {lab}": (d or {}).get("v_kmh") for lab, d in v.items()})
         elif key == "hopf_points" and isinstance(v, list):
             out.update({f"hopf {h.get('kind')} {i}": h.get("criticality") for i, h in enumerate(v)})
         elif key == "coexisting_below_v_cr" and isinstance(v, dict):
             out.update({f"coexisting {k}": v.get(k) for k in ("total", "stable")})
         else:
             out[key] = v
+    if isinstance(doc.get("table1"), list):
+        out.update(_table1_facts(doc["table1"]))
+    for target, p in (doc.get("predictions") or {}).items():
+        out[f"prediction {target} n"] = p.get("n")
+        out.update({f"prediction {target} {k}_kmh": p.get(k) for k in ("median", "min", "max")})
+    for run, f in (doc.get("frozen") or {}).items():
+        out[f"frozen {run} reproduces_targets"] = f.get("reproduces_targets")
+    if isinstance(doc.get("baseline"), dict):  # a v_nl sensitivity
+        out.update({f"baseline {k}": v for k, v in doc["baseline"].items()})
+    for r in doc.get("rows") or []:
+        if isinstance(r, dict) and "parameter" in r:
+            out.update({f"{r['parameter']} {k}": r.get(k) for k in ("status", "v_cr_kmh", "v_nl_kmh")})
+    if isinstance(doc.get("base"), dict):  # the linear sensitivity study
+        out.update({f"base {case} v_cr_kmh": v for case, v in doc["base"].items()})
+    for r in doc.get("swapped") or []:
+        out.update({f"swap {r.get('case')} {r.get('key')} {k}": r.get(k) for k in ("v_cr_kmh", "error")})
     return out
 
 
-def _changed(name: str, a, b, kmh: float) -> bool:
+def _changed(name: str, a, b, kmh: float, pct: float = 0.0) -> bool:
     x, y = _num(a), _num(b)
-    if x is not None and y is not None and (name.endswith(("_kmh", "_hz")) or name.startswith("label")):
-        return not (x == y or abs(x - y) <= kmh)
+    if x is not None and y is not None:
+        if name.endswith(("_kmh", "_hz")) or name.startswith("label"):
+            return not (x == y or abs(x - y) <= kmh)
+        if name.endswith("_pct"):
+            return not (x == y or abs(x - y) <= pct)
     return a != b
 
 
-def compare_outcomes(root_a: Path, root_b: Path, kmh: float = 1e-6) -> int:
-    """Print every outcome fact (:data:`OUTCOMES`) that differs between the JSON results of two trees; 1 if any."""
-    both, changed = _pair_files(root_a, root_b, (".json",))
+def compare_outcomes(root_a: Path, root_b: Path, kmh: float = 1e-6, pct: float = 1e-6) -> int:
+    """Print every outcome fact (:func:`outcome_facts`) that differs between the results of two trees; 1 if any."""
+    both, changed = _pair_files(root_a, root_b, lambda p: p.suffix == ".json" or p.name == "table1.csv")
     n_facts = 0
     for rel in both:
-        fa, fb = outcome_facts(_load(root_a / rel)), outcome_facts(_load(root_b / rel))
+        fa, fb = outcome_facts(_load(root_a / rel), rel.name), outcome_facts(_load(root_b / rel), rel.name)
         n_facts += len(fa.keys() | fb.keys())
         for name in sorted(fa.keys() | fb.keys()):
             a, b = fa.get(name), fb.get(name)
-            if _changed(name, a, b, kmh):
+            if _changed(name, a, b, kmh, pct):
                 x, y = _num(a), _num(b)
                 by = f" ({y - x:+.3g})" if x is not None and y is not None else ""
                 print(f"{rel}: {name} {a!r} -> {b!r}{by}")
                 changed += 1
     print(f"{n_facts} outcome facts in {len(both)} files compared, {changed} changed or unpaired "
-          f"(speeds within {kmh:g} km/h)")
+          f"(speeds within {kmh:g} km/h, errors within {pct:g} %)")
     return 1 if changed else 0
 
 
@@ -187,14 +244,18 @@ def main(argv=None) -> int:
     ap.add_argument("--outcomes", action="store_true", help="compare only what the stages found (OUTCOMES)")
     ap.add_argument("--kmh", type=float, default=1e-6,
                     help="with --outcomes: speeds (km/h) and frequencies (Hz) equal within this")
+    ap.add_argument("--pct", type=float, default=1e-6,
+                    help="with --outcomes: Table 1's errors (percentage points) equal within this")
     args = ap.parse_args(argv)
     for root in (args.a, args.b):
         if not root.is_dir():
             ap.error(f"{root}: no such results directory")
-    if args.kmh < 0 or not math.isfinite(args.kmh):
-        ap.error(f"--kmh = {args.kmh}: must be a finite number >= 0")
+    for opt in ("kmh", "pct"):
+        value = getattr(args, opt)
+        if value < 0 or not math.isfinite(value):
+            ap.error(f"--{opt} = {value}: must be a finite number >= 0")
     if args.outcomes:
-        return compare_outcomes(args.a, args.b, args.kmh)
+        return compare_outcomes(args.a, args.b, args.kmh, args.pct)
     return compare(args.a, args.b, args.rtol, args.atol, args.ignore, args.missing_equal)
 
 
