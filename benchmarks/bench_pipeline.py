@@ -32,6 +32,8 @@ from collections import defaultdict
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
+# this repository's railhunt (its rundiff compares the two sides), not the one the interpreter has installed
+sys.path.insert(0, str(REPO / "src"))
 CPU_LINE = re.compile(r"done in [0-9.]+ s \(process CPU ([0-9.]+) s\)")
 
 

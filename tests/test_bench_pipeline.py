@@ -52,3 +52,12 @@ def test_a_job_of_no_measurable_length_shows_zero_and_no_ratio():
     b = _bench()
     side = {"wall_s": 1.0, "rules": {"sources": {"jobs": 1, "wall_s": -1e-6, "cpu_s": 0.0, "cpu_known": False}}}
     assert "| sources | 1 | 0.0 | 0.0 | - | - | - | - |" in b.table(side, side)
+
+
+def test_the_outcome_comparison_uses_this_repositorys_railhunt(monkeypatch):
+    # run with an interpreter whose installed railhunt is another clone's, the last step compared with that one
+    import sys
+
+    monkeypatch.setattr(sys, "path", list(sys.path))
+    bench = _bench()
+    assert sys.path[0] == str(bench.REPO / "src") == str(paths.REPO / "src")
