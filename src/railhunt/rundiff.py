@@ -204,7 +204,7 @@ def outcome_facts(doc, name: str = "") -> dict:
     return out
 
 
-def _changed(name: str, a, b, kmh: float, pct: float = 0.0) -> bool:
+def _changed(name: str, a, b, kmh: float, pct: float = 1e-6) -> bool:
     x, y = _num(a), _num(b)
     if x is not None and y is not None:
         if name.endswith(("_kmh", "_hz")) or name.startswith("label"):
