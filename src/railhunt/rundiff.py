@@ -137,9 +137,9 @@ TABLE1_FACTS = ("sim_status", "note_first", "note_second", "err_first_pct", "err
 
 
 def _cell(x):
-    """A Table 1 value as the same fact from the CSV file and from a JSON copy: numbers as floats, an empty
-    cell as None."""
-    if x is None or x == "":
+    """A Table 1 value as the same fact from the CSV file and from a JSON copy: numbers as floats, no value
+    (:func:`_missing`) as None."""
+    if _missing(x):
         return None
     v = _num(x)
     return x if v is None else v
