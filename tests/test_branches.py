@@ -269,6 +269,26 @@ def test_vehicle_fold_passed_and_reversed(model_linear, p_I):
 
 
 @pytest.mark.slow
+def test_vehicle_jacobian_is_exact_at_the_onset_of_flange_contact(model_linear, p_I):
+    """Linear creep, first order: inside the clearance the chart rates are homogeneous of degree 1 in u, so the
+    Jacobian at u equals the one at u / 2. At 1e-6 of a clearance below contact the default stencil spans the
+    onset, where the exact flange force of F^(1) starts as the depth to the power 3/2, and errs by 10 %; the
+    problem's seams cut the steps there, and the Jacobian is that of u / 2."""
+    systems = _case_I_linear_systems(model_linear, p_I)
+    sp = steady.SteadyProblem(systems, 1, 32, 0, a_scale=1e-3, a_min=1e-4, monitor_index=0, lam_scale=100.0)
+    u0, v = steady.polar_to_chart(15.92e-3, 8.24e-3, -2.6426, 0), 291.8
+    u = u0 * (1.0 - 1e-6) / sp.flange_excursion(u0, v)  # s0 = 0 here: the excursion is homogeneous too
+    assert sp.flange_excursion(u, v) == pytest.approx(1.0 - 1e-6, rel=1e-12, abs=0)
+    assert sp.seams(u, v).max() == pytest.approx(-1e-6, rel=1e-6)
+    ref = sp.jacobian(0.5 * u, v)
+    scale = np.abs(ref).max()
+    plain = ct.Problem(residual=sp.residual, u_scale=sp.a_scale).G_u(u, v)
+    assert np.abs(plain - ref).max() > 0.05 * scale
+    assert np.abs(sp.jacobian(u, v) - ref).max() < 1e-4 * scale
+    assert np.abs(sp.problem(3).G_u(u, v) - ref).max() < 1e-4 * scale
+
+
+@pytest.mark.slow
 def test_vehicle_branch_ends_at_the_physical_limit(model_linear, p_I):
     """The flange excursion is the order-0 motion's largest |y| of any wheelset in clearances (checked on a fine
     phase grid of the physical motion itself), and a branch followed towards larger cycles ends where it reaches

@@ -125,6 +125,44 @@ def test_bautin_finite_difference_derivatives():
     assert f.u[0] ** 2 == pytest.approx(0.5, rel=1e-8, abs=0)
 
 
+def test_seam_steps_cut_only_the_steps_that_reach_a_seam():
+    from railhunt.continuation.problem import SEAM_STEP_FRACTION, seam_steps
+
+    h, h_min = np.array([1e-5, 1e-5, 1e-5]), np.array([1e-9, 1e-9, 1e-9])
+    # one seam m = x0 - 1e-6 + 0 x1 + 1e-3 x2 at the origin: 1e-6 away along x0, 1e-3 along x2, never along x1
+    m0 = np.array([-1e-6])
+    grad = np.array([1.0, 0.0, 1e-3])
+    mp, mm = m0 + (grad * h)[:, None], m0 - (grad * h)[:, None]
+    got = seam_steps(h, m0, mp, mm, h_min)
+    np.testing.assert_allclose(got, [SEAM_STEP_FRACTION * 1e-6, 1e-5, 1e-5], rtol=1e-9)
+    # on the seam itself: the smallest step; no seams: the steps unchanged
+    assert seam_steps(h, np.zeros(1), mp + 1e-6, mm + 1e-6, h_min)[0] == 1e-9
+    np.testing.assert_array_equal(seam_steps(h, np.zeros(0), np.zeros((3, 0)), np.zeros((3, 0)), h_min), h)
+
+
+def test_central_differences_keep_clear_of_a_seam():
+    """G once differentiable at u0 = lam (a contact force growing as the depth to the power 3/2): 1e-7 before the
+    seam the default stencil (step 6e-6) spans it and errs by 0.1; with ``seams`` the derivatives are exact."""
+    def G(u, lam):
+        return np.array([lam * u[0] + 1e3 * max(u[0] - lam, 0.0) ** 1.5, u[1]])
+
+    def exact(u, lam):  # no contact at the point
+        return np.array([[lam, 0.0], [0.0, 1.0]]), np.array([u[0], 0.0])
+
+    u, lam = np.array([1.0 - 1e-7, 0.3]), 1.0
+    J, dlam = exact(u, lam)
+    plain = Problem(residual=G)
+    seamed = Problem(residual=G, seams=lambda u, lam: np.array([u[0] - lam]))
+    assert abs(plain.G_u(u, lam)[0, 0] - J[0, 0]) > 0.05
+    assert abs(plain.G_lam(u, lam)[0] - dlam[0]) > 0.05
+    np.testing.assert_allclose(seamed.G_u(u, lam), J, atol=1e-7)
+    np.testing.assert_allclose(seamed.G_lam(u, lam), dlam, atol=1e-7)
+    # away from the seam the steps, and so the differences, are the default ones
+    far = np.array([0.5, 0.3])
+    np.testing.assert_array_equal(seamed.G_u(far, lam), plain.G_u(far, lam))
+    np.testing.assert_array_equal(seamed.G_lam(far, lam), plain.G_lam(far, lam))
+
+
 def test_bautin_ends_at_zero_amplitude_and_supercritical_counterpart():
     """Towards a -> 0 the branch ends on the domain boundary near the Hopf point (0, 0)."""
     br = follow(bautin(), *small_seed(0.05), (-1, 0.5), direction=+1, ds=0.01)

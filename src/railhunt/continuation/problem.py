@@ -20,6 +20,56 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 _EPS3 = np.finfo(float).eps ** (1.0 / 3.0)  # central-difference step factor
+#: near a seam, a central difference's step is at most this fraction of the distance to it ...
+SEAM_STEP_FRACTION = 0.1
+#: ... and at least this relative step (about sqrt(eps): below it rounding outweighs the seam's error)
+SEAM_MIN_REL_STEP = 1e-8
+
+
+def seam_steps(h: np.ndarray, m0: np.ndarray, m_plus: np.ndarray, m_minus: np.ndarray,
+               h_min: np.ndarray) -> np.ndarray:
+    """Central-difference steps that keep clear of the seams where G is only once differentiable.
+
+    A seam is the zero set of a smooth function m (for the vehicle: where a wheelset's flange contact
+    begins; the contact force grows as the depth to the power 3/2 there, so the second derivative of G is
+    unbounded). A central difference whose stencil spans a seam, or reaches within its step of one, has an
+    error of the order of the jump of G's curvature times its step, not of its step squared; where the
+    Jacobian is ill conditioned that stalls Newton. Each step is therefore cut to ``SEAM_STEP_FRACTION`` of
+    the distance to the nearest seam along its coordinate, linearised from the seam functions at the
+    stencil, but not below ``h_min`` (on a seam itself a difference over ``h_min`` errs by O(sqrt(h_min))
+    of the curvature's scale). Away from seams the steps are ``h`` unchanged.
+
+    Parameters
+    ----------
+    h : ndarray (k,)
+        The default steps, one per coordinate differenced.
+    m0 : ndarray (D,)
+        The seam functions at the point.
+    m_plus, m_minus : ndarray (k, D)
+        The seam functions at the point plus and minus ``h`` along each coordinate.
+    h_min : ndarray (k,)
+        The smallest steps.
+
+    Returns
+    -------
+    ndarray (k,)
+
+    Examples
+    --------
+    A seam at x = 1e-6 from a point at 0, default step 1e-5:
+
+    >>> seam_steps(np.array([1e-5]), np.array([-1e-6]), np.array([[9e-6]]), np.array([[-1.1e-5]]),
+    ...            np.array([1e-9]))
+    array([1.e-07])
+    """
+    h = np.asarray(h, dtype=float)
+    m0 = np.asarray(m0, dtype=float).reshape(1, -1)
+    if m0.size == 0:
+        return h.copy()
+    slope = np.abs(np.asarray(m_plus, dtype=float) - np.asarray(m_minus, dtype=float)) / (2.0 * h[:, None])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        dist = np.where(slope > 0, np.abs(m0) / slope, np.inf).min(axis=1)
+    return np.minimum(h, np.maximum(SEAM_STEP_FRACTION * dist, np.asarray(h_min, dtype=float)))
 
 
 class ContinuationError(RuntimeError):
@@ -61,6 +111,10 @@ class Problem:
         u / u_scale. Choose it so that the components are O(1).
     lam_scale : float
         Characteristic size of a change of lam (same role as u_scale).
+    seams : callable ``(u, lam) -> (D,)``, optional
+        Smooth functions whose zero sets are where G is only once differentiable (e.g. where a contact
+        begins). The central differences of ``G_u`` (when ``jacobian`` is None) and ``G_lam`` (when
+        ``dlam`` is None) then keep their steps clear of them (:func:`seam_steps`).
     """
 
     residual: Callable[[np.ndarray, float], np.ndarray]
@@ -74,6 +128,7 @@ class Problem:
     periodic: tuple[int, ...] = ()
     u_scale: float | Sequence[float] = 1.0
     lam_scale: float = 1.0
+    seams: Callable[[np.ndarray, float], np.ndarray] | None = None
 
     # ------------------------------------------------------------------ evaluations (unscaled)
     def G(self, u: np.ndarray, lam: float) -> np.ndarray:
@@ -84,31 +139,42 @@ class Problem:
         return g
 
     def G_u(self, u: np.ndarray, lam: float) -> np.ndarray:
-        """dG/du, analytic or by central differences (step eps^(1/3) max(|u_j|, u_scale_j))."""
+        """dG/du, analytic or by central differences (step eps^(1/3) max(|u_j|, u_scale_j), shorter near
+        ``seams``)."""
         n = len(u)
         if self.jacobian is not None:
             J = np.asarray(self.jacobian(u, lam), dtype=float)
             if J.shape != (n, n):
                 raise ValueError(f"jacobian returned shape {J.shape}, expected ({n}, {n}) at lam = {lam!r}")
             return J
-        su = self.scales(n)
+        ref = np.maximum(np.abs(u), self.scales(n))
+        h = _EPS3 * ref
+        if self.seams is not None:
+            m0 = self.seam_values(u, lam)
+            E = np.diag(h)
+            h = seam_steps(h, m0, np.array([self.seam_values(u + e, lam) for e in E]),
+                           np.array([self.seam_values(u - e, lam) for e in E]), SEAM_MIN_REL_STEP * ref)
         J = np.empty((n, n))
         for j in range(n):
-            h = _EPS3 * max(abs(u[j]), su[j])
             up, um = u.copy(), u.copy()
-            up[j] += h
-            um[j] -= h
-            J[:, j] = (self.G(up, lam) - self.G(um, lam)) / (2 * h)
+            up[j] += h[j]
+            um[j] -= h[j]
+            J[:, j] = (self.G(up, lam) - self.G(um, lam)) / (2 * h[j])
         return J
 
     def G_lam(self, u: np.ndarray, lam: float) -> np.ndarray:
-        """dG/dlam, analytic or by central differences."""
+        """dG/dlam, analytic or by central differences (step eps^(1/3) max(|lam|, lam_scale), shorter near
+        ``seams``)."""
         if self.dlam is not None:
             d = np.asarray(self.dlam(u, lam), dtype=float).reshape(-1)
             if d.shape != (len(u),):
                 raise ValueError(f"dlam returned shape {d.shape}, expected ({len(u)},) at lam = {lam!r}")
             return d
-        h = _EPS3 * max(abs(lam), abs(self.lam_scale))
+        ref = max(abs(lam), abs(self.lam_scale))
+        h = _EPS3 * ref
+        if self.seams is not None:
+            h = float(seam_steps(np.array([h]), self.seam_values(u, lam), self.seam_values(u, lam + h)[None, :],
+                                 self.seam_values(u, lam - h)[None, :], np.array([SEAM_MIN_REL_STEP * ref]))[0])
         return (self.G(u, lam + h) - self.G(u, lam - h)) / (2 * h)
 
     def A_stab(self, u: np.ndarray, lam: float, G_u: np.ndarray | None = None) -> np.ndarray:
@@ -119,6 +185,12 @@ class Problem:
         if A.shape[0] != A.shape[1]:
             raise ValueError(f"stability_jacobian returned non-square shape {A.shape} at lam = {lam!r}")
         return A
+
+    def seam_values(self, u: np.ndarray, lam: float) -> np.ndarray:
+        """The seam functions at (u, lam) as a 1-D float array (empty without ``seams``)."""
+        if self.seams is None:
+            return np.zeros(0)
+        return np.asarray(self.seams(u, lam), dtype=float).reshape(-1)
 
     def mon(self, u: np.ndarray, lam: float) -> float:
         """The monitor scalar (default |u|)."""

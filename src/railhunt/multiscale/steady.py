@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..continuation.problem import SEAM_MIN_REL_STEP, seam_steps
 from .expansion import Expansion
 
 
@@ -184,15 +185,54 @@ class SteadyProblem:
         return chart_rates(self.expansion(lam), np.asarray(u, float), self.pivot) / self.a_scale
 
     def jacobian(self, u, lam):
-        """dG/du by central differences (step eps^(1/3) max(|u_j|, a_scale)), all 2n points in one batch."""
+        """dG/du by central differences, all 2n points in one batch.
+
+        The step is eps^(1/3) max(|u_j|, a_scale), cut near the onset of a flange contact (the problem's
+        ``seams``, :func:`railhunt.continuation.problem.seam_steps`): there the exact contact force of F^(1)
+        grows as the depth to the power 3/2, and a stencil across the onset would see a kink.
+        """
         u = np.asarray(u, float)
         n = u.size
-        h = np.finfo(float).eps ** (1.0 / 3.0) * np.maximum(np.abs(u), self.a_scale)
-        U = np.repeat(u[None, :], 2 * n, axis=0)
-        U[np.arange(n), np.arange(n)] += h
-        U[n + np.arange(n), np.arange(n)] -= h
+        ref = np.maximum(np.abs(u), self.a_scale)
+        h = np.finfo(float).eps ** (1.0 / 3.0) * ref
+        idx = np.arange(n)
+
+        def stencil(h):
+            U = np.repeat(u[None, :], 2 * n, axis=0)
+            U[idx, idx] += h
+            U[n + idx, idx] -= h
+            return U
+
+        U = stencil(h)
+        if self.deadbands(lam):
+            m = self.seams_batch(np.vstack([u[None, :], U]), lam)
+            h_cut = seam_steps(h, m[0], m[1:n + 1], m[n + 1:], SEAM_MIN_REL_STEP * ref)
+            if np.any(h_cut != h):
+                h = h_cut
+                U = stencil(h)
         G = chart_rates_batch(self.expansion(lam), U, self.pivot) / self.a_scale
         return ((G[:n] - G[n:]) / (2 * h[:, None])).T
+
+    def deadbands(self, lam) -> list:
+        """The dead bands (flanges) of the modal system at lam."""
+        return self.expansion(lam).sys.deadbands
+
+    def excursions(self, U, lam) -> np.ndarray:
+        """(B, D): (|s0| + |Y|) / delta per row of U and dead band, the order-0 flange argument's largest
+        excursion in clearances (:meth:`ModalSystem.deadband_arguments`)."""
+        sysm = self.expansion(lam).sys
+        U = np.atleast_2d(np.asarray(U, float))
+        return np.array([[(abs(s0) + abs(Y)) / db.delta
+                          for db, (s0, Y) in zip(sysm.deadbands, sysm.deadband_arguments(self.amplitudes(u)))]
+                         for u in U]).reshape(len(U), len(sysm.deadbands))
+
+    def seams_batch(self, U, lam) -> np.ndarray:
+        """(B, D): excursion - 1, zero where a flange contact begins (the problem's ``seams``, batched)."""
+        return self.excursions(U, lam) - 1.0
+
+    def seams(self, u, lam) -> np.ndarray:
+        """(D,): excursion - 1 of each dead band (negative inside the clearance, zero at grazing)."""
+        return self.seams_batch(np.asarray(u, float)[None, :], lam)[0]
 
     def valid(self, u, lam) -> bool:
         return bool(u[0] > self.a_min)
@@ -200,9 +240,7 @@ class SteadyProblem:
     def flange_excursion(self, u, lam) -> float:
         """max over the dead bands of (|s0| + |Y|) / delta: the order-0 flange argument's largest excursion in
         clearances (:meth:`ModalSystem.deadband_arguments`); 0 without dead bands."""
-        sysm = self.expansion(lam).sys
-        return max(((abs(s0) + abs(Y)) / db.delta
-                    for db, (s0, Y) in zip(sysm.deadbands, sysm.deadband_arguments(self.amplitudes(u)))), default=0.0)
+        return float(self.excursions(u, lam).max(initial=0.0))
 
     def within_limit(self, u, lam) -> bool:
         """The problem's ``limit``: every flange argument within ``y_limit_delta`` clearances (:meth:`problem`
@@ -233,7 +271,7 @@ class SteadyProblem:
 
         return Problem(residual=self.residual, jacobian=self.jacobian, monitor=self.monitor, names=self.names(n),
                        valid=self.valid, limit=self.within_limit if np.isfinite(self.y_limit_delta) else None,
-                       u_scale=self.a_scale, lam_scale=self.lam_scale)
+                       u_scale=self.a_scale, lam_scale=self.lam_scale, seams=self.seams)
 
     def point(self, u, lam) -> dict:
         """Amplitudes, phase difference, frequency offset and the sizes of the orders at a steady state."""
