@@ -655,6 +655,10 @@ def steady_problems(systems, order: int, settings: BranchSettings, monitor_index
     return {0: mk(0), 1: mk(1)} if P > 1 else {0: mk(0)}
 
 
+def _count(n: int, one: str, many: str) -> str:
+    return f"{n} {one if n == 1 else many}"
+
+
 def outcome(an: dict, traced: Traced, v_range, flange: float, watch=None) -> tuple[str, str]:
     """``status`` and ``reason`` of v_nl: ``found``, ``not_found`` or ``budget_exhausted``."""
     if watch is not None and watch.exhausted_at is not None:
@@ -665,7 +669,8 @@ def outcome(an: dict, traced: Traced, v_range, flange: float, watch=None) -> tup
         folds = sum(1 for d in an["special_points"] if d["kind"] == "fold")
         return "not_found", (f"no fold with a stable side on a branch with stable cycles in flange contact "
                              f"(y_max > {1e3 * flange:.1f} mm) in {v_range[0]:g}-{v_range[1]:g} km/h: "
-                             f"{traced.n_branches} branches, {folds} folds in all")
+                             f"{_count(traced.n_branches, 'branch', 'branches')}, {_count(folds, 'fold', 'folds')} "
+                             f"in all")
     return "found", f"lowest fold with a stable side of a branch with stable flange-contact cycles (branch " \
                     f"{an['v_nl_branch']})"
 
