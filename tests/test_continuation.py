@@ -163,6 +163,30 @@ def test_central_differences_keep_clear_of_a_seam():
     np.testing.assert_array_equal(seamed.G_lam(far, lam), plain.G_lam(far, lam))
 
 
+def test_a_branch_that_turns_within_ds_min_after_a_seam_is_followed_through_it():
+    """eps (u - lam) = c (u - 1)_+^{3/2}: the line lam = u meets the seam at u = 1 and turns back at a fold
+    (u - 1) = (2 eps / 3 c)^2 = 4.4e-7 past it, lam = 1 + (u - 1) / 3, within ds_min = 1e-5. Without seams the
+    default stencil spans the seam and the corrector fails there; with them the step is halved below ds_min near
+    the seam, and the branch passes the fold to the end of the range."""
+    eps, c = 0.01, 10.0
+
+    def G(u, lam):
+        return np.array([eps * (u[0] - lam) - c * max(u[0] - 1.0, 0.0) ** 1.5])
+
+    kw = dict(ds=0.05, ds_min=1e-5, ds_max=0.2, tol=1e-9, xtol=1e-9, max_steps=300)
+    plain = follow(Problem(residual=G), [0.5], 0.5, (0.0, 3.0), **kw)
+    assert plain.info["stop"] == "newton_failed" and abs(plain.failed[0]["lam"] - 1.0) < 1e-4
+    seamed = Problem(residual=G, seams=lambda u, lam: np.array([u[0] - 1.0]))
+    br = follow(seamed, [0.5], 0.5, (0.0, 3.0), **kw)
+    assert br.info["stop"] == "lam_range" and not br.failed
+    (f,) = br.specials("fold")
+    d = (2 * eps / (3 * c)) ** 2
+    assert f.u[0] - 1.0 == pytest.approx(d, rel=1e-3)
+    assert f.lam - 1.0 == pytest.approx(d / 3, rel=1e-3)
+    assert br.lam[-1] == pytest.approx(0.0, abs=1e-12)
+    assert max(abs(G(u, lam)[0]) for u, lam in zip(br.u, br.lam)) <= 1e-9
+
+
 def test_bautin_ends_at_zero_amplitude_and_supercritical_counterpart():
     """Towards a -> 0 the branch ends on the domain boundary near the Hopf point (0, 0)."""
     br = follow(bautin(), *small_seed(0.05), (-1, 0.5), direction=+1, ds=0.01)

@@ -34,6 +34,9 @@ from .newton import correct, newton
 from .problem import ContinuationError, Problem, Scaled
 
 DETECT_ALL = ("fold", "hopf", "branch_point")
+#: a step whose corrector fails at ds_min with a seam of the problem (``Problem.seams``) within reach is halved
+#: further, down to this fraction of ds_min: at a contact onset the branch can turn within less than ds_min
+SEAM_DS_FACTOR = 1e-3
 
 
 class _Recorder:
@@ -213,6 +216,7 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
     info = dict(kinks=[], neutral_saddles=[], unexplained_stability_changes=[], unlocated_events=[])
     cos_max = math.cos(max_turn)
     cur, steps, far, closed = P0, 0, 0.0, False
+    seam_retry = False
     stop = None
 
     while stop is None:
@@ -252,8 +256,11 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
             if turned or jumped:
                 info["kinks"].append(dict(lam=sc.unscale(Xn)[1], turn_cos=float(new.tau @ cur.tau)))
         elif not leaves_domain:  # corrector failure
-            if ds > ds_min:
-                ds = max(0.5 * ds, ds_min)
+            if ds <= ds_min and not seam_retry and _near_seam(sc, cur.X, X_pred, cinfo["X_last"]):
+                seam_retry = True  # this step may go below ds_min until it succeeds or reaches the seam floor
+            floor = ds_min * SEAM_DS_FACTOR if seam_retry else ds_min
+            if ds > floor:
+                ds = max(0.5 * ds, floor)
                 continue
             Xl = cinfo["X_last"] if np.all(np.isfinite(cinfo["X_last"])) else X_pred
             ul, laml = sc.unscale(Xl)
@@ -353,6 +360,7 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
             break
         rec.add(end, "regular")
         steps += 1
+        seam_retry = False
         far = max(far, float(np.linalg.norm(sc.diff(end.X, X0))))
         cur = end
         # Newton's work is its iterations, each with a Jacobian; the chord's is the Jacobians it evaluated, plus the
@@ -368,6 +376,24 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
         rec.special = [s for s in rec.special if not (s[0] == "end" and s[1] == 0)]
     info["stop"] = stop
     return _build(problem, sc, rec, closed, info)
+
+
+def _near_seam(sc: Scaled, X0: np.ndarray, X_pred: np.ndarray, X_last: np.ndarray) -> bool:
+    """True if a seam of the problem lies within the step: a seam function changes sign between the step's base
+    X0 and its predictor or the corrector's last iterate, or is nearer zero at X0 than its change to the
+    predictor (the base has just crossed it)."""
+    m0 = sc.seams(X0)
+    if m0.size == 0:
+        return False
+    try:
+        mp = sc.seams(X_pred)
+        if np.any(np.sign(mp) != np.sign(m0)) or np.any(np.abs(m0) <= np.abs(mp - m0)):
+            return True
+        if np.all(np.isfinite(X_last)) and np.any(np.sign(sc.seams(X_last)) != np.sign(m0)):
+            return True
+    except NUMERIC_ERRORS:
+        pass
+    return False
 
 
 def _closes(sc, cur: PointData, end: PointData, P0: PointData, far: float, join_tol, tol, xtol):

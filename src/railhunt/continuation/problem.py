@@ -283,6 +283,10 @@ class Scaled:
         u, lam = self.unscale(X)
         return self.p.is_valid(u, lam)
 
+    def seams(self, X) -> np.ndarray:
+        u, lam = self.unscale(X)
+        return self.p.seam_values(u, lam)
+
     def in_domain(self, X) -> bool:
         u, lam = self.unscale(X)
         return self.p.in_domain(u, lam)
