@@ -8,7 +8,9 @@ coordinates, docs/continuation.md):
 3. acceptance: the corrector converged, the tangent turned by less than
    ``max_turn`` and the corrector moved less than ds from the predictor;
    otherwise ds is halved and the step retried. At ds_min a corrector failure
-   records a failed point and stops this direction (no endless loop);
+   records a failed point and stops this direction (no endless loop), unless a
+   seam of the problem is within reach: then ds is halved on, down to
+   SEAM_DS_FACTOR ds_min;
 4. boundaries: leaving the valid domain, the problem's limit or lam_range is
    located on the step (bisection / Brent) and the branch ends there with an
    ``"end"`` point (reason ``"valid"``, ``"limit"``, ``"lam_range"``);
