@@ -32,9 +32,9 @@ def seam_steps(h: np.ndarray, m0: np.ndarray, m_plus: np.ndarray, m_minus: np.nd
 
     A seam is the zero set of a smooth function m (for the vehicle: where a wheelset's flange contact
     begins; the contact force grows as the depth to the power 3/2 there, so the second derivative of G is
-    unbounded). A central difference whose stencil spans a seam, or reaches within its step of one, has an
-    error of the order of the jump of G's curvature times its step, not of its step squared; where the
-    Jacobian is ill conditioned that stalls Newton. Each step is therefore cut to ``SEAM_STEP_FRACTION`` of
+    unbounded). A central difference whose stencil spans a seam, or reaches within its step of one, errs by
+    the change of the Jacobian across the stencil, O(sqrt(h)) there, not by O(h^2); where the Jacobian is ill
+    conditioned that stalls Newton. Each step is therefore cut to ``SEAM_STEP_FRACTION`` of
     the distance to the nearest seam along its coordinate, linearised from the seam functions at the
     stencil, but not below ``h_min`` (on a seam itself a difference over ``h_min`` errs by O(sqrt(h_min))
     of the curvature's scale). Away from seams the steps are ``h`` unchanged.
