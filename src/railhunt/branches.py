@@ -300,7 +300,8 @@ def hopf_seed(sp: steady.SteadyProblem, v_hopf: float, a_seed: float, tol: float
     def res(w, a):
         return sp.residual(np.array([a, w[0], w[1]]), w[2])
 
-    aux = ct.Problem(residual=res, u_scale=[sp.a_scale, sp.a_scale, sp.lam_scale], lam_scale=sp.a_scale)
+    aux = ct.Problem(residual=res, u_scale=[sp.a_scale, sp.a_scale, sp.lam_scale], lam_scale=sp.a_scale,
+                     seams=lambda w, a: sp.seams(np.array([a, w[0], w[1]]), w[2]))
     w0 = np.array([0.0, 0.0, v_hopf]) if w0 is None else np.asarray(w0, dtype=float)
     w, _ = ct.newton(aux, w0, a_seed, tol=tol, xtol=xtol)
     return np.array([a_seed, w[0], w[1]]), float(w[2])
@@ -309,7 +310,7 @@ def hopf_seed(sp: steady.SteadyProblem, v_hopf: float, a_seed: float, tol: float
 def _hopf_seed_one(sp, v_hopf, a_seed, tol, xtol, w0=None):
     """:func:`hopf_seed` for one pair: solve da1/dt = 0 for the parameter at fixed a1."""
     aux = ct.Problem(residual=lambda w, a: sp.residual(np.array([a]), w[0]), u_scale=[sp.lam_scale],
-                     lam_scale=sp.a_scale)
+                     lam_scale=sp.a_scale, seams=lambda w, a: sp.seams(np.array([a]), w[0]))
     w, _ = ct.newton(aux, np.array([v_hopf]) if w0 is None else np.asarray(w0, float), a_seed, tol=tol, xtol=xtol)
     return np.array([a_seed]), float(w[0])
 
