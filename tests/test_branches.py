@@ -331,7 +331,7 @@ def test_outcome_of_v_nl_is_stated(bautin_run):
     _, s2 = run_bautin(flange=2.0)
     assert s2["v_nl_kmh"] is None and s2["status"] == "not_found"
     assert s2["reason"] == ("no fold with a stable side on a branch with stable cycles in flange contact "
-                                   "(y_max > 2000.0 mm) in -0.5-0.3 km/h: 1 branch, 1 fold in all")
+                            "(y_max > 2000.0 mm) in -0.5-0.3 km/h: 1 branch, 1 fold in all")
 
 
 def test_a_spent_budget_stops_the_stage_with_what_it_found():

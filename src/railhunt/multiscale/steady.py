@@ -204,7 +204,7 @@ class SteadyProblem:
             return U
 
         U = stencil(h)
-        if self.deadbands(lam):
+        if self.expansion(lam).sys.deadbands:
             m = self.seams_batch(np.vstack([u[None, :], U]), lam)
             h_cut = seam_steps(h, m[0], m[1:n + 1], m[n + 1:], SEAM_MIN_REL_STEP * ref)
             if np.any(h_cut != h):
@@ -212,10 +212,6 @@ class SteadyProblem:
                 U = stencil(h)
         G = chart_rates_batch(self.expansion(lam), U, self.pivot) / self.a_scale
         return ((G[:n] - G[n:]) / (2 * h[:, None])).T
-
-    def deadbands(self, lam) -> list:
-        """The dead bands (flanges) of the modal system at lam."""
-        return self.expansion(lam).sys.deadbands
 
     def excursions(self, U, lam) -> np.ndarray:
         """(B, D): (|s0| + |Y|) / delta per row of U and dead band, the order-0 flange argument's largest
