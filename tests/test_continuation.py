@@ -187,6 +187,62 @@ def test_a_branch_that_turns_within_ds_min_after_a_seam_is_followed_through_it()
     assert max(abs(G(u, lam)[0]) for u, lam in zip(br.u, br.lam)) <= 1e-9
 
 
+def test_a_step_does_not_detour_onto_a_parallel_curve():
+    """(u - A tanh(lam / l))^2 = h^2: two curves 2h apart, parallel at both ends of their bend. From the upper one
+    at lam = -3 l a step of 1.2 across the bend has the tangent's direction at its end (no turn), and the corrector
+    lands on the lower curve, 2 (h - A) = 0.4 from the predictor (less than ds, so the 45-degree test passes it).
+    The chord's angle to the tangent, 0.32 rad, exceeds the turn by more than max_detour: the step is halved, and
+    the branch stays on its own curve."""
+    h, A, ell = 1.0, 0.8, 0.2
+
+    def G(u, lam):
+        return np.array([(u[0] - A * np.tanh(lam / ell)) ** 2 - h**2])
+
+    kw = dict(ds=1.2, ds_max=1.2, ds_min=1e-6)
+    u0 = [h - A * np.tanh(3.0)]
+    for max_detour, side in ((np.inf, -h), (0.05, h)):  # inf: the 45-degree test alone
+        br = follow(Problem(residual=G), u0, -3 * ell, (-1.0, 1.0), max_detour=max_detour, **kw)
+        assert br.info["stop"] == "lam_range" and br.lam[-1] == pytest.approx(1.0, abs=1e-12)
+        np.testing.assert_allclose(br.u[-1, 0] - A * np.tanh(1.0 / ell), side, atol=1e-9)
+    np.testing.assert_allclose(br.u[:, 0] - A * np.tanh(br.lam / ell), h, atol=1e-9)
+
+
+def _line_with_a_gap(offset: float) -> Problem:
+    """u = lam, undefined (NaN) for 0.5 < lam < 0.51 and shifted by ``offset`` after it; exact derivatives."""
+    def G(u, lam):
+        return np.array([np.nan if 0.5 < lam < 0.51 else u[0] - lam - (offset if lam >= 0.51 else 0.0)])
+
+    return Problem(G, lambda u, lam: np.array([[1.0]]), lambda u, lam: np.array([-1.0]))
+
+
+def test_a_gap_that_no_short_step_crosses_is_leapt_over():
+    """From 1e-7 before the gap every step up to ds_min lands in it. The step is retried at 2 ds_min, 4 ds_min, ...;
+    the first that lands past the gap (Delta lam = ds / sqrt 2 > 0.01: ds = 2^14 ds_min) is taken and logged as a
+    kink; nothing is recorded inside the gap."""
+    kw = dict(ds=1e-6, ds_min=1e-6, ds_max=0.1)
+    br = follow(_line_with_a_gap(0.0), [0.5 - 1e-7], 0.5 - 1e-7, (0.0, 1.0), **kw)
+    assert br.info["stop"] == "lam_range" and not br.failed
+    (kink,) = br.info["kinks"]
+    assert kink["leap"] == pytest.approx(2.0**14 * 1e-6, rel=1e-12)
+    assert not np.any((br.lam > 0.5) & (br.lam < 0.51))
+    np.testing.assert_allclose(br.u[:, 0], br.lam, atol=1e-12)
+    # a leap is never longer than ds_max: then the failure at ds_min stands
+    short = follow(_line_with_a_gap(0.0), [0.5 - 1e-7], 0.5 - 1e-7, (0.0, 1.0), ds=1e-6, ds_min=1e-6, ds_max=0.01)
+    assert short.info["stop"] == "newton_failed" and short.failed[0]["lam"] == pytest.approx(0.5, abs=1e-5)
+
+
+def test_a_step_refused_for_its_detour_is_taken_when_no_shorter_one_converges():
+    """Past the gap the line is shifted by 0.01: every step across it detours (the chord's angle to the tangent
+    exceeds the zero turn), every shorter one lands in the gap. The shortest refused step is then taken, as a
+    kink, and the branch goes on along the shifted line."""
+    br = follow(_line_with_a_gap(0.01), [0.5 - 1e-7], 0.5 - 1e-7, (0.0, 1.0), ds=0.05, ds_min=1e-6, ds_max=0.1)
+    assert br.info["stop"] == "lam_range" and not br.failed
+    (kink,) = br.info["kinks"]
+    assert "leap" not in kink and kink["lam"] == pytest.approx(br.lam[1], abs=1e-12)
+    assert not np.any((br.lam > 0.5) & (br.lam < 0.51))
+    np.testing.assert_allclose(br.u[1:, 0], br.lam[1:] + 0.01, atol=1e-12)
+
+
 def test_bautin_ends_at_zero_amplitude_and_supercritical_counterpart():
     """Towards a -> 0 the branch ends on the domain boundary near the Hopf point (0, 0)."""
     br = follow(bautin(), *small_seed(0.05), (-1, 0.5), direction=+1, ds=0.01)

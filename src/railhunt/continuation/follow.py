@@ -6,11 +6,16 @@ coordinates, docs/continuation.md):
 1. predictor X_k + ds tau_k;
 2. corrector: Newton on G(X) = 0, tau_k . (X - X_k) = ds;
 3. acceptance: the corrector converged, the tangent turned by less than
-   ``max_turn`` and the corrector moved less than ds from the predictor;
-   otherwise ds is halved and the step retried. At ds_min a corrector failure
-   records a failed point and stops this direction (no endless loop), unless a
-   seam of the problem is within reach: then ds is halved on, down to
-   SEAM_DS_FACTOR ds_min;
+   ``max_turn`` and the chord to the new point leaves tau_k at an angle of at
+   most the turn plus ``max_detour`` (and at most 45 degrees); otherwise ds is
+   halved and the step retried. At ds_min a corrector failure records a failed
+   point and stops this direction (no endless loop), unless a seam of the
+   problem is within reach: then ds is halved on, down to SEAM_DS_FACTOR
+   ds_min; or unless a longer step from this point was refused only for its
+   detour: then the shortest such step is taken (a corner). Failing both, the
+   step is leapt: retried at 2 ds_min, 4 ds_min, ..., ds_max, and the first
+   that converges without turning or jumping is taken; if none does, the failed
+   point stands. Corners and leaps are logged in ``info["kinks"]``;
 4. boundaries: leaving the valid domain, the problem's limit or lam_range is
    located on the step (bisection / Brent) and the branch ends there with an
    ``"end"`` point (reason ``"valid"``, ``"limit"``, ``"lam_range"``);
@@ -100,6 +105,7 @@ class FollowSettings:
     max_corr_iter: int = 8
     growth: float = 1.5
     max_turn: float = 0.5
+    max_detour: float = 0.05
     join_tol: float = 1e-5
     stab_tol: float = 1e-9
     detect: tuple = DETECT_ALL
@@ -141,6 +147,12 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
     max_turn : float
         Largest accepted angle (rad) between consecutive tangents; guards against
         jumping between branches.
+    max_detour : float
+        Largest accepted excess (rad) of the chord's angle to tau_k over the tangent's turn. Along a smooth arc
+        the chord lies within the cone of the arc's tangents, so its angle to tau_k is at most the largest turn
+        within the step, the turn at its end if the curve bends one way. A larger angle means that the step
+        skipped a bend or the corrector landed on a neighbouring curve whose tangent is parallel. Such a step
+        is halved; if every shorter step then fails to converge, the shortest refused one is taken (a kink).
     tangent0 : array_like (n+1,), optional
         Initial direction (du, dlam) in the units of u and lam, e.g.
         ``-branch.tangent[-1]`` to reverse a branch from its last point.
@@ -177,8 +189,8 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
     """
     fs = replace(settings or FollowSettings(), **overrides)
     ds, ds_min, ds_max, max_steps, tol, xtol = fs.ds, fs.ds_min, fs.ds_max, fs.max_steps, fs.tol, fs.xtol
-    max_corr_iter, growth, max_turn, join_tol, stab_tol = (fs.max_corr_iter, fs.growth, fs.max_turn, fs.join_tol,
-                                                           fs.stab_tol)
+    max_corr_iter, growth, max_turn, max_detour, join_tol, stab_tol = (
+        fs.max_corr_iter, fs.growth, fs.max_turn, fs.max_detour, fs.join_tol, fs.stab_tol)
     chord = bool(fs.chord)
     detect = set(fs.detect)
     unknown = detect - set(DETECT_ALL)
@@ -219,6 +231,8 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
     cos_max = math.cos(max_turn)
     cur, steps, far, closed = P0, 0, 0.0, False
     seam_retry = False
+    detour = None  # (ds, X_pred, Xn, cinfo, new) of this point's last step refused only for its detour
+    leap = None  # while stepping over a corner: (ds, X_pred, cinfo) of the step that failed at the floor
     stop = None
 
     while stop is None:
@@ -250,20 +264,48 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
             leaves_domain = True
 
         if new is not None and not leaves_domain:
-            turned = new.tau @ cur.tau < cos_max
-            jumped = np.linalg.norm(Xn - X_pred) > ds
-            if (turned or jumped) and ds > ds_min:
+            cos_turn = float(new.tau @ cur.tau)
+            turned, jumped, detoured = _verdict(cos_turn, Xn - X_pred, ds, cos_max, max_detour)
+            if leap is not None:
+                if turned or jumped:
+                    new = None  # this leap lands elsewhere: a longer one is tried
+            elif (turned or jumped or detoured) and ds > ds_min:
+                if not (turned or jumped):
+                    detour = (ds, X_pred, Xn, cinfo, new)
                 ds = max(0.5 * ds, ds_min)
                 continue
-            if turned or jumped:
-                info["kinks"].append(dict(lam=sc.unscale(Xn)[1], turn_cos=float(new.tau @ cur.tau)))
-        elif not leaves_domain:  # corrector failure
+            elif turned or jumped or detoured:
+                info["kinks"].append(dict(lam=sc.unscale(Xn)[1], turn_cos=cos_turn))
+        elif leap is None and not leaves_domain:  # corrector failure
             if ds <= ds_min and not seam_retry and _near_seam(sc, cur.X, X_pred, cinfo["X_last"]):
                 seam_retry = True  # this step may go below ds_min until it succeeds or reaches the seam floor
             floor = ds_min * SEAM_DS_FACTOR if seam_retry else ds_min
             if ds > floor:
                 ds = max(0.5 * ds, floor)
                 continue
+        if leap is not None:
+            if new is None or leaves_domain:
+                if ds < ds_max:
+                    ds = min(2.0 * ds, ds_max)
+                    continue
+                ds, X_pred, cinfo = leap  # no leap lands: the failure at the floor stands
+                new, leaves_domain = None, False
+            else:
+                info["kinks"].append(dict(lam=sc.unscale(Xn)[1], turn_cos=float(new.tau @ cur.tau), leap=ds))
+            leap = None
+        elif new is None and not leaves_domain and detour is not None:
+            # no shorter step converges: the curve has a corner here, which the refused step spans
+            ds, X_pred, Xn, cinfo, new = detour
+            detour = None
+            info["kinks"].append(dict(lam=sc.unscale(Xn)[1], turn_cos=float(new.tau @ cur.tau)))
+        elif new is None and not leaves_domain and 2.0 * ds_min <= ds_max:
+            # nor did a longer one need halving for its detour: step over the corner with the shortest step
+            # of 2 ds_min, 4 ds_min, ..., ds_max that converges, turns by less than max_turn and moves less
+            # than ds
+            leap = (ds, X_pred, cinfo)
+            ds = 2.0 * ds_min
+            continue
+        if new is None and not leaves_domain:
             Xl = cinfo["X_last"] if np.all(np.isfinite(cinfo["X_last"])) else X_pred
             ul, laml = sc.unscale(Xl)
             rec.failed.append(dict(lam=laml, u=ul, residual=cinfo["residual"], history=cinfo["history"],
@@ -362,7 +404,7 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
             break
         rec.add(end, "regular")
         steps += 1
-        seam_retry = False
+        seam_retry, detour = False, None
         far = max(far, float(np.linalg.norm(sc.diff(end.X, X0))))
         cur = end
         # Newton's work is its iterations, each with a Jacobian; the chord's is the Jacobians it evaluated, plus the
@@ -378,6 +420,15 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
         rec.special = [s for s in rec.special if not (s[0] == "end" and s[1] == 0)]
     info["stop"] = stop
     return _build(problem, sc, rec, closed, info)
+
+
+def _verdict(cos_turn: float, correction: np.ndarray, ds: float, cos_max: float, max_detour: float):
+    """(turned, jumped, detoured) of a corrected step: the tangent turned by more than max_turn; the chord
+    leaves tau_k at more than 45 degrees (the corrector moved more than ds from the predictor, normal to
+    tau_k); the chord's angle to tau_k exceeds the turn by more than max_detour."""
+    dist = float(np.linalg.norm(correction))
+    turn = math.acos(min(1.0, max(-1.0, cos_turn)))
+    return cos_turn < cos_max, dist > ds, math.atan2(dist, ds) > turn + max_detour
 
 
 def _near_seam(sc: Scaled, X0: np.ndarray, X_pred: np.ndarray, X_last: np.ndarray) -> bool:
