@@ -215,32 +215,23 @@ def _line_with_a_gap(offset: float) -> Problem:
     return Problem(G, lambda u, lam: np.array([[1.0]]), lambda u, lam: np.array([-1.0]))
 
 
-def test_a_gap_that_no_short_step_crosses_is_leapt_over():
-    """From 1e-7 before the gap every step up to ds_min lands in it. The step is retried at 2 ds_min, 4 ds_min, ...;
-    the first that lands past the gap (Delta lam = ds / sqrt 2 > 0.01: ds = 2^14 ds_min) is taken and logged as a
-    kink; nothing is recorded inside the gap."""
-    kw = dict(ds=1e-6, ds_min=1e-6, ds_max=0.1)
-    br = follow(_line_with_a_gap(0.0), [0.5 - 1e-7], 0.5 - 1e-7, (0.0, 1.0), **kw)
+@pytest.mark.parametrize("lam0", [0.5 - 1e-7, 0.45])
+def test_a_step_refused_for_its_detour_is_taken_where_shorter_steps_fail(lam0):
+    """Past the gap the line is shifted by 0.01: every step across it detours (its chord leaves the tangent at an
+    angle, the tangent does not turn), and the shorter steps that replace it creep up to the gap and fail there.
+    The branch then goes back to the first refused step's base, drops the points since and takes that step, as
+    the 45-degree test alone would have: it goes on along the shifted line, with nothing inside the gap."""
+    br = follow(_line_with_a_gap(0.01), [lam0], lam0, (0.0, 1.0), ds=0.1, ds_min=1e-6, ds_max=0.1)
     assert br.info["stop"] == "lam_range" and not br.failed
     (kink,) = br.info["kinks"]
-    assert kink["leap"] == pytest.approx(2.0**14 * 1e-6, rel=1e-12)
-    assert not np.any((br.lam > 0.5) & (br.lam < 0.51))
-    np.testing.assert_allclose(br.u[:, 0], br.lam, atol=1e-12)
-    # a leap is never longer than ds_max: then the failure at ds_min stands
-    short = follow(_line_with_a_gap(0.0), [0.5 - 1e-7], 0.5 - 1e-7, (0.0, 1.0), ds=1e-6, ds_min=1e-6, ds_max=0.01)
-    assert short.info["stop"] == "newton_failed" and short.failed[0]["lam"] == pytest.approx(0.5, abs=1e-5)
-
-
-def test_a_step_refused_for_its_detour_is_taken_when_no_shorter_one_converges():
-    """Past the gap the line is shifted by 0.01: every step across it detours (the chord's angle to the tangent
-    exceeds the zero turn), every shorter one lands in the gap. The shortest refused step is then taken, as a
-    kink, and the branch goes on along the shifted line."""
-    br = follow(_line_with_a_gap(0.01), [0.5 - 1e-7], 0.5 - 1e-7, (0.0, 1.0), ds=0.05, ds_min=1e-6, ds_max=0.1)
-    assert br.info["stop"] == "lam_range" and not br.failed
-    (kink,) = br.info["kinks"]
-    assert "leap" not in kink and kink["lam"] == pytest.approx(br.lam[1], abs=1e-12)
+    assert kink["detour"] and kink["lam"] == pytest.approx(br.lam[1], abs=1e-12)
+    assert br.lam[0] == lam0 and br.lam[1] > 0.51
+    assert (kink["rows_dropped"] > 0) == (lam0 < 0.5 - 1e-6)
     assert not np.any((br.lam > 0.5) & (br.lam < 0.51))
     np.testing.assert_allclose(br.u[1:, 0], br.lam[1:] + 0.01, atol=1e-12)
+    # without the offset no step detours, and the branch ends where its steps fail, before the gap
+    plain = follow(_line_with_a_gap(0.0), [0.5 - 1e-7], 0.5 - 1e-7, (0.0, 1.0), ds=1e-6, ds_min=1e-6, ds_max=0.1)
+    assert plain.info["stop"] == "newton_failed" and plain.failed[0]["lam"] == pytest.approx(0.5, abs=1e-5)
 
 
 def test_bautin_ends_at_zero_amplitude_and_supercritical_counterpart():

@@ -11,11 +11,10 @@ coordinates, docs/continuation.md):
    halved and the step retried. At ds_min a corrector failure records a failed
    point and stops this direction (no endless loop), unless a seam of the
    problem is within reach: then ds is halved on, down to SEAM_DS_FACTOR
-   ds_min; or unless a longer step from this point was refused only for its
-   detour: then the shortest such step is taken (a corner). Failing both, the
-   step is leapt: retried at 2 ds_min, 4 ds_min, ..., ds_max, and the first
-   that converges without turning or jumping is taken; if none does, the failed
-   point stands. Corners and leaps are logged in ``info["kinks"]``;
+   ds_min; or unless the shorter steps that replaced a step refused for its
+   detour have not yet covered its length: then the branch goes back to that
+   step's base and takes it after all (the points since are dropped, the
+   step is logged in ``info["kinks"]``);
 4. boundaries: leaving the valid domain, the problem's limit or lam_range is
    located on the step (bisection / Brent) and the branch ends there with an
    ``"end"`` point (reason ``"valid"``, ``"limit"``, ``"lam_range"``);
@@ -152,7 +151,8 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
         the chord lies within the cone of the arc's tangents, so its angle to tau_k is at most the largest turn
         within the step, the turn at its end if the curve bends one way. A larger angle means that the step
         skipped a bend or the corrector landed on a neighbouring curve whose tangent is parallel. Such a step
-        is halved; if every shorter step then fails to converge, the shortest refused one is taken (a kink).
+        is halved; if the shorter steps then end at a failed point before they have covered its length, the
+        refused step is taken after all.
     tangent0 : array_like (n+1,), optional
         Initial direction (du, dlam) in the units of u and lam, e.g.
         ``-branch.tangent[-1]`` to reverse a branch from its last point.
@@ -231,8 +231,7 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
     cos_max = math.cos(max_turn)
     cur, steps, far, closed = P0, 0, 0.0, False
     seam_retry = False
-    detour = None  # (ds, X_pred, Xn, cinfo, new) of this point's last step refused only for its detour
-    leap = None  # while stepping over a corner: (ds, X_pred, cinfo) of the step that failed at the floor
+    refused = None  # the first step refused for its detour alone, until shorter steps have covered its length
     stop = None
 
     while stop is None:
@@ -266,45 +265,28 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
         if new is not None and not leaves_domain:
             cos_turn = float(new.tau @ cur.tau)
             turned, jumped, detoured = _verdict(cos_turn, Xn - X_pred, ds, cos_max, max_detour)
-            if leap is not None:
-                if turned or jumped:
-                    new = None  # this leap lands elsewhere: a longer one is tried
-            elif (turned or jumped or detoured) and ds > ds_min:
-                if not (turned or jumped):
-                    detour = (ds, X_pred, Xn, cinfo, new)
+            if (turned or jumped or detoured) and ds > ds_min:
+                if refused is None and not (turned or jumped):
+                    refused = _Refused(cur, steps, far, seam_retry, ds, X_pred, Xn, cinfo, new, rec, info)
                 ds = max(0.5 * ds, ds_min)
                 continue
-            elif turned or jumped or detoured:
+            if turned or jumped or detoured:
                 info["kinks"].append(dict(lam=sc.unscale(Xn)[1], turn_cos=cos_turn))
-        elif leap is None and not leaves_domain:  # corrector failure
+        elif not leaves_domain:  # corrector failure
             if ds <= ds_min and not seam_retry and _near_seam(sc, cur.X, X_pred, cinfo["X_last"]):
                 seam_retry = True  # this step may go below ds_min until it succeeds or reaches the seam floor
             floor = ds_min * SEAM_DS_FACTOR if seam_retry else ds_min
             if ds > floor:
                 ds = max(0.5 * ds, floor)
                 continue
-        if leap is not None:
-            if new is None or leaves_domain:
-                if ds < ds_max:
-                    ds = min(2.0 * ds, ds_max)
-                    continue
-                ds, X_pred, cinfo = leap  # no leap lands: the failure at the floor stands
-                new, leaves_domain = None, False
-            else:
-                info["kinks"].append(dict(lam=sc.unscale(Xn)[1], turn_cos=float(new.tau @ cur.tau), leap=ds))
-            leap = None
-        elif new is None and not leaves_domain and detour is not None:
-            # no shorter step converges: the curve has a corner here, which the refused step spans
-            ds, X_pred, Xn, cinfo, new = detour
-            detour = None
-            info["kinks"].append(dict(lam=sc.unscale(Xn)[1], turn_cos=float(new.tau @ cur.tau)))
-        elif new is None and not leaves_domain and 2.0 * ds_min <= ds_max:
-            # nor did a longer one need halving for its detour: step over the corner with the shortest step
-            # of 2 ds_min, 4 ds_min, ..., ds_max that converges, turns by less than max_turn and moves less
-            # than ds
-            leap = (ds, X_pred, cinfo)
-            ds = 2.0 * ds_min
-            continue
+            if refused is not None:
+                # the shorter steps that replaced a step refused for its detour end at a corner they cannot
+                # pass: back to that step's base, and take the step after all
+                dropped = len(rec.pts) - refused.n_rows
+                cur, steps, far, seam_retry, ds, X_pred, Xn, cinfo, new = refused.restore(rec, info)
+                refused = None
+                info["kinks"].append(dict(lam=sc.unscale(Xn)[1], turn_cos=float(new.tau @ cur.tau),
+                                          detour=True, rows_dropped=dropped))
         if new is None and not leaves_domain:
             Xl = cinfo["X_last"] if np.all(np.isfinite(cinfo["X_last"])) else X_pred
             ul, laml = sc.unscale(Xl)
@@ -404,9 +386,13 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
             break
         rec.add(end, "regular")
         steps += 1
-        seam_retry, detour = False, None
+        seam_retry = False
         far = max(far, float(np.linalg.norm(sc.diff(end.X, X0))))
         cur = end
+        if refused is not None:
+            refused.covered += s_end
+            if refused.covered >= refused.ds:
+                refused = None
         # Newton's work is its iterations, each with a Jacobian; the chord's is the Jacobians it evaluated, plus the
         # base point's, which the chord reuses
         work = cinfo["jacobians"] + 1 if chord else cinfo["iterations"]
@@ -420,6 +406,26 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
         rec.special = [s for s in rec.special if not (s[0] == "end" and s[1] == 0)]
     info["stop"] = stop
     return _build(problem, sc, rec, closed, info)
+
+
+class _Refused:
+    """A step refused for its detour alone, with the state of ``follow`` at its base: ``restore`` goes back there
+    (drops the rows and the info entries added since) and returns the state and the step."""
+
+    def __init__(self, cur, steps, far, seam_retry, ds, X_pred, Xn, cinfo, new, rec: _Recorder, info: dict):
+        self.state = (cur, steps, far, seam_retry)
+        self.step = (ds, X_pred, Xn, cinfo, new)
+        self.ds = ds
+        self.n_rows = len(rec.pts)
+        self.n_special = len(rec.special)
+        self.n_info = {k: len(v) for k, v in info.items() if isinstance(v, list)}
+        self.covered = 0.0  # arclength of the steps accepted since
+
+    def restore(self, rec: _Recorder, info: dict):
+        del rec.pts[self.n_rows:], rec.types[self.n_rows:], rec.special[self.n_special:]
+        for k, n in self.n_info.items():
+            del info[k][n:]
+        return self.state + self.step
 
 
 def _verdict(cos_turn: float, correction: np.ndarray, ds: float, cos_max: float, max_detour: float):
