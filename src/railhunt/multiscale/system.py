@@ -170,8 +170,9 @@ class ModalSystem:
         """chi_p^T (d f_s/dx)(x) y at rows of X along rows of Y: (N, P) (Eqs. 19b, 19c).
 
         With ``jac_smooth`` the exact Jacobian; otherwise a central difference with
-        h = jvp_step * max(max|x|, max|y|) / max|y| (f_s is at least C^2; the
-        truncation error is O(h^2), exact for the quadratic terms).
+        h = jvp_step * max(max|x|, max|y|) / max|y| (truncation O(h^2) where f_s is C^2, exact for the
+        quadratic terms; with heuristic creep f_s is only C^1 where a wheel's creep force F* vanishes, through
+        |F*| in the saturation, docs/multiscale.md section 3).
         """
         if self.jac_smooth is not None:
             J = np.asarray(self.jac_smooth(X))
