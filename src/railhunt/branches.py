@@ -297,11 +297,8 @@ def hopf_seed(sp: steady.SteadyProblem, v_hopf: float, a_seed: float, tol: float
     The amplitude, not the speed, is fixed, so that a vertical branch (linear creep
     inside the flange clearance) is found as well as a parabolic one.
     """
-    def res(w, a):
-        return sp.residual(np.array([a, w[0], w[1]]), w[2])
-
-    aux = ct.Problem(residual=res, u_scale=[sp.a_scale, sp.a_scale, sp.lam_scale], lam_scale=sp.a_scale,
-                     seams=lambda w, a: sp.seams(np.array([a, w[0], w[1]]), w[2]))
+    aux = _fixed_amplitude(sp, lambda w, a: (np.array([a, w[0], w[1]]), w[2]),
+                           [sp.a_scale, sp.a_scale, sp.lam_scale])
     w0 = np.array([0.0, 0.0, v_hopf]) if w0 is None else np.asarray(w0, dtype=float)
     w, _ = ct.newton(aux, w0, a_seed, tol=tol, xtol=xtol)
     return np.array([a_seed, w[0], w[1]]), float(w[2])
@@ -309,10 +306,16 @@ def hopf_seed(sp: steady.SteadyProblem, v_hopf: float, a_seed: float, tol: float
 
 def _hopf_seed_one(sp, v_hopf, a_seed, tol, xtol, w0=None):
     """:func:`hopf_seed` for one pair: solve da1/dt = 0 for the parameter at fixed a1."""
-    aux = ct.Problem(residual=lambda w, a: sp.residual(np.array([a]), w[0]), u_scale=[sp.lam_scale],
-                     lam_scale=sp.a_scale, seams=lambda w, a: sp.seams(np.array([a]), w[0]))
+    aux = _fixed_amplitude(sp, lambda w, a: (np.array([a]), w[0]), [sp.lam_scale])
     w, _ = ct.newton(aux, np.array([v_hopf]) if w0 is None else np.asarray(w0, float), a_seed, tol=tol, xtol=xtol)
     return np.array([a_seed]), float(w[0])
+
+
+def _fixed_amplitude(sp: steady.SteadyProblem, pack, w_scale) -> ct.Problem:
+    """The steady problem with the pivot amplitude as the parameter: ``pack(w, a)`` gives the (u, lam) of the
+    unknowns w at pivot amplitude a, for the residual and the seams alike."""
+    return ct.Problem(residual=lambda w, a: sp.residual(*pack(w, a)), u_scale=w_scale, lam_scale=sp.a_scale,
+                      seams=lambda w, a: sp.seams(*pack(w, a)))
 
 
 def hopf_start(sp: steady.SteadyProblem, v_hopf: float, settings: BranchSettings, flange: float) -> tuple:

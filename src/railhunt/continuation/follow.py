@@ -391,7 +391,7 @@ def follow(problem: Problem, u0, lam0: float, lam_range, settings: FollowSetting
         cur = end
         if refused is not None:
             refused.covered += s_end
-            if refused.covered >= refused.ds:
+            if refused.covered >= refused.step[0]:
                 refused = None
         # Newton's work is its iterations, each with a Jacobian; the chord's is the Jacobians it evaluated, plus the
         # base point's, which the chord reuses
@@ -415,7 +415,6 @@ class _Refused:
     def __init__(self, cur, steps, far, seam_retry, ds, X_pred, Xn, cinfo, new, rec: _Recorder, info: dict):
         self.state = (cur, steps, far, seam_retry)
         self.step = (ds, X_pred, Xn, cinfo, new)
-        self.ds = ds
         self.n_rows = len(rec.pts)
         self.n_special = len(rec.special)
         self.n_info = {k: len(v) for k, v in info.items() if isinstance(v, list)}
