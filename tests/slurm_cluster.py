@@ -73,14 +73,33 @@ def _run(*cmd: str) -> None:
         raise RuntimeError(f"{' '.join(cmd)} failed ({r.returncode}): {r.stderr.strip()}")
 
 
-def _wait_idle(timeout_s: float = 60.0) -> None:
+def munge_alive(path: Path = MUNGE_SOCKET) -> bool:
+    """Whether a daemon (munged) answers on the socket ``path``: a socket file can outlive its daemon (one killed
+    with its session, or one that a package's install script started and that has since gone)."""
+    with socket.socket(socket.AF_UNIX) as s:
+        try:
+            s.connect(str(path))
+        except OSError:
+            return False
+    return True
+
+
+def _last_error(log: Path) -> str:
+    lines = [ln for ln in log.read_text(errors="replace").splitlines() if "error" in ln] if log.exists() else []
+    return f"{log.name}: {lines[-1] if lines else 'no error logged'}"
+
+
+def _wait_idle(scratch: Path, timeout_s: float = 60.0) -> None:
     t0 = time.monotonic()
     while time.monotonic() - t0 < timeout_s:
         r = subprocess.run(["sinfo", "-h", "-o", "%t"], capture_output=True, text=True)
         if r.returncode == 0 and r.stdout.strip() == "idle":
             return
         time.sleep(0.5)
-    raise RuntimeError(f"the test cluster's node is not idle after {timeout_s:.0f} s (sinfo: {r.stdout.strip()!r})")
+    said = (r.stdout or r.stderr).strip().splitlines()
+    raise RuntimeError(f"the test cluster's node is not idle after {timeout_s:.0f} s (sinfo: "
+                       f"{said[-1] if said else ''!r}; "
+                       f"{_last_error(scratch / 'slurmctld.log')}; {_last_error(scratch / 'slurmd.log')})")
 
 
 @contextlib.contextmanager
@@ -95,14 +114,15 @@ def one_node_cluster(scratch: Path):
     CONF.parent.mkdir(parents=True, exist_ok=True)
     CONF.write_text(config(scratch))
     try:
-        if not MUNGE_SOCKET.exists():
+        if not munge_alive():
             MUNGE_SOCKET.parent.mkdir(parents=True, exist_ok=True)
             shutil.chown(MUNGE_SOCKET.parent, "munge", "munge")
-            _run("runuser", "-u", "munge", "--", "munged")
+            # --force: past a stale socket and lock file left by a daemon that is gone
+            _run("runuser", "-u", "munge", "--", "munged", "--force")
             started_munge = True
         _run("slurmctld")
         _run("slurmd")
-        _wait_idle()
+        _wait_idle(scratch)
         yield scratch
     finally:
         subprocess.run(["scontrol", "shutdown"], capture_output=True)

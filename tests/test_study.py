@@ -4,12 +4,14 @@ where one can be started (tests/slurm_cluster.py), and the profile's resources c
 from __future__ import annotations
 
 import copy
+import socket
 
 import pytest
 
 from railhunt import config, paths, study, tables
 from railhunt.params import ConfigError
 
+from .slurm_cluster import munge_alive
 from .workflow_utils import scheduled_jobs, snakemake
 
 
@@ -52,6 +54,18 @@ def test_bad_study_configs(smoke_cfg, mutate, message):
 
 @pytest.mark.workflow
 @pytest.mark.slow
+def test_a_socket_file_whose_daemon_is_gone_is_not_a_live_munged(tmp_path):
+    # the test cluster starts munged unless one answers: a socket file left by a daemon that is gone (killed with
+    # its session, or started by the package's install script and since ended) once made every SLURM call fail
+    path = tmp_path / "munge.socket.2"
+    with socket.socket(socket.AF_UNIX) as server:
+        server.bind(str(path))
+        server.listen()
+        assert munge_alive(path)
+    assert path.exists() and not munge_alive(path)
+    assert not munge_alive(tmp_path / "absent")
+
+
 def test_smoke_study_runs_a_2x2_grid(smoke_study):
     # its own workdir, not the smoke run's: the study needs only the model, so it runs beside the smoke run in
     # the background from the session's start (tests/conftest.py)
