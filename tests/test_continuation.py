@@ -116,6 +116,38 @@ def test_bautin_oscillator_hopf_then_amplitude_branch():
     assert amp.monitor[i0] < 1e-3 and amp.lam[i0] == pytest.approx(h.lam, abs=1e-6)
 
 
+def fold_and_pair(x0: float, w: float = 2.0) -> Problem:
+    """dx/dt = mu - x^2 beside a linear oscillator dy/dt = ((x0 - x) + i w) y: the branch y = 0, mu = x^2 has a
+    fold at mu = 0 (eigenvalue -2x) and a Hopf of the pair at x = x0 (mu = x0^2). For x0 > 0 the pair is unstable
+    at the fold, so neither side of the fold is stable; for x0 < 0 the side x > 0 is."""
+    def G(u, mu):
+        x, y1, y2 = u
+        a = x0 - x
+        return np.array([mu - x * x, a * y1 - w * y2, w * y1 + a * y2])
+
+    def J(u, mu):
+        x, y1, y2 = u
+        a = x0 - x
+        return np.array([[-2 * x, 0.0, 0.0], [-y1, a, -w], [-y2, w, a]])
+
+    return Problem(G, J, lambda u, mu: np.array([1.0, 0.0, 0.0]), names=("x", "y1", "y2"))
+
+
+@pytest.mark.parametrize("x0, side", [(0.01, False), (-0.01, True), (0.3, False)])
+def test_a_fold_has_a_stable_side_only_where_its_other_eigenvalues_are_stable(x0, side):
+    # x0 = +-0.01: one step spans the fold and the Hopf, so its end point past both is stable whether or not the
+    # fold's own other eigenvalues are; the fold's stable side must come from those, not from that end point
+    br = follow(fold_and_pair(x0), [-0.6, 0.0, 0.0], 0.36, (-0.1, 0.5), direction=-1, ds=0.1, ds_max=0.3)
+    (f,) = br.specials("fold")
+    (h,) = br.specials("hopf")
+    assert f.lam == pytest.approx(0.0, abs=1e-9) and h.lam == pytest.approx(x0**2, rel=1e-6)
+    if abs(x0) < 0.1:
+        assert abs(h.index - f.index) == 1  # no row between them: one step
+    assert f.info["stable_before"] is False and f.info["stable_after"] is side
+    assert br.stable[-1] and not br.stable[0]
+    assert br.info["unexplained_stability_changes"] == []
+
+
 def test_bautin_finite_difference_derivatives():
     """Without analytic derivatives (central differences) the fold is still found to 1e-8."""
     P = bautin(1.0, analytic=False)

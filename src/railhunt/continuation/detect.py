@@ -78,6 +78,15 @@ def stability(eig: np.ndarray, stab_tol: float) -> tuple[bool, int]:
     return bool(np.all(eig.real < -thr)), int(np.sum(eig.real > thr))
 
 
+def stable_besides_zero(eig: np.ndarray, stab_tol: float) -> bool:
+    """At a fold: whether every eigenvalue but the one nearest zero is stable (:func:`stability`). Only then is a
+    side of the fold stable, the side where that eigenvalue is negative; otherwise a neighbouring point's stability
+    comes from another event between it and the fold (two test-function sign changes within one step cancel)."""
+    if eig.size == 0:
+        return True
+    return stability(np.delete(eig, int(np.argmin(np.abs(eig)))), stab_tol)[0]
+
+
 def hopf_test(eig: np.ndarray) -> float:
     """psi = prod_{i<j} (l_i + l_j) / (|l_i| + |l_j|): real, bounded by 1 in modulus."""
     m = eig.size

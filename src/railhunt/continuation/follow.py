@@ -35,7 +35,7 @@ import numpy as np
 
 from .branch import Branch, SpecialPoint
 from .geometry import same_curve, segment_distance
-from .detect import NUMERIC_ERRORS, LocalChart, PointData, hopf_pair, point_data, tangent
+from .detect import NUMERIC_ERRORS, LocalChart, PointData, hopf_pair, point_data, stable_besides_zero, tangent
 from .newton import correct, newton
 from .problem import ContinuationError, Problem, Scaled
 
@@ -509,8 +509,12 @@ def _events(sc, chart: LocalChart, a: PointData, b: PointData, s_b: float, detec
         if pd is None:
             unlocated("fold")
         else:
-            out.append((s, "fold", pd, dict(turn="max" if a.tau[n] > 0 else "min", stable_before=a.stable,
-                                            stable_after=b.stable, located=ok)))
+            # a side of the fold is stable only if all but the fold's zero eigenvalue are: the step's end points
+            # can be stable through an event the test functions miss (e.g. a Hopf just past the fold whose pair
+            # forms from two real eigenvalues, so that psi changes sign twice within the step)
+            side = stable_besides_zero(pd.eig, chart.stab_tol)
+            out.append((s, "fold", pd, dict(turn="max" if a.tau[n] > 0 else "min", stable_before=a.stable and side,
+                                            stable_after=b.stable and side, located=ok)))
     if "hopf" in detect and np.isfinite(a.psi) and np.isfinite(b.psi) and (a.psi > 0) != (b.psi > 0):
         s, pd, ok = chart.locate_point(lambda pd: pd.psi, s_b, a.psi, b.psi, xt)
         if pd is None:
@@ -522,6 +526,10 @@ def _events(sc, chart: LocalChart, a: PointData, b: PointData, s_b: float, detec
                                                 stable_before=a.stable, stable_after=b.stable, located=ok)))
             else:
                 info["neutral_saddles"].append(dict(lam=sc.unscale(pd.X)[1], eig=(complex(l1), complex(l2))))
+    if (a.stable or b.stable) and any(kind == "fold" and not (e["stable_before"] or e["stable_after"])
+                                      for _, kind, _, e in out) and not any(kind == "hopf" for _, kind, _, _ in out):
+        info["unexplained_stability_changes"].append(dict(lam=(lam_a, lam_b), n_unstable=(a.n_unstable, b.n_unstable),
+                                                          note="a stable end point beside a fold with no stable side"))
     if "branch_point" in detect and np.isfinite(a.bp) and np.isfinite(b.bp) and (a.bp > 0) != (b.bp > 0):
         s, pd, ok = chart.locate_point(lambda pd: pd.bp, s_b, a.bp, b.bp, xt)
         if pd is None:
