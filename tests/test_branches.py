@@ -373,3 +373,36 @@ def test_failed_points_farther_apart_than_dedup_tol_stay_separate():
     pieces = [_piece([dict(lam=400.0, u=u)], 0, 0),
               _piece([dict(lam=400.0, u=u + np.array([2e-6, 0.0, 0.0]))], 0, 1)]  # 2 um: 2e-3 scaled
     assert branches.link_failed_ends(pieces, s) == [] and [p.id for p in pieces] == [0, 1]
+
+
+@pytest.mark.slow
+def test_a_vertical_branch_that_ends_at_the_contact_onset_starts_in_the_other_chart(model_linear, monkeypatch):
+    """The first identified vehicle, Case II, linear creep, second order: the critical pair's branch rises
+    vertically at the Hopf speed up to the flange clearance, and past the onset there is no solution at larger
+    a1 (the branch keeps the monitored wheelset at the flange: a1 falls a little while a2 grows from zero). The
+    start is found in the pivot-a2 chart at a2 = hopf_seed_m / 4, just above a_min, with a1 a little below the
+    clearance and the speed within 0.1 km/h of the Hopf speed; without that step there is no start at all."""
+    from railhunt import config, linear, params, paths
+    from railhunt.multiscale import stage
+
+    cfg = config.load(overlays=[paths.CONFIG_DIR / "identified" / "id1.yaml"])
+    p = params.case_vector(cfg, "II")
+    delta = float(p[params.P_INDEX["delta"]])
+    rl = linear.root_locus(model_linear, p, np.arange(630.0, 660.1, 10.0))
+    h = linear.hunting_speed(model_linear, p, rl)
+    assert h.v_cr_kmh == pytest.approx(644.0, abs=0.5)
+    table = stage.modes_table(model_linear, p, h.v_cr_kmh, h.phi, np.arange(636.0, 652.1, 2.0), 2.0)
+    systems = stage.systems_from_table(model_linear, p, table, cfg["expansion"])[0]
+    s = replace(branches.BranchSettings.from_config(cfg["branches"], cfg["expansion"]), v_range_kmh=(636.0, 652.0))
+    problems = branches.steady_problems(systems, 2, s)
+    chart, u, v, log = branches.hopf_start(problems, 0, h.v_cr_kmh, s, delta)
+    assert chart == 1 and log[-1]["status"] == "ok_onset"
+    assert [e["status"] for e in log if e["status"] == "amplitude_seed_failed"] == ["amplitude_seed_failed"]
+    a1, a2, _ = steady.chart_to_polar(u, 1)
+    assert a2 == pytest.approx(0.25 * s.hopf_seed_m, rel=1e-12) and a2 > s.a_min_m
+    assert 0.95 * delta < a1 < delta
+    assert abs(v - h.v_cr_kmh) < 0.1
+    assert np.abs(problems[1].residual(u, v)).max() < s.tol
+    monkeypatch.setattr(branches, "_onset_start", lambda *a, **k: None)
+    with pytest.raises(ct.ContinuationError, match="amplitude_seed_failed"):
+        branches.hopf_start(problems, 0, h.v_cr_kmh, s, delta)

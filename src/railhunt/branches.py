@@ -318,8 +318,8 @@ def _fixed_amplitude(sp: steady.SteadyProblem, pack, w_scale) -> ct.Problem:
                       seams=lambda w, a: sp.seams(*pack(w, a)))
 
 
-def hopf_start(sp: steady.SteadyProblem, v_hopf: float, settings: BranchSettings, flange: float) -> tuple:
-    """A start for the branch from a Hopf point at which Newton at fixed speed is well posed.
+def hopf_start(problems: dict, pivot: int, v_hopf: float, settings: BranchSettings, flange: float) -> tuple:
+    """A start for the branch from a Hopf point of the pair ``pivot`` at which Newton at fixed speed is well posed.
 
     The seed of :func:`hopf_seed` (amplitude fixed, speed solved for) is tried at
     amplitudes a_seed * 2^k up to 0.8 x the flange clearance, then up to 2.5 x (finely
@@ -329,8 +329,12 @@ def hopf_start(sp: steady.SteadyProblem, v_hopf: float, settings: BranchSettings
     the flange clearance: the model is linear there, dG/du is singular along the
     branch) that happens only where the branch bends, in flange contact; the
     continuation then runs down the vertical part to the Hopf point as well.
-    Returns (u, v, log).
+    Where the vertical branch ends at the contact onset with no solution at larger
+    amplitude, the start is sought in the other chart (:func:`_onset_start`).
+    ``problems``: the steady problems of the two charts (:func:`steady_problems`).
+    Returns (pivot of the start's chart, u, v, log).
     """
+    sp = problems[pivot]
     log, w0 = [], None
     amps = []
     a = settings.hopf_seed_m
@@ -359,6 +363,11 @@ def hopf_start(sp: steady.SteadyProblem, v_hopf: float, settings: BranchSettings
                 fails += 1
                 if fails > 5:
                     log.append(dict(a=float(a), status="amplitude_seed_failed", message=str(e)[:200]))
+                    top = log[-2] if len(log) > 1 else {}
+                    if P > 1 and top.get("status") == "vertical" and a_prev >= INSIDE_CLEARANCE * flange:
+                        start = _onset_start(problems[1 - pivot], u, v, pivot, settings, log)
+                        if start is not None:
+                            return (1 - pivot, *start, log)
                     raise ContinuationError(f"no start for the Hopf branch at {v_hopf:.3f} km/h: "
                                             + "; ".join(f"a={x['a']:.4g}: {x['status']}" for x in log)) from None
                 a = 0.5 * (a_prev + a)
@@ -384,9 +393,57 @@ def hopf_start(sp: steady.SteadyProblem, v_hopf: float, settings: BranchSettings
             log.append(dict(a=float(a), v_kmh=v, status="fixed_speed_newton_failed", message=str(e)[:200]))
             continue
         log.append(dict(a=float(a), v_kmh=v, status="ok", cond=cond))
-        return u2, v, log
+        return pivot, u2, v, log
     raise ContinuationError(f"no start for the Hopf branch at {v_hopf:.3f} km/h: "
                             + "; ".join(f"a={x['a']:.3g}: {x['status']}" for x in log))
+
+
+def _onset_start(other: steady.SteadyProblem, u_top: np.ndarray, v_top: float, pivot: int,
+                 settings: BranchSettings, log: list):
+    """A start on the branch that leaves a vertical Hopf branch of the pair ``pivot`` at the flange's contact onset,
+    in the chart of the other pair (problem ``other``); ``(u, v)`` or ``None``.
+
+    Past the onset the branch keeps the monitored wheelset at the flange: the pivot's amplitude stays at or just
+    below the clearance while the other pair's amplitude grows from zero, so in the pivot's chart it turns a corner
+    (no solution at larger pivot amplitude) and in the other chart it is a smooth curve in the other amplitude.
+    The other amplitude is fixed at hopf_seed_m * 2^k, k = -3..0 (Newton on (Z, v) as in :func:`hopf_seed`), from
+    the top's pivot amplitude and speed at the phase of the other pair's small component on the vertical branch, or
+    at that phase + pi; once a solve converges the next ones start from it. A phase is given up where the pivot
+    amplitude falls below half the top's (onto the other pair's vertical branch, where it is zero). The start is the
+    first solve above the chart's a_min with dG/du well conditioned at which Newton at the solved speed converges.
+    """
+    a1, a2, th = steady.chart_to_polar(u_top, pivot)
+    a_top = a1 if pivot == 0 else a2
+    pr = other.problem(3)
+    for phase in (th, th + np.pi):
+        g = steady.polar_to_chart(*((a_top, 0.0) if pivot == 0 else (0.0, a_top)), phase, 1 - pivot)
+        w0 = np.array([g[1], g[2], v_top])
+        for a_other in settings.hopf_seed_m * 2.0 ** np.arange(-3, 1):
+            entry = dict(a=float(a_other), chart=1 - pivot, theta_hat=float(phase))
+            try:
+                u, v = hopf_seed(other, v_top, a_other, settings.tol, settings.xtol, w0)
+            except ContinuationError:
+                log.append(dict(entry, status="onset_seed_failed"))
+                continue
+            a_pivot = abs(complex(u[1], u[2]))
+            if not a_pivot > 0.5 * a_top:
+                log.append(dict(entry, v_kmh=v, status="onset_seed_elsewhere", a_pivot=a_pivot))
+                break
+            w0 = np.array([u[1], u[2], v])
+            if a_other <= settings.a_min_m:
+                continue
+            cond = float(np.linalg.cond(pr.G_u(u, v) * other.a_scale))
+            if not cond < 1e6:
+                log.append(dict(entry, v_kmh=v, status="onset_ill_conditioned", cond=cond))
+                continue
+            try:
+                u2, _ = ct.newton(pr, u, v, tol=settings.tol, xtol=settings.xtol)
+            except ContinuationError:
+                log.append(dict(entry, v_kmh=v, status="onset_fixed_speed_newton_failed"))
+                continue
+            log.append(dict(entry, v_kmh=v, status="ok_onset", a_pivot=a_pivot, cond=cond))
+            return u2, v
+    return None
 
 
 def grid_seeds(settings: BranchSettings) -> list:
@@ -701,8 +758,8 @@ def run(systems, modes, order: int, settings: BranchSettings, flange: float, v_c
     for pivot, speeds, kind in ((0, v_hopf, "hopf critical"), (1, v_shadow, "hopf shadow")):
         for vh in speeds:
             try:
-                u, v, hl = hopf_start(problems[pivot], vh, settings, flange)
-                seeds.append((pivot, u, v, f"{kind} {vh:.3f}"))
+                chart, u, v, hl = hopf_start(problems, pivot, vh, settings, flange)
+                seeds.append((chart, u, v, f"{kind} {vh:.3f}"))
                 hopf_log[f"{kind} {vh:.3f}"] = hl
             except (ContinuationError, ValueError) as e:
                 seed_errors.append(dict(label=f"{kind} {vh:.3f}", status="hopf_seed_failed", message=str(e)))
