@@ -287,3 +287,9 @@ def test_the_cached_linear_part_is_the_derivation_and_is_shared_by_both_creep_la
     entry.write_bytes(b"truncated")  # an unreadable entry is derived again
     codegen._linear_part(ModelOptions())
     assert len(calls) == 1
+
+
+def test_inertia_of_each_coordinate():
+    assert [dofs.inertia_name(n) for n in ("y_w11", "z_w22", "psi_t1", "phi_c", "gamma_t2")] == [
+        "m_w", "m_w", "I_tz", "I_cx", "I_ty"]
+    assert S.mass_diagonal()[dofs.q_index("psi_w12")] == S.P["I_wz"]

@@ -238,3 +238,20 @@ def test_roll_shift_removes_the_high_conicity_contact_instability(vals):
     shifted, = variants.high_conicity(load("linear", options=ROLL), vals, [0.6], [50.0], min_frequency_hz=50.0)
     assert printed["max_re_per_s"] == pytest.approx(4.30, abs=0.05) and 150 < printed["freq_hz"] < 250
     assert shifted["max_re_per_s"] < 0 and 150 < shifted["freq_hz"] < 250
+
+
+@pytest.mark.parametrize("creep,options", [("heuristic", ModelOptions()), ("linear", ALL)],
+                         ids=["heuristic-default", "linear-all-switches"])
+def test_only_the_wheelset_rows_are_nonlinear(creep, options):
+    """The expansion evaluates f_s = F(x_eq + x) - A x by the wheelset forces alone (multiscale._model_kernels):
+    every other row of F is affine in the states, the wheelset rows are not."""
+    f = S.full_rhs(creep, options)
+    states = S.state_symbols()
+    rows = {dofs.v_index(f"{k}_{ws}") for ws in dofs.WHEELSETS for k in dofs.WHEELSET_COORDS}
+    assert len(rows) == 16
+
+    def degree(i):
+        return sp.Poly(sp.expand(f[i]), *states).total_degree()
+
+    assert [i for i in range(dofs.N_STATES) if i not in rows and degree(i) > 1] == []
+    assert all(f[i].has(sp.Piecewise) or degree(i) > 1 for i in rows)

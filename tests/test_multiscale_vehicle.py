@@ -132,8 +132,9 @@ def test_chart_and_polar_forms_agree_on_the_vehicle(case_I_heuristic):
 
 
 def test_modal_batch_loops_are_the_model_and_are_cached_on_disk(case_I_heuristic):
-    """f_smooth row by row is F(x_eq + X_j) - A X_j of the compiled model (flange spring off), its loops are a
-    module bound to the model in the cache, and numba has cached them there (so the next process loads them)."""
+    """f_smooth row by row is F(x_eq + X_j) - A X_j of the compiled model (flange spring off), F(x_eq) itself on
+    the rows without a wheelset force; its loops are a module bound to the model in the cache, and numba has
+    cached them there (so the next process loads them)."""
     from railhunt import paths
 
     c = case_I_heuristic
@@ -143,13 +144,36 @@ def test_modal_batch_loops_are_the_model_and_are_cached_on_disk(case_I_heuristic
     A = systems.modes(380.0).A
     X = np.random.default_rng(3).standard_normal((5, dofs.N_STATES)) * 2e-3
     got = sysm.f_smooth(X)
+    F_eq = np.empty(dofs.N_STATES)
+    model.rhs(x_eq, systems.c0, 380.0 / 3.6, F_eq)
+    affine = np.ones(dofs.N_STATES, dtype=bool)
+    affine[[dofs.v_index(f"{k}_{ws}") for ws in dofs.WHEELSETS for k in dofs.WHEELSET_COORDS]] = False
     for j in range(X.shape[0]):
         F = np.empty(dofs.N_STATES)
         model.rhs(x_eq + X[j], systems.c0, 380.0 / 3.6, F)
         np.testing.assert_allclose(got[j], F - A @ X[j], rtol=0, atol=1e-12 * np.abs(F).max())
+        assert np.array_equal(got[j, affine], F_eq[affine])
     kern = systems.kernels()
     assert kern is vehicle.model_kernels(model)  # one module per model and process
     path = Path(kern.__file__)
     assert path.parent.parent == paths.cache_dir() / "modal-kernels"
     assert f"_src.{model.rhs.__name__}" in path.read_text() and "# RHS-PLACEHOLDER" not in path.read_text()
-    assert any((path.parent / "__pycache__").glob("kernels.batch_rhs-*.nbi"))
+    assert any((path.parent / "__pycache__").glob("kernels.batch_smooth-*.nbi"))
+    assert "wheelset_forces = _src.wheelset_forces" in path.read_text()
+
+
+def test_differences_of_the_smooth_part_are_those_of_f_smooth(case_I_heuristic):
+    """The compiled first and second differences of f_s (on the wheelset rows) give the Jacobian-vector products
+    and second derivatives that differencing f_smooth itself gives, to rounding."""
+    from railhunt.multiscale.system import ModalSystem
+
+    sysm = case_I_heuristic["systems"](380.0)
+    plain = ModalSystem(sysm.lam, sysm.phi, sysm.chi, sysm.omega, sysm.f_smooth, deadbands=sysm.deadbands,
+                        fd_step=sysm.fd_step, jvp_step=sysm.jvp_step)
+    rng = np.random.default_rng(4)
+    X = rng.standard_normal((64, dofs.N_STATES)) * 3e-3
+    Y = rng.standard_normal((64, dofs.N_STATES)) * 1e-3
+    for fast, slow in ((sysm.jvp(X, Y), plain.jvp(X, Y)),
+                       (sysm.second_difference(X, Y), plain.second_difference(X, Y))):
+        assert np.abs(slow).max() > 1e-3
+        np.testing.assert_allclose(fast, slow, rtol=0, atol=1e-10 * np.abs(slow).max())

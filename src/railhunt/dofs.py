@@ -14,14 +14,16 @@ from __future__ import annotations
 
 import numpy as np
 
+#: a wheelset's coordinates, also the order of its local states and forces (lateral, vertical, yaw, roll)
+WHEELSET_COORDS: tuple[str, ...] = ("y", "z", "psi", "phi")
 BODY_COORDS: dict[str, tuple[str, ...]] = {
     "c": ("y", "z", "psi", "phi", "gamma"),
     "t1": ("y", "z", "psi", "phi", "gamma"),
     "t2": ("y", "z", "psi", "phi", "gamma"),
-    "w11": ("y", "z", "psi", "phi"),
-    "w12": ("y", "z", "psi", "phi"),
-    "w21": ("y", "z", "psi", "phi"),
-    "w22": ("y", "z", "psi", "phi"),
+    "w11": WHEELSET_COORDS,
+    "w12": WHEELSET_COORDS,
+    "w21": WHEELSET_COORDS,
+    "w22": WHEELSET_COORDS,
 }
 BODIES: tuple[str, ...] = tuple(BODY_COORDS)
 BOGIES: tuple[str, ...] = ("t1", "t2")
@@ -49,6 +51,17 @@ def q_index(name: str) -> int:
         return _Q_INDEX[name]
     except KeyError:
         raise KeyError(f"unknown coordinate {name!r}; known: {', '.join(Q_NAMES)}") from None
+
+
+#: the mass or moment of inertia of each coordinate kind; ``{}`` is the body's tag (c, t or w)
+_INERTIA = {"y": "m_{}", "z": "m_{}", "psi": "I_{}z", "phi": "I_{}x", "gamma": "I_{}y"}
+
+
+def inertia_name(name: str) -> str:
+    """The parameter that divides the forces of coordinate ``name`` in its equation of motion (Eqs. 1a-1e,
+    2a-2d): ``"y_w11"`` -> ``"m_w"``, ``"psi_t1"`` -> ``"I_tz"``."""
+    coord, body = name.split("_", 1)
+    return _INERTIA[coord].format(body[0])
 
 
 def v_index(name: str) -> int:

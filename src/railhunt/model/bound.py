@@ -11,6 +11,8 @@ template whose two placeholder lines
 become the model's functions, into ``$RAILHUNT_CACHE/<cache_name>/<key>/kernels.py`` (the key hashes the
 generated module's name, which holds the model hash, the two function names and the template text), and
 imports it; numba caches the compiled kernels beside it, so only the first process on a machine compiles.
+A line ``name = None  # MODEL-FUNCTION`` becomes the generated module's function ``name`` (for example its
+``wheelset_forces``).
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from __future__ import annotations
 import hashlib
 import importlib
 import importlib.util
+import re
 import sys
 from pathlib import Path
 from types import ModuleType
@@ -63,6 +66,7 @@ def bind(template: Path, rhs, jac, cache_name: str, module_prefix: str) -> Modul
     header = f"import sys as _sys\n_src = _sys.modules[{mod_name!r}]\n"
     src = text.replace("rhs = None  # RHS-PLACEHOLDER", header + f"rhs = _src.{rhs.__name__}")
     src = src.replace("jac = None  # JAC-PLACEHOLDER", f"jac = _src.{jac.__name__}")
+    src = re.sub(r"^(\w+) = None  # MODEL-FUNCTION$", r"\1 = _src.\1", src, flags=re.M)
     from ..paths import cache_dir
 
     d = cache_dir() / cache_name / key

@@ -336,7 +336,6 @@ def generate_source(creep: str, options: ModelOptions | dict | None = None) -> s
 
 def _wheelset_calls(ind: str, kind: str) -> list[str]:
     """Gather local states of each wheelset, call its force (or Jacobian) function, scatter."""
-    mass = {"y": "m_w", "z": "m_w", "psi": "I_wz", "phi": "I_wx"}
     L = []
     nq = dofs.N_DOF
     for ws in dofs.WHEELSETS:
@@ -344,14 +343,14 @@ def _wheelset_calls(ind: str, kind: str) -> list[str]:
         for k, i in enumerate(idx):
             L.append(f"{ind}s[{k}] = q[{i}]")
             L.append(f"{ind}s[{4 + k}] = qd[{i}]")
+        mass = [f"c[{MODEL_PARAMS.index(dofs.inertia_name(f'{cname}_{ws}'))}]" for cname in S.W_LOCAL]
         if kind == "rhs":
             L.append(f"{ind}wheelset_forces(s, c, V, f)")
-            for k, (cname, i) in enumerate(zip(S.W_LOCAL, idx)):
-                L.append(f"{ind}out[{nq + i}] += f[{k}] / c[{MODEL_PARAMS.index(mass[cname])}]")
+            for k, (m, i) in enumerate(zip(mass, idx)):
+                L.append(f"{ind}out[{nq + i}] += f[{k}] / {m}")
         else:
             L.append(f"{ind}wheelset_jacobian(s, c, V, g)")
-            for k, (cname, i) in enumerate(zip(S.W_LOCAL, idx)):
-                m = f"c[{MODEL_PARAMS.index(mass[cname])}]"
+            for k, (m, i) in enumerate(zip(mass, idx)):
                 for col, jdx in enumerate(idx):
                     L.append(f"{ind}out[{nq + i}, {jdx}] += g[{k}, {col}] / {m}")
                     L.append(f"{ind}out[{nq + i}, {nq + jdx}] += g[{k}, {4 + col}] / {m}")

@@ -49,7 +49,7 @@ Q = {n: sp.Symbol(n, real=True) for n in dofs.Q_NAMES}
 QD = {n: sp.Symbol("d_" + n, real=True) for n in dofs.Q_NAMES}
 
 #: local states of one wheelset, in the order the local force function takes them
-W_LOCAL = ("y", "z", "psi", "phi")
+W_LOCAL = dofs.WHEELSET_COORDS
 WY, WZ, WPSI, WPHI = (sp.Symbol(c, real=True) for c in W_LOCAL)
 WDY, WDZ, WDPSI, WDPHI = (sp.Symbol("d_" + c, real=True) for c in W_LOCAL)
 W_STATES = (WY, WZ, WPSI, WPHI, WDY, WDZ, WDPSI, WDPHI)
@@ -274,14 +274,7 @@ def suspension_matrices(options: ModelOptions = DEFAULT) -> tuple[sp.Matrix, sp.
 # --------------------------------------------------------------------------- inertia
 def mass_diagonal() -> tuple[sp.Expr, ...]:
     """Diagonal of the mass matrix in coordinate order (Eqs. 1a-1e, 2a-2d)."""
-    inertia = {"y": "m", "z": "m", "psi": "I_{}z", "phi": "I_{}x", "gamma": "I_{}y"}
-    out = []
-    for n in dofs.Q_NAMES:
-        coord, body = n.split("_", 1)
-        tag = "c" if body == "c" else ("t" if body.startswith("t") else "w")
-        key = inertia[coord]
-        out.append(P[f"m_{tag}"] if key == "m" else P[key.format(tag)])
-    return tuple(out)
+    return tuple(P[dofs.inertia_name(n)] for n in dofs.Q_NAMES)
 
 
 def body_forces() -> tuple[sp.Expr, ...]:

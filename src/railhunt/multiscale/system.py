@@ -83,6 +83,10 @@ class ModalSystem:
     jvp_step : float
         Relative step of the central first difference (Jacobian-vector products)
         when ``jac_smooth`` is not given.
+    differences : object, optional
+        ``differences.first(X, Y, h)`` and ``differences.second(X, Y, h)``: the central first difference and the
+        fourth-order second difference (divided by h^2) of ``f_smooth`` along the rows of Y, computed by the
+        caller (the vehicle's: on the rows where f_s is not constant); default: differences of ``f_smooth``.
     """
 
     lam: np.ndarray
@@ -94,6 +98,7 @@ class ModalSystem:
     deadbands: tuple = ()
     fd_step: float = 1e-2
     jvp_step: float = 1e-4
+    differences: object | None = None
     info: dict = field(default_factory=dict)
 
     def __post_init__(self):
@@ -181,6 +186,8 @@ class ModalSystem:
         if ys == 0:
             return np.zeros((X.shape[0], self.n_pairs), dtype=complex)
         h = self.jvp_step * max(np.abs(X).max(), ys) / ys
+        if self.differences is not None:
+            return _project(self.differences.first(X, Y, h), self.chi_sel_T)
         d = np.asarray(self.f_smooth(X + h * Y)) - np.asarray(self.f_smooth(X - h * Y))
         return _project(d / (2 * h), self.chi_sel_T)
 
@@ -194,12 +201,15 @@ class ModalSystem:
         and there its rounding error, eps |f_s| / h^2, was the order-3 residual's noise floor: f_s is
         the difference of large forces (the wheel loads) that nearly cancel. With the O(h^4) stencil
         h = 1e-2 keeps the truncation at the same size and divides the rounding by about 25
-        (docs/multiscale.md, section 9). ``fX``: f_s(X) if at hand (the expansion has it from F^(1)).
+        (docs/multiscale.md, section 9). ``fX``: f_s(X) if at hand (the expansion has it from F^(1)); ``differences``,
+        where given, computes the stencil itself.
         """
         ys = np.abs(Y).max()
         if ys == 0:
             return np.zeros((X.shape[0], self.n_pairs), dtype=complex)
         h = self.fd_step * max(np.abs(X).max(), ys) / ys
+        if self.differences is not None:
+            return _project(self.differences.second(X, Y, h), self.chi_sel_T)
         f0 = np.asarray(self.f_smooth(X)) if fX is None else fX
         # the four shifted states in one batch of the smooth right-hand side
         f = np.asarray(self.f_smooth(np.concatenate([X + h * Y, X - h * Y, X + 2 * h * Y, X - 2 * h * Y])))

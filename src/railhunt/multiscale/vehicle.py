@@ -34,10 +34,11 @@ __code_files__ = ("_model_kernels.py",)
 
 
 def model_kernels(model):
-    """The compiled batch loops (:mod:`._model_kernels`: ``batch_rhs``, ``batch_modal_jac``) of ``model``'s
-    right-hand side and Jacobian, cached on disk (:func:`railhunt.model.bound.bind`): the first call of each on a
-    machine compiles it (about 1 s), later processes load it. Two processes that compile it at once both write
-    the cache, each file by an atomic rename (numba), so the cost is the compile, not a broken cache."""
+    """The compiled batch loops (:mod:`._model_kernels`: ``batch_smooth`` and its differences,
+    ``batch_modal_jac``) of ``model``'s right-hand side, wheelset forces and Jacobian, cached on disk
+    (:func:`railhunt.model.bound.bind`): the first call of each on a machine compiles it (about 1 s), later
+    processes load it. Two processes that compile it at once both write the cache, each file by an atomic rename
+    (numba), so the cost is the compile, not a broken cache."""
     return bind(Path(__file__).parent / "_model_kernels.py", model.rhs, model.jac, "modal-kernels",
                 "railhunt_modal_kernels")
 
@@ -229,6 +230,55 @@ def _modal_coords(sysm: ModalSystem, Y: np.ndarray) -> np.ndarray:
     return sysm.chi.T @ Y.T
 
 
+#: per wheelset, the indices of its coordinates in q, and the positions of their inertias in the coefficient
+#: vector c (which starts with the parameters): the layout of the generated right-hand side
+_WHEELSET_Q = np.array([[dofs.q_index(f"{k}_{ws}") for k in dofs.WHEELSET_COORDS] for ws in dofs.WHEELSETS],
+                       dtype=np.int64)
+_WHEELSET_INERTIA = np.array([[P_INDEX[dofs.inertia_name(f"{k}_{ws}")] for k in dofs.WHEELSET_COORDS]
+                              for ws in dofs.WHEELSETS], dtype=np.int64)
+
+
+class SmoothPart:
+    """f_s(x) = F(x_eq + x) - A x of the vehicle at one speed, evaluated by its wheelset terms
+    (:mod:`._model_kernels`), with its central differences along a direction (:class:`.system.ModalSystem`'s
+    ``differences``)."""
+
+    def __init__(self, kern, module, x_eq: np.ndarray, c0: np.ndarray, V: float):
+        self.kern, self.c0, self.V = kern, c0, float(V)
+        nq = dofs.N_DOF
+        self.s_eq = np.concatenate([x_eq[_WHEELSET_Q], x_eq[nq + _WHEELSET_Q]], axis=1)
+        self.w_eq = np.empty((len(dofs.WHEELSETS), 4))
+        self.g_eq = np.empty((len(dofs.WHEELSETS), 4, 8))
+        for w, s in enumerate(self.s_eq):
+            module.wheelset_forces(s.copy(), c0, self.V, self.w_eq[w])
+            module.wheelset_jacobian(s.copy(), c0, self.V, self.g_eq[w])
+        self.f_eq = np.empty(dofs.N_STATES)
+        module.rhs(np.ascontiguousarray(x_eq, dtype=np.float64), c0, self.V, self.f_eq)
+
+    def __call__(self, X: np.ndarray) -> np.ndarray:
+        X = np.ascontiguousarray(X, dtype=np.float64)
+        out = np.empty_like(X)
+        self.kern.batch_smooth(X, self.f_eq, _WHEELSET_Q, _WHEELSET_INERTIA, self.s_eq, self.w_eq, self.g_eq,
+                               self.c0, self.V, out)
+        return out
+
+    def first(self, X: np.ndarray, Y: np.ndarray, h: float) -> np.ndarray:
+        """(f_s(X + h Y) - f_s(X - h Y)) / (2 h), row by row."""
+        X, Y = np.ascontiguousarray(X, dtype=np.float64), np.ascontiguousarray(Y, dtype=np.float64)
+        out = np.empty_like(X)
+        self.kern.batch_smooth_first(X, Y, float(h), _WHEELSET_Q, _WHEELSET_INERTIA, self.s_eq, self.g_eq, self.c0,
+                                     self.V, out)
+        return out
+
+    def second(self, X: np.ndarray, Y: np.ndarray, h: float) -> np.ndarray:
+        """The fourth-order central second difference of f_s along Y with step h, divided by h^2, row by row."""
+        X, Y = np.ascontiguousarray(X, dtype=np.float64), np.ascontiguousarray(Y, dtype=np.float64)
+        out = np.empty_like(X)
+        self.kern.batch_smooth_second(X, Y, float(h), _WHEELSET_Q, _WHEELSET_INERTIA, self.s_eq, self.c0, self.V,
+                                      out)
+        return out
+
+
 class VehicleSystems:
     """Factory of :class:`ModalSystem` objects of the vehicle at any speed (cached per speed).
 
@@ -248,7 +298,6 @@ class VehicleSystems:
         self._cache: dict[float, ModalSystem] = {}
         self._db = None
         self._kernels = None
-        self._pattern = None  # (nonzero mask, indptr, indices) of the last A (CSR rows for the compiled loops)
 
     def __call__(self, v_kmh: float) -> ModalSystem:
         key = round(float(v_kmh), 9)
@@ -272,24 +321,13 @@ class VehicleSystems:
         V = float(kmh_to_ms(v_kmh))
         kern, c0 = self.kernels(), self.c0
         x_eq, A = md.x_eq.copy(), md.A
-        nz = A != 0.0
-        if self._pattern is None or not np.array_equal(nz, self._pattern[0]):  # A's sparsity: the same at every speed
-            self._pattern = (nz, np.concatenate([[0], np.cumsum(nz.sum(axis=1))]).astype(np.int64),
-                             np.nonzero(nz)[1].astype(np.int64))
-        _, indptr, indices = self._pattern
-        data = A[nz].astype(np.float64)
-
-        def f_smooth(X):
-            X = np.ascontiguousarray(X, dtype=np.float64)
-            out = np.empty_like(X)
-            kern.batch_rhs(X, x_eq, c0, V, indptr, indices, data, out)
-            return out
-
+        f_smooth = SmoothPart(kern, self.model.module, x_eq, c0, V)
         if self._db is None:  # influence vectors are state- and speed-independent (checked once)
             self._db = flange_deadbands(self.model, self.p, x_eq, V, c=self.c, c0=self.c0)
         dbs = tuple(DeadBand(d.c, float(d.c @ x_eq), d.b, d.K, d.delta, d.name, self.flange_width) for d in self._db)
         sysm = ModalSystem(md.lam, md.phi, md.chi, md.omega, f_smooth, deadbands=dbs, fd_step=self.fd_step,
-                           jvp_step=self.jvp_step, info={"v_kmh": v_kmh, "x_eq": x_eq, "mac": md.mac})
+                           jvp_step=self.jvp_step, differences=f_smooth,
+                           info={"v_kmh": v_kmh, "x_eq": x_eq, "mac": md.mac})
         if self.exact_jacobian:
             # the compiled Jacobian (one-sided at kinks; the flange is not in c0)
             chiT = md.chi[:, 0::2].T.copy()
