@@ -9,7 +9,8 @@
   into the forcing (F_p = f'_p + (lambda_p - lambda'_p) xi_p), which at the Hopf
   speed is the paper's lambda^kappa (Eq. 14).
 * f(x) = F(x_eq + x) - A x (Eq. 4). The smooth part is the compiled right-hand
-  side with the flange stiffness K_ry set to 0; each wheelset's flange (Eq. A.15)
+  side with the flange stiffness K_ry set to 0, evaluated by its wheelset forces
+  alone (:class:`SmoothPart`: the rest of F is affine); each wheelset's flange (Eq. A.15)
   is a :class:`~.system.DeadBand` on y_wij whose influence vector is measured
   from the compiled model (it must be state-independent, which is checked).
 """
