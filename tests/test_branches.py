@@ -399,7 +399,8 @@ def test_a_vertical_branch_that_ends_at_the_contact_onset_starts_in_the_other_ch
     assert chart == 1 and log[-1]["status"] == "ok_onset"
     assert [e["status"] for e in log if e["status"] == "amplitude_seed_failed"] == ["amplitude_seed_failed"]
     a1, a2, _ = steady.chart_to_polar(u, 1)
-    assert a2 == pytest.approx(0.25 * s.hopf_seed_m, rel=1e-12) and a2 > s.a_min_m
+    # the start is the fixed-speed Newton's polish of the solve at a2 = hopf_seed_m / 4: a2 moves within xtol
+    assert a2 == pytest.approx(0.25 * s.hopf_seed_m, rel=s.xtol) and a2 > s.a_min_m
     assert 0.95 * delta < a1 < delta
     assert abs(v - h.v_cr_kmh) < 0.1
     assert np.abs(problems[1].residual(u, v)).max() < s.tol
