@@ -116,19 +116,22 @@ def test_bautin_oscillator_hopf_then_amplitude_branch():
     assert amp.monitor[i0] < 1e-3 and amp.lam[i0] == pytest.approx(h.lam, abs=1e-6)
 
 
-def fold_and_pair(x0: float, w: float = 2.0) -> Problem:
-    """dx/dt = mu - x^2 beside a linear oscillator dy/dt = ((x0 - x) + i w) y: the branch y = 0, mu = x^2 has a
-    fold at mu = 0 (eigenvalue -2x) and a Hopf of the pair at x = x0 (mu = x0^2). For x0 > 0 the pair is unstable
-    at the fold, so neither side of the fold is stable; for x0 < 0 the side x > 0 is."""
+def fold_and_pair(x0: float, w: float = 2.0, damping=None) -> Problem:
+    """dx/dt = mu - x^2 beside a linear oscillator dy/dt = (alpha(x) + i w) y, alpha = x0 - x unless ``damping``
+    gives it: the branch y = 0, mu = x^2 has a fold at mu = 0 (eigenvalue -2x) and a Hopf of the pair where alpha
+    = 0 (x = x0, mu = x0^2). For x0 > 0 the pair is unstable at the fold, so neither side of the fold is stable;
+    for x0 < 0 the side x > 0 is."""
+    alpha = damping or (lambda x: (x0 - x, -1.0))  # (alpha, dalpha/dx)
+
     def G(u, mu):
         x, y1, y2 = u
-        a = x0 - x
+        a = alpha(x)[0]
         return np.array([mu - x * x, a * y1 - w * y2, w * y1 + a * y2])
 
     def J(u, mu):
         x, y1, y2 = u
-        a = x0 - x
-        return np.array([[-2 * x, 0.0, 0.0], [-y1, a, -w], [-y2, w, a]])
+        a, da = alpha(x)
+        return np.array([[-2 * x, 0.0, 0.0], [da * y1, a, -w], [da * y2, w, a]])
 
     return Problem(G, J, lambda u, mu: np.array([1.0, 0.0, 0.0]), names=("x", "y1", "y2"))
 
@@ -146,6 +149,19 @@ def test_a_fold_has_a_stable_side_only_where_its_other_eigenvalues_are_stable(x0
     assert f.info["stable_before"] is False and f.info["stable_after"] is side
     assert br.stable[-1] and not br.stable[0]
     assert br.info["unexplained_stability_changes"] == []
+
+
+def test_a_stable_end_point_beside_a_fold_with_no_stable_side_is_logged():
+    # alpha = 1e-4 - x^2: the pair is unstable only between its two Hopf points x = -+0.01, around the fold, and
+    # one step spans all three: psi has the same sign at both ends, so neither Hopf is seen
+    br = follow(fold_and_pair(0.0, damping=lambda x: (1e-4 - x * x, -2 * x)), [-0.6, 0.0, 0.0], 0.36, (-0.1, 0.5),
+                direction=-1, ds=0.1, ds_max=0.3)
+    (f,) = br.specials("fold")
+    assert br.specials("hopf") == []
+    assert f.info["stable_before"] is False and f.info["stable_after"] is False
+    (u,) = br.info["unexplained_stability_changes"]
+    assert u["lam"][0] > 1e-4 and u["lam"][1] > 1e-4 and u["n_unstable"] == (1, 0)
+    assert u["note"] == "a stable end point beside a fold with no stable side"
 
 
 def test_bautin_finite_difference_derivatives():
