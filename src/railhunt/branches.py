@@ -43,6 +43,8 @@ CONTACT_UP_TO = 1.5
 #: two special points of one kind on one branch within the location's precision in speed and this in y_max (m)
 #: are one point reached by two overlapping pieces
 SAME_POINT_Y_M = 1e-6
+#: a Hopf start needs dG/du at its seed better conditioned than this (scaled units) for Newton at fixed speed
+START_COND_MAX = 1e6
 #: a fold at which the speed turns by less than this (km/h) on either side is rounding, not a fold: the wiggles of
 #: a vertical segment are ~1e-7 km/h, the bends of such segments in flange contact 1e-4 to 2e-3 km/h (measured)
 FOLD_NOISE_KMH = 1e-5
@@ -325,8 +327,8 @@ def hopf_start(problems: dict, pivot: int, v_hopf: float, settings: BranchSettin
     amplitudes a_seed * 2^k up to 0.8 x the flange clearance, then up to 2.5 x (finely
     around contact), each solve starting from the previous one, until the speed moves
     with the amplitude, dG/du at the seed is well conditioned (condition number below
-    1e6 in scaled units) and Newton at the seed's speed converges. On a vertical branch (linear creep inside
-    the flange clearance: the model is linear there, dG/du is singular along the
+    START_COND_MAX = 1e6 in scaled units) and Newton at the seed's speed converges. On a
+    vertical branch (linear creep inside the flange clearance: the model is linear there, dG/du is singular along the
     branch) that happens only where the branch bends, in flange contact; the
     continuation then runs down the vertical part to the Hopf point as well.
     Where the vertical branch ends at the contact onset with no solution at larger
@@ -382,15 +384,12 @@ def hopf_start(problems: dict, pivot: int, v_hopf: float, settings: BranchSettin
             # is ill posed here, it slides along the branch
             log.append(dict(a=float(a), v_kmh=v, status="vertical", dv_kmh=dv))
             continue
-        J = pr.G_u(u, v) * sp.a_scale
-        cond = float(np.linalg.cond(J))
-        if not cond < 1e6:
-            log.append(dict(a=float(a), v_kmh=v, status="ill_conditioned", cond=cond))
+        u2, cond, why = _fixed_speed_start(pr, sp.a_scale, u, v, settings)
+        if why == "ill_conditioned":
+            log.append(dict(a=float(a), v_kmh=v, status=why, cond=cond))
             continue
-        try:
-            u2, _ = ct.newton(pr, u, v, tol=settings.tol, xtol=settings.xtol)
-        except ContinuationError as e:
-            log.append(dict(a=float(a), v_kmh=v, status="fixed_speed_newton_failed", message=str(e)[:200]))
+        if why is not None:
+            log.append(dict(a=float(a), v_kmh=v, status="fixed_speed_newton_failed", message=why))
             continue
         log.append(dict(a=float(a), v_kmh=v, status="ok", cond=cond))
         return pivot, u2, v, log
@@ -432,18 +431,30 @@ def _onset_start(other: steady.SteadyProblem, u_top: np.ndarray, v_top: float, p
             w0 = np.array([u[1], u[2], v])
             if a_other <= settings.a_min_m:
                 continue
-            cond = float(np.linalg.cond(pr.G_u(u, v) * other.a_scale))
-            if not cond < 1e6:
+            u2, cond, why = _fixed_speed_start(pr, other.a_scale, u, v, settings)
+            if why == "ill_conditioned":
                 log.append(dict(entry, v_kmh=v, status="onset_ill_conditioned", cond=cond))
                 continue
-            try:
-                u2, _ = ct.newton(pr, u, v, tol=settings.tol, xtol=settings.xtol)
-            except ContinuationError:
+            if why is not None:
                 log.append(dict(entry, v_kmh=v, status="onset_fixed_speed_newton_failed"))
                 continue
             log.append(dict(entry, v_kmh=v, status="ok_onset", a_pivot=a_pivot, cond=cond))
             return u2, v
     return None
+
+
+def _fixed_speed_start(pr: ct.Problem, a_scale: float, u: np.ndarray, v: float, settings: BranchSettings):
+    """A Hopf start's last test: dG/du at the seed well conditioned (condition number below START_COND_MAX in
+    scaled units) and Newton at the seed's speed converging. (u polished, cond, None), or (None, cond, why) with
+    why "ill_conditioned" or Newton's message."""
+    cond = float(np.linalg.cond(pr.G_u(u, v) * a_scale))
+    if not cond < START_COND_MAX:
+        return None, cond, "ill_conditioned"
+    try:
+        u2, _ = ct.newton(pr, u, v, tol=settings.tol, xtol=settings.xtol)
+    except ContinuationError as e:
+        return None, cond, str(e)[:200]
+    return u2, cond, None
 
 
 def grid_seeds(settings: BranchSettings) -> list:

@@ -504,6 +504,7 @@ def _events(sc, chart: LocalChart, a: PointData, b: PointData, s_b: float, detec
     def unlocated(kind):  # never silently dropped
         info["unlocated_events"].append(dict(kind=kind, lam=(lam_a, lam_b)))
 
+    sideless_fold = False  # a fold located on this step with no stable side
     if "fold" in detect and (a.tau[n] > 0) != (b.tau[n] > 0):
         s, pd, ok = chart.locate_point(lambda pd: pd.tau[n], s_b, a.tau[n], b.tau[n], xt)
         if pd is None:
@@ -513,6 +514,7 @@ def _events(sc, chart: LocalChart, a: PointData, b: PointData, s_b: float, detec
             # can be stable through an event the test functions miss (e.g. a Hopf just past the fold whose pair
             # forms from two real eigenvalues, so that psi changes sign twice within the step)
             side = stable_besides_zero(pd.eig, chart.stab_tol)
+            sideless_fold = not side
             out.append((s, "fold", pd, dict(turn="max" if a.tau[n] > 0 else "min", stable_before=a.stable and side,
                                             stable_after=b.stable and side, located=ok)))
     if "hopf" in detect and np.isfinite(a.psi) and np.isfinite(b.psi) and (a.psi > 0) != (b.psi > 0):
@@ -526,8 +528,7 @@ def _events(sc, chart: LocalChart, a: PointData, b: PointData, s_b: float, detec
                                                 stable_before=a.stable, stable_after=b.stable, located=ok)))
             else:
                 info["neutral_saddles"].append(dict(lam=sc.unscale(pd.X)[1], eig=(complex(l1), complex(l2))))
-    if (a.stable or b.stable) and any(kind == "fold" and not (e["stable_before"] or e["stable_after"])
-                                      for _, kind, _, e in out) and not any(kind == "hopf" for _, kind, _, _ in out):
+    if sideless_fold and (a.stable or b.stable) and not any(kind == "hopf" for _, kind, _, _ in out):
         info["unexplained_stability_changes"].append(dict(lam=(lam_a, lam_b), n_unstable=(a.n_unstable, b.n_unstable),
                                                           note="a stable end point beside a fold with no stable side"))
     if "branch_point" in detect and np.isfinite(a.bp) and np.isfinite(b.bp) and (a.bp > 0) != (b.bp > 0):
