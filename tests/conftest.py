@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import collections
+import signal
 import warnings
 
 import numpy as np
@@ -50,6 +51,16 @@ def _quiet_numpy():
         warnings.simplefilter("ignore", RuntimeWarning)
         with np.errstate(all="ignore"):
             yield
+
+
+def sigterm_as_interrupt(signum, frame):
+    """SIGTERM (a killed job or session) taken as Ctrl-C, after which pytest still tears the session's fixtures
+    down: the background runs and the test cluster, whose daemons would otherwise outlive the session."""
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def pytest_configure(config):
+    signal.signal(signal.SIGTERM, sigterm_as_interrupt)
 
 
 SMOKE_FIXTURES = ("smoke_dir", "smoke_linear_dir")

@@ -84,6 +84,55 @@ def munge_alive(path: Path = MUNGE_SOCKET) -> bool:
     return True
 
 
+def _pids_named(names) -> list[int]:
+    """The running processes whose command name (``/proc/<pid>/comm``) is one of ``names``."""
+    pids = []
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit():
+            with contextlib.suppress(OSError):
+                if (d / "comm").read_text().strip() in names:
+                    pids.append(int(d.name))
+    return _alive(pids)
+
+
+def stop_leftover(conf: Path = CONF, names=("slurmctld", "slurmd"), timeout_s: float = 20.0) -> list[int]:
+    """Stop the daemons a test session that ended without its clean-up (killed, say) left running; the pids
+    stopped.
+
+    Such a session leaves its ``conf`` behind: where that file is the test cluster's, every daemon of
+    ``names`` on this machine was started against it (they read ``/etc/slurm/slurm.conf``), and a new
+    slurmctld would not start beside the old one. Each gets SIGTERM (a clean shutdown), then SIGKILL after
+    ``timeout_s``. Two test sessions on one machine at once share that file and cannot both have a cluster.
+    """
+    if not conf.exists() or MARK not in conf.read_text():
+        return []
+    pids = _pids_named(names)
+    for pid in pids:
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(pid, 15)
+    t0 = time.monotonic()
+    while _alive(pids) and time.monotonic() - t0 < timeout_s:
+        time.sleep(0.2)
+    for pid in _alive(pids):
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(pid, 9)
+    return pids
+
+
+def _alive(pids) -> list[int]:
+    out = []
+    for pid in pids:
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            continue
+        # a zombie (a child of this process not yet reaped) has ended
+        with contextlib.suppress(OSError):
+            if Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z":
+                out.append(pid)
+    return out
+
+
 def _last_error(log: Path) -> str:
     lines = [ln for ln in log.read_text(errors="replace").splitlines() if "error" in ln] if log.exists() else []
     return f"{log.name}: {lines[-1] if lines else 'no error logged'}"
@@ -111,6 +160,7 @@ def one_node_cluster(scratch: Path):
     for d in ("state", "spool"):
         (scratch / d).mkdir(parents=True, exist_ok=True)
     started_munge = False
+    stop_leftover()
     CONF.parent.mkdir(parents=True, exist_ok=True)
     CONF.write_text(config(scratch))
     try:

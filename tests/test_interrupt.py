@@ -68,3 +68,39 @@ def test_kill_9_mid_stage_then_rerun_completes_identically(tmp_path, smoke_dir):
     assert {t.removeprefix("results/") for t in TARGETS} <= set(got) <= set(ref)
     for k in got:
         assert got[k] == ref[k], f"{k} differs between two runs"
+
+
+#: a session that holds a session fixture while its one test waits; its conftest takes the hook under test
+CONFTEST = "from tests.conftest import pytest_configure  # noqa: F401\n"
+SESSION = """
+import pathlib, time
+import pytest
+
+@pytest.fixture(scope="session")
+def held():
+    yield
+    pathlib.Path("torn-down").write_text("yes")
+
+def test_waits(held):
+    pathlib.Path("started").write_text("yes")
+    time.sleep(60)
+"""
+
+
+@pytest.mark.slow
+def test_a_terminated_session_still_tears_its_fixtures_down(tmp_path):
+    # the session fixtures stop the background runs and the test cluster; without the handler SIGTERM ends the
+    # interpreter at once and leaves the cluster's daemons running
+    (tmp_path / "conftest.py").write_text(CONFTEST)
+    (tmp_path / "test_held.py").write_text(SESSION)
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    proc = subprocess.Popen([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "test_held.py"],
+                            cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    t0 = time.monotonic()
+    while not (tmp_path / "started").exists():
+        assert proc.poll() is None and time.monotonic() - t0 < 60, proc.communicate()[0]
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGTERM)
+    out = proc.communicate(timeout=30)[0]
+    assert proc.returncode == 2, out  # pytest's "interrupted"
+    assert (tmp_path / "torn-down").read_text() == "yes", out

@@ -4,14 +4,19 @@ where one can be started (tests/slurm_cluster.py), and the profile's resources c
 from __future__ import annotations
 
 import copy
+import shutil
+import signal
 import socket
+import subprocess
+import time
+from pathlib import Path
 
 import pytest
 
 from railhunt import config, paths, study, tables
 from railhunt.params import ConfigError
 
-from .slurm_cluster import munge_alive
+from .slurm_cluster import MARK, munge_alive, stop_leftover
 from .workflow_utils import scheduled_jobs, snakemake
 
 
@@ -64,6 +69,41 @@ def test_a_socket_file_whose_daemon_is_gone_is_not_a_live_munged(tmp_path):
         assert munge_alive(path)
     assert path.exists() and not munge_alive(path)
     assert not munge_alive(tmp_path / "absent")
+
+
+@pytest.mark.parametrize("ignores_sigterm", [False, True])
+def test_daemons_left_by_a_killed_session_are_stopped(tmp_path, ignores_sigterm):
+    # a session killed before its clean-up leaves the cluster's conf and daemons; the next one stops them (a
+    # copy of sleep stands in for slurmd: its command name is its file name) and leaves any other machine's alone
+    name = "rh-leftover-d"
+    daemon = tmp_path / name
+    shutil.copy(shutil.which("sleep"), daemon)
+
+    def start():
+        ignore = (lambda: signal.signal(signal.SIGTERM, signal.SIG_IGN)) if ignores_sigterm else None
+        proc = subprocess.Popen([str(daemon), "60"], preexec_fn=ignore)
+        comm = Path(f"/proc/{proc.pid}/comm")
+        while comm.read_text().strip() != name:  # until the fork has become the daemon (exec)
+            time.sleep(0.01)
+        return proc
+
+    conf = tmp_path / "slurm.conf"
+    conf.write_text("ClusterName=elsewhere\n")
+    proc = start()
+    try:
+        assert stop_leftover(conf, names=(name,)) == []
+        assert proc.poll() is None
+    finally:
+        proc.kill()
+        proc.wait()
+    conf.write_text(f"{MARK}\nClusterName=railhunt\n")
+    proc = start()
+    try:
+        assert stop_leftover(conf, names=(name,), timeout_s=0.5) == [proc.pid]
+        assert proc.wait(timeout=5) == (-signal.SIGKILL if ignores_sigterm else -signal.SIGTERM)
+    finally:
+        proc.kill()
+        proc.wait()
 
 
 def test_smoke_study_runs_a_2x2_grid(smoke_study):
