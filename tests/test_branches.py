@@ -330,8 +330,55 @@ def test_outcome_of_v_nl_is_stated(bautin_run):
     # the large cycles (r ~ 1) are below a 2-unit 'flange': no fold qualifies
     _, s2 = run_bautin(flange=2.0)
     assert s2["v_nl_kmh"] is None and s2["status"] == "not_found"
-    assert s2["reason"] == ("no fold with a stable side on a branch with stable cycles in flange contact "
-                            "(y_max > 2000.0 mm) in -0.5-0.3 km/h: 1 branch, 1 fold in all")
+    assert s2["reason"] == ("no lower end of a stable segment of flange-contact cycles (y_max > 2000.0 mm; a fold "
+                            "turning to higher speeds or a Hopf point of the modulation equations) in -0.5-0.3 km/h: "
+                            "1 branch, 1 fold in all")
+    assert s["v_nl_kind"] == "fold" and s["v_nl_candidates"][0]["kind"] == "fold"
+
+
+def mirrored_bautin(mu):
+    """The Bautin oscillator with the speed reversed, dr/dt = r (-mu + r^2 - r^4): its large stable cycles lie at
+    speeds *below* the fold at mu = +1/4, down to the end of the range."""
+    return bautin(-mu)
+
+
+@pytest.mark.slow
+def test_a_fold_turning_down_is_the_upper_end_of_stable_cycles_not_v_nl():
+    # the fold at +1/4 has a stable side (the large cycles, r^2 > 1/2, for every mu below it): the upper end of a
+    # stable segment whose lower end lies below the range, so no v_nl (the earlier rule, any fold with a stable
+    # side, gave +1/4: a speed above which, not below which, the stable cycles exist)
+    settings = replace(SETTINGS, v_range_kmh=(-0.3, 0.5), seed_speeds_kmh=(0.1,))
+    _, s = branches.run(mirrored_bautin, lambda mu: bautin_modes(-mu), 1, settings, flange=0.5, v_cr=0.0,
+                        monitor_index=0)
+    (fold,) = [d for d in s["special_points"] if d["kind"] == "fold"]
+    assert fold["turn"] == "max" and abs(fold["v_kmh"] - 0.25) < 1e-7 and not fold["begins_stable_segment"]
+    assert fold["stable_before"] or fold["stable_after"]
+    assert s["v_nl_kmh"] is None and s["status"] == "not_found" and "B" not in s["labels"]
+    assert [d["v_kmh"] for d in s["stable_segment_upper_ends"]] == [fold["v_kmh"]]
+    assert s["reason"].endswith("stable flange-contact cycles end at a fold turning down at 0.25 km/h, their lower "
+                                "end not reached")
+
+
+@pytest.mark.parametrize("kind, info, lam, expected", [
+    ("fold", {"turn": "min", "stable_after": True}, [2.0, 1.0, 2.0], True),
+    ("fold", {"turn": "min", "stable_before": False, "stable_after": False}, [2.0, 1.0, 2.0], False),
+    ("fold", {"turn": "max", "stable_before": True}, [1.0, 2.0, 1.0], False),   # the upper end of its segment
+    ("hopf", {"stable_after": True}, [1.0, 2.0, 3.0], True),                    # stable toward higher speeds
+    ("hopf", {"stable_after": True}, [3.0, 2.0, 1.0], False),                   # stable toward lower speeds
+    ("hopf", {"stable_before": True}, [3.0, 2.0, 1.0], True),
+    ("hopf", {"stable_before": False, "stable_after": False}, [1.0, 2.0, 3.0], False),
+    ("branch_point", {"stable_after": True}, [1.0, 2.0, 3.0], False),
+])
+def test_which_special_points_begin_a_stable_segment(kind, info, lam, expected):
+    assert branches.begins_stable_segment(kind, info, np.array(lam), np.ones(3, bool), 1) is expected
+
+
+def test_a_hopf_point_looks_past_failed_rows_for_its_stable_side():
+    lam, ok = np.array([0.0, 2.0, 9.0, 3.0]), np.array([True, True, False, True])
+    assert branches.begins_stable_segment("hopf", {"stable_after": True}, lam, ok, 1)
+    lam[3] = 1.0  # the next solution row after the failed one is at a lower speed
+    assert not branches.begins_stable_segment("hopf", {"stable_after": True}, lam, ok, 1)
+    assert not branches.begins_stable_segment("hopf", {"stable_after": True}, lam[:2], ok[:2], 1)  # no row after
 
 
 def test_a_spent_budget_stops_the_stage_with_what_it_found():
@@ -340,7 +387,8 @@ def test_a_spent_budget_stops_the_stage_with_what_it_found():
     with Watch(None, budget_s=1e-9, stage="branches") as w:
         rows, s = run_bautin(watch=w)
     assert s["status"] == "budget_exhausted" and s["v_nl_kmh"] is None
-    assert "(budget_s.branches) reached" in s["reason"] and "0 branches traced, no such fold so far" in s["reason"]
+    assert "(budget_s.branches) reached" in s["reason"]
+    assert "0 branches traced, lower ends of stable flange-contact segments: none so far" in s["reason"]
     assert {e["status"] for e in s["seeds"]["not_followed"]} == {"budget"}
 
 
@@ -407,3 +455,44 @@ def test_a_vertical_branch_that_ends_at_the_contact_onset_starts_in_the_other_ch
     monkeypatch.setattr(branches, "_onset_start", lambda *a, **k: None)
     with pytest.raises(ct.ContinuationError, match="amplitude_seed_failed"):
         branches.hopf_start(problems, 0, h.v_cr_kmh, s, delta)
+
+
+def _synthetic_traced(lam, a, stable, specials):
+    """One branch of one pair (u = (a1,)) with the given rows and special points (kind, row, info), and its rows
+    as :func:`branches.analyse` reads them (y_max = a1)."""
+    from railhunt.continuation.branch import Branch, SpecialPoint
+
+    lam, a, stable = np.asarray(lam, float), np.asarray(a, float), np.asarray(stable, bool)
+    pt = np.array(["regular"] * len(lam), dtype=object)
+    special = []
+    for kind, i, info in specials:
+        pt[i] = kind
+        special.append(SpecialPoint(kind, i, float(lam[i]), np.array([a[i]]), dict(info)))
+    br = Branch(lam=lam, u=a[:, None], stable=stable, eigenvalues=np.zeros((len(lam), 0)), monitor=a,
+                point_type=pt, special=special)
+    piece = branches.Piece(br, 0, 0)
+    rows = [dict(_piece=piece, _index=i, branch=1, v_kmh=float(lam[i]), a1=float(a[i]), a2=0.0, theta=0.0,
+                 y_max_m=float(a[i]), stable=bool(stable[i]), point_type=str(pt[i]), label="")
+            for i in range(len(lam))]
+    return branches.Traced(pieces=[piece]), rows
+
+
+def test_stable_cycles_that_begin_at_a_torus_bifurcation_give_v_nl():
+    # from A (v = 0, a = 0) down to a fold at -0.5 with no stable side, up through a Hopf point at -0.2 in flange
+    # contact (a > 1) where the cycles become stable, to a fold at +0.3 where the speed turns down (a stable side:
+    # the segment's upper end). v_nl: the torus bifurcation at -0.2, no B (no fold begins a stable segment)
+    lam = [0.0, -0.2, -0.4, -0.5, -0.4, -0.2, 0.0, 0.3, 0.2]
+    a = [0.0, 0.4, 0.8, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5]
+    stable = [False, False, False, False, False, False, True, False, False]
+    specials = [("fold", 3, dict(turn="min", stable_before=False, stable_after=False)),
+                ("hopf", 5, dict(stable_before=False, stable_after=True)),
+                ("fold", 7, dict(turn="max", stable_before=True, stable_after=False))]
+    traced, rows = _synthetic_traced(lam, a, stable, specials)
+    an = branches.analyse(traced, rows, v_cr=0.0, v_shadow=[], flange=1.0, a_min=1e-3)
+    assert an["v_nl_kmh"] == -0.2 and an["v_nl_kind"] == "hopf" and an["v_nl_branch"] == 1
+    assert [c["kind"] for c in an["v_nl_candidates"]] == ["hopf"]
+    assert "B" not in an["labels"] and an["labels"]["A"]["v_kmh"] == 0.0
+    assert [d["v_kmh"] for d in an["stable_segment_upper_ends"]] == [0.3]
+    # the same Hopf point inside the flange clearance (flange 1.25): not an onset of flange-contact cycles
+    an = branches.analyse(traced, rows, v_cr=0.0, v_shadow=[], flange=1.25, a_min=1e-3)
+    assert an["v_nl_kmh"] is None

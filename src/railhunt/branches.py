@@ -525,6 +525,29 @@ def turns_there(lam: np.ndarray, ok: np.ndarray, i: int, turn: str, tol: float) 
     return bool(lam[i] <= lo + tol) if turn == "min" else bool(lam[i] >= hi - tol)
 
 
+def begins_stable_segment(kind: str, info: dict, lam: np.ndarray, ok: np.ndarray, i: int) -> bool:
+    """Does the special point in row i of a branch (speeds ``lam``, solution rows ``ok``) begin a stable stretch of
+    the branch toward higher speeds, i.e. is it the lower end in speed of a stable segment?
+
+    A fold: where the speed turns back up (``turn`` "min") with a stable side; a fold where it turns down ("max")
+    with a stable side is that segment's upper end. A Hopf point of the modulation equations (a torus bifurcation
+    of the cycles): where its stable side, the next solution row that way, lies at a higher speed. Any other
+    kind: no.
+    """
+    if kind == "fold":
+        return info.get("turn") == "min" and bool(info.get("stable_before") or info.get("stable_after"))
+    if kind != "hopf":
+        return False
+    for flag, step in (("stable_after", 1), ("stable_before", -1)):
+        if info.get(flag):
+            j = i + step
+            while 0 <= j < len(lam) and not ok[j]:
+                j += step
+            if 0 <= j < len(lam) and lam[j] > lam[i]:
+                return True
+    return False
+
+
 def fold_prominence(lam: np.ndarray, ok: np.ndarray, i: int, turn: str, tol: float) -> float:
     """How far the speed turns at the fold in row i (km/h): the topographic prominence of that extreme of the speed.
 
@@ -614,6 +637,8 @@ def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flang
             d = dict(kind=s.kind, branch=p.id + 1, v_kmh=float(s.lam), a1=r["a1"], a2=r["a2"], theta=r["theta"],
                      y_max_m=r["y_max_m"], label="")
             d.update({k: plain(v) for k, v in s.info.items()})
+            if s.kind in ("fold", "hopf"):
+                d["begins_stable_segment"] = begins_stable_segment(s.kind, s.info, p.branch.lam, p.branch.ok, s.index)
             if s.kind == "fold":
                 d["turning"] = turns_there(p.branch.lam, p.branch.ok, s.index, d.get("turn"), turn_tol)
                 # a fold the speed does not turn at on both sides beyond rounding is a wiggle of a vertical segment;
@@ -637,20 +662,29 @@ def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flang
             for r in rows:
                 if r["branch"] == d["branch"] and r["v_kmh"] == d["v_kmh"] and r["point_type"] == "fold":
                     r["point_type"] = "fold_degenerate"
-    # --- v_nl: the lowest fold with a stable side on a branch with stable cycles in flange contact
-    # (a fold that does not turn the speed is a corner of the branch: no v_nl, no label)
+    # --- v_nl: the lowest speed where a stable segment of flange-contact cycles begins: a fold turning to higher
+    # speeds with a stable side on a branch with stable cycles in flange contact, or a Hopf point of the
+    # modulation equations in flange contact whose stable side lies at higher speeds (the stable cycles begin at
+    # a torus bifurcation there). A fold that does not turn the speed is a corner of the branch: no v_nl, no
+    # label; one turning down with a stable side is the upper end of a stable segment, not v_nl.
     folds = [d for d in out["special_points"] if d["kind"] == "fold" and not d.get("degenerate")
              and d.get("turning") is not False and "duplicate_of" not in d]
-
-    def stable_side_large(d):
-        p_rows = [r for r in rows if r["branch"] == d["branch"] and r["stable"] and r["point_type"] != "failed"]
-        return any(r["y_max_m"] > flange for r in p_rows) and (d.get("stable_before") or d.get("stable_after"))
-
-    cands = sorted([d for d in folds if stable_side_large(d)], key=lambda d: d["v_kmh"])
-    out["v_nl_candidates"] = [dict(v_kmh=d["v_kmh"], branch=d["branch"], y_max_m=d["y_max_m"]) for d in cands]
+    hopfs = [d for d in out["special_points"] if d["kind"] == "hopf" and "duplicate_of" not in d
+             and d["y_max_m"] > flange]
+    stable_contact = {r["branch"] for r in rows if r["stable"] and r["point_type"] != "failed"
+                      and r["y_max_m"] > flange}
+    cands = sorted([d for d in folds + hopfs if d["branch"] in stable_contact and d["begins_stable_segment"]],
+                   key=lambda d: d["v_kmh"])
+    out["v_nl_candidates"] = [dict(v_kmh=d["v_kmh"], branch=d["branch"], y_max_m=d["y_max_m"], kind=d["kind"])
+                              for d in cands]
     out["v_nl_kmh"] = cands[0]["v_kmh"] if cands else None
     out["v_nl_branch"] = cands[0]["branch"] if cands else None
-    # --- A (Hopf point of branch I), B (its fold giving v_nl), C and D (folds of branch II)
+    out["v_nl_kind"] = cands[0]["kind"] if cands else None
+    out["stable_segment_upper_ends"] = [
+        dict(v_kmh=d["v_kmh"], branch=d["branch"], y_max_m=d["y_max_m"]) for d in folds
+        if d.get("turn") == "max" and (d.get("stable_before") or d.get("stable_after"))
+        and d["branch"] in stable_contact]
+    # --- A (Hopf point of branch I), B (its lowest fold that begins a stable segment), C and D (folds of branch II)
     hopf_A = next((h for h in out["hopf_points"] if h["kind"] == "critical" and h["branch"] is not None), None)
     b_I = hopf_A["branch"] if hopf_A is not None else None
     if hopf_A is not None:
@@ -658,7 +692,7 @@ def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flang
         for r in rows:
             if r["branch"] == b_I and r["point_type"] == "hopf_eq" and abs(r["v_kmh"] - v_cr) < 5:
                 r["label"] = "A"
-        bI = [d for d in cands if d["branch"] == b_I]
+        bI = [d for d in cands if d["branch"] == b_I and d["kind"] == "fold"]
         if bI:
             bI[0]["label"] = "B"
             out["labels"]["B"] = dict(v_kmh=bI[0]["v_kmh"], branch=b_I, y_max_m=bI[0]["y_max_m"])
@@ -727,6 +761,13 @@ def steady_problems(systems, order: int, settings: BranchSettings, monitor_index
     return {0: mk(0), 1: mk(1)} if P > 1 else {0: mk(0)}
 
 
+#: what v_nl of an approximation is (the summary's ``v_nl_definition``; docs/multiscale.md)
+V_NL_DEFINITION = ("lowest speed where a stable segment of steady states in flange contact (y_max > flange "
+                   "clearance) begins toward higher speeds: a fold where the speed turns back up with a stable "
+                   "side, on a branch with stable flange-contact cycles, or a Hopf point of the modulation "
+                   "equations in flange contact whose stable side lies at higher speeds")
+
+
 def _count(n: int, one: str, many: str) -> str:
     return f"{n} {one if n == 1 else many}"
 
@@ -734,17 +775,23 @@ def _count(n: int, one: str, many: str) -> str:
 def outcome(an: dict, traced: Traced, v_range, flange: float, watch=None) -> tuple[str, str]:
     """``status`` and ``reason`` of v_nl: ``found``, ``not_found`` or ``budget_exhausted``."""
     if watch is not None and watch.exhausted_at is not None:
-        got = f"the lowest such fold so far is {an['v_nl_kmh']:.2f} km/h" if an["v_nl_kmh"] is not None else \
-            "no such fold so far"
-        return "budget_exhausted", f"{watch.reason()}; {traced.n_branches} branches traced, {got}"
+        got = f"the lowest so far is {an['v_nl_kmh']:.2f} km/h" if an["v_nl_kmh"] is not None else "none so far"
+        return "budget_exhausted", (f"{watch.reason()}; {traced.n_branches} branches traced, lower ends of stable "
+                                    f"flange-contact segments: {got}")
     if an["v_nl_kmh"] is None:
         folds = sum(1 for d in an["special_points"] if d["kind"] == "fold")
-        return "not_found", (f"no fold with a stable side on a branch with stable cycles in flange contact "
-                             f"(y_max > {1e3 * flange:.1f} mm) in {v_range[0]:g}-{v_range[1]:g} km/h: "
+        upper = an["stable_segment_upper_ends"]
+        speeds = ", ".join(f"{d['v_kmh']:.2f}" for d in upper)
+        tops = (f"; stable flange-contact cycles end at a fold turning down at {speeds} km/h, their lower end "
+                f"not reached") if upper else ""
+        return "not_found", (f"no lower end of a stable segment of flange-contact cycles (y_max > "
+                             f"{1e3 * flange:.1f} mm; a fold turning to higher speeds or a Hopf point of the "
+                             f"modulation equations) in {v_range[0]:g}-{v_range[1]:g} km/h: "
                              f"{_count(traced.n_branches, 'branch', 'branches')}, {_count(folds, 'fold', 'folds')} "
-                             f"in all")
-    return "found", f"lowest fold with a stable side of a branch with stable flange-contact cycles (branch " \
-                    f"{an['v_nl_branch']})"
+                             f"in all{tops}")
+    where = "fold" if an["v_nl_kind"] == "fold" else "Hopf point of the modulation equations (torus bifurcation)"
+    return "found", (f"lowest lower end of a stable segment of flange-contact cycles: a {where} on branch "
+                     f"{an['v_nl_branch']}")
 
 
 def run(systems, modes, order: int, settings: BranchSettings, flange: float, v_cr: float, log=None,
@@ -815,9 +862,10 @@ def run(systems, modes, order: int, settings: BranchSettings, flange: float, v_c
         order=order, v_cr_kmh=float(v_cr), v_hopf_tracked_kmh=v_hopf, v_hopf_shadow_kmh=v_shadow,
         flange_clearance_m=float(flange),
         v_nl_kmh=an["v_nl_kmh"], status=status, reason=reason,
-        v_nl_definition=("lowest speed of a fold (saddle-node) with a stable side on a branch that has stable "
-                         "cycles in flange contact (y_max > flange clearance)"),
-        v_nl_branch=an["v_nl_branch"], branch_I=an["labels"].get("A", {}).get("branch"),
+        v_nl_definition=V_NL_DEFINITION,
+        v_nl_branch=an["v_nl_branch"], v_nl_kind=an["v_nl_kind"],
+        stable_segment_upper_ends=an["stable_segment_upper_ends"],
+        branch_I=an["labels"].get("A", {}).get("branch"),
         branch_II=an.get("branch_II"),
         v_nl_candidates=an["v_nl_candidates"], labels=an["labels"], hopf_points=an["hopf_points"],
         special_points=an["special_points"], n_branches=traced.n_branches, branches=branches,
