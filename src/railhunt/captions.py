@@ -31,9 +31,10 @@ CAPTIONS: dict[str, tuple[str, str]] = {
               "paper's Fig. 7. Look for the branches and where their stability changes."),
     "fig08": ("Fig. 8: bifurcation diagram, Case I, linear creep",
               "Largest y_w11 of the steady states of the second approximation against speed, Case I with linear "
-              "creep; solid stable, dashed unstable; A the Hopf point at v_cr, B the fold that gives the nonlinear "
-              "critical speed, C and D the folds of branch II. Redraws the paper's Fig. 8. Look for how far B lies "
-              "below A (paper: 367 and 377 km/h)."),
+              "creep; solid stable, dashed unstable; A the Hopf point at v_cr, B the lowest fold where "
+              "stable flange-contact cycles begin (the nonlinear critical speed unless they begin lower elsewhere), "
+              "C and D the folds of branch II. Redraws the paper's Fig. 8. Look for how far B lies below A "
+              "(paper: 367 and 377 km/h)."),
     "fig09": ("Fig. 9: bifurcation diagram, Case I, heuristic creep",
               "As Fig. 8 with heuristic creep. Redraws the paper's Fig. 9 (paper: B at 295, A at 376 km/h)."),
     "fig10": ("Fig. 10: bifurcation diagrams, Case II",

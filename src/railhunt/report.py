@@ -204,14 +204,15 @@ def _num(v, fmt="{:.2f}"):
 
 def render_nonlinear(rows: list[dict]) -> list[str]:
     L = ["## Nonlinear critical speed by every method", "",
-         "The lowest speed at which a stable hunting cycle exists (km/h). Orders 1-3: the lowest stable fold of the "
-         "steady states of the modulation equations on a branch with stable flange-contact cycles (order 2 is the "
-         "paper's definition); ramp: the speed at which the cycle collapses during a slow speed ramp down, and in "
+         "The lowest speed at which a stable hunting cycle exists (km/h). Orders 1-3: where the lowest stable "
+         "segment of flange-contact steady states of the modulation equations begins, at a fold (order 2 is the "
+         "paper's definition) or at a Hopf point of the modulation equations (a torus bifurcation of the cycles); "
+         "ramp: the speed at which the cycle collapses during a slow speed ramp down, and in "
          "brackets how much higher it collapses at half the rate (positive: the ramp lags the fold, less so when "
          "slower); bisection: the lowest speed at which the cycle survives at constant speed (the ramp's zero-rate "
          "limit); orbits: the fold of the exact periodic orbits of the full 62-state model. Last column: the second "
          "approximation minus the exact fold. `-`: that method was not run (order 3 left out by config/quick.yaml) "
-         "or found no fold in its speed window (the stage's JSON says which).", "",
+         "or found no such point in its speed window (the stage's JSON says which).", "",
          "| case | creep | v_cr | order 1 | order 2 | order 3 | ramp (half rate: change) | bisection | orbits | "
          "order 2 - orbits |",
          "|---|---|---|---|---|---|---|---|---|---|"]
@@ -244,9 +245,10 @@ def render_branches(results: dict) -> list[str]:
          "Hopf point A: the criticality of the branch leaving the equilibrium at v_cr. `degenerate`: with linear creep "
          "the model is linear inside the flange clearance, so the cubic (first Lyapunov) coefficient vanishes and the "
          "branch leaves A vertically; where it bends once the flange is reached says whether the cycles below v_cr "
-         "are there (to lower speeds: subcritical in effect). Special points: the folds B (the nonlinear critical "
-         "speed on branch I), C and D (on branch II), in km/h. Coexisting: the largest number of steady states at one "
-         "speed at least `branches.fold_tol_kmh` below v_cr (nearer, the vertical segment at A only adds crossings of "
+         "are there (to lower speeds: subcritical in effect). Special points: the folds B (the lowest fold "
+         "on branch I where stable flange-contact cycles begin), C and D (on branch II), in km/h. Coexisting: the "
+         "largest number of steady states at one speed at least `branches.fold_tol_kmh` below v_cr (nearer, the "
+         "vertical segment at A only adds crossings of "
          "its rows' scatter about v_cr). Corners: located sign changes of dlam/ds where the branch does not turn "
          "(the fold row lies between its neighbours in speed, at a kink of the averaged flange terms); they get no "
          "label.", "",

@@ -113,7 +113,7 @@ def bifurcation_axes(ax, rows: list[dict], summary: dict, title: str = "", flang
     nl = (summary.get("v_nl_candidates") or [None])[0]
     pts = _label_points(summary)
     if nl is not None and (b is None or abs(b["v_kmh"] - nl["v_kmh"]) > 1e-9):
-        # the nonlinear critical speed lies on a fold of another branch than the one from A
+        # the nonlinear critical speed lies elsewhere than at B: on another branch, or at a torus bifurcation
         ax.plot([nl["v_kmh"]], [nl["y_max_m"] * 1e3], marker="s", ms=4, mfc="w", mec="k", ls="none", zorder=5)
         pts.append(("$v_{nl}$", nl["v_kmh"], nl["y_max_m"] * 1e3))
     flange_m = flange_m if flange_m is not None else summary.get("flange_clearance_m")
