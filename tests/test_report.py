@@ -158,3 +158,18 @@ def test_a_number_only_one_identified_vehicle_has_is_not_a_range():
                                              "away): the two fitted speeds do not fix this number.")
     row.paper = 26.0
     assert comparison._removed(row, 1.0).startswith(" The identified vehicles span the paper's value (25.3 to 30.0)")
+
+
+def test_a_v_nl_at_a_torus_bifurcation_is_marked_in_both_tables():
+    from railhunt import article
+
+    per = {("II", "heuristic"): {"linear": {"v_cr_kmh": 349.91},
+                                 "bifurcation_order1": {"v_nl_kmh": 331.2, "v_nl_kind": "fold"},
+                                 "bifurcation_order2": {"v_nl_kmh": 333.38, "v_nl_kind": "hopf"},
+                                 "bifurcation_order3": {"v_nl_kmh": None, "v_nl_kind": None}}}
+    nl = report.nonlinear_speeds({"per_case": per})
+    assert [nl[0][f"order{k}_torus"] for k in (1, 2, 3)] == [False, True, False]
+    (row,) = [ln for ln in report.render_nonlinear(nl) if ln.startswith("| II | heuristic")]
+    assert row.startswith("| II | heuristic | 349.91 | 331.20 | 333.38T | - |")
+    (tex,) = [ln for ln in article.nonlinear_tex(nl).splitlines() if ln.startswith("II & heuristic")]
+    assert tex.startswith("II & heuristic & 349.91 & 331.20 & 333.38$^T$ & -- &")

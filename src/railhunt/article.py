@@ -42,6 +42,11 @@ def _num(v, fmt="{:.2f}", missing="--"):
     return fmt.format(v) if ok else missing
 
 
+def _vnl(r: dict, k: int) -> str:
+    """An approximation's v_nl cell, marked $^T$ where its stable cycles begin at a torus bifurcation."""
+    return _num(r[f"order{k}_kmh"]) + ("$^T$" if r[f"order{k}_torus"] else "")
+
+
 def nonlinear_tex(nl: list[dict]) -> str:
     """Linear and nonlinear critical speeds by every method (``\\label{tab:speeds}``); rows of
     :func:`railhunt.report.nonlinear_speeds`."""
@@ -50,13 +55,13 @@ def nonlinear_tex(nl: list[dict]) -> str:
          "where the lowest stable segment of flange-contact steady states of the first, second and third "
          "approximations begins (a fold, or a torus bifurcation of the cycles); the collapse speed of a speed "
          "ramp; the lowest speed at which the cycle survives at constant speed (bisection); the fold of the "
-         "exact periodic orbits of the full model. --: not "
-         "computed in this run, or no such point.}\\label{tab:speeds}",
+         "exact periodic orbits of the full model. $^T$: the stable cycles begin at a torus bifurcation, not "
+         "a fold. --: not computed in this run, or no such point.}\\label{tab:speeds}",
          "\\begin{tabular}{llrrrrrrr}\\toprule",
          "case & creep & $v_{cr}$ & order 1 & order 2 & order 3 & ramp & bisection & exact\\\\\\midrule"]
     for r in nl:
-        L.append(f"{r['case']} & {r['creep']} & {_num(r['v_cr_kmh'])} & {_num(r['order1_kmh'])} & "
-                 f"{_num(r['order2_kmh'])} & {_num(r['order3_kmh'])} & {_num(r['ramp_kmh'])} & "
+        L.append(f"{r['case']} & {r['creep']} & {_num(r['v_cr_kmh'])} & {_vnl(r, 1)} & "
+                 f"{_vnl(r, 2)} & {_vnl(r, 3)} & {_num(r['ramp_kmh'])} & "
                  f"{_num(r['bisect_kmh'])} & {_num(r['orbits_kmh'])}\\\\")
     L += ["\\bottomrule\\end{tabular}", "\\end{table}"]
     return "\n".join(L) + "\n"

@@ -166,6 +166,8 @@ def nonlinear_speeds(results: dict) -> list[dict]:
         r = {"case": case, "creep": creep, "v_cr_kmh": _g(e, "linear", "v_cr_kmh")}
         for k in (1, 2, 3):
             r[f"order{k}_kmh"] = _g(e, f"bifurcation_order{k}", "v_nl_kmh")
+            # its stable cycles begin at a torus bifurcation (a Hopf point of the modulation equations), not a fold
+            r[f"order{k}_torus"] = _g(e, f"bifurcation_order{k}", "v_nl_kind") == "hopf"
         r["ramp_kmh"] = _g(e, "ramp", "v_nl_kmh")
         r["ramp_rate_kmh_per_s"] = _g(e, "ramp", "rate_kmh_per_s")
         r["ramp_halving_diff_kmh"] = _g(e, "ramp", "rate_halving_diff_kmh")
@@ -202,6 +204,15 @@ def _num(v, fmt="{:.2f}"):
     return "-" if not is_finite_number(v) else fmt.format(v)
 
 
+#: the mark of an approximation's v_nl where its stable cycles begin at a torus bifurcation, not a fold
+TORUS_MARK = "T"
+
+
+def vnl_cell(r: dict, k: int) -> str:
+    """v_nl of order ``k`` in a row of :func:`nonlinear_speeds`, marked where it is a torus bifurcation."""
+    return _num(r[f"order{k}_kmh"]) + (TORUS_MARK if r[f"order{k}_torus"] else "")
+
+
 def render_nonlinear(rows: list[dict]) -> list[str]:
     L = ["## Nonlinear critical speed by every method", "",
          "The lowest speed at which a stable hunting cycle exists (km/h). Orders 1-3: where the lowest stable "
@@ -211,7 +222,8 @@ def render_nonlinear(rows: list[dict]) -> list[str]:
          "brackets how much higher it collapses at half the rate (positive: the ramp lags the fold, less so when "
          "slower); bisection: the lowest speed at which the cycle survives at constant speed (the ramp's zero-rate "
          "limit); orbits: the fold of the exact periodic orbits of the full 62-state model. Last column: the second "
-         "approximation minus the exact fold. `-`: that method was not run (order 3 left out by config/quick.yaml) "
+         "approximation minus the exact fold. `{TORUS_MARK}`: the stable cycles of that approximation begin at a "
+         "torus bifurcation, not a fold. `-`: that method was not run (order 3 left out by config/quick.yaml) "
          "or found no such point in its speed window (the stage's JSON says which).", "",
          "| case | creep | v_cr | order 1 | order 2 | order 3 | ramp (half rate: change) | bisection | orbits | "
          "order 2 - orbits |",
@@ -220,8 +232,8 @@ def render_nonlinear(rows: list[dict]) -> list[str]:
         d = (r["order2_kmh"] - r["orbits_kmh"]
              if is_finite_number(r["order2_kmh"]) and is_finite_number(r["orbits_kmh"]) else None)
         half = -r["ramp_halving_diff_kmh"] if is_finite_number(r["ramp_halving_diff_kmh"]) else None
-        L.append(f"| {r['case']} | {r['creep']} | {_num(r['v_cr_kmh'])} | {_num(r['order1_kmh'])} | "
-                 f"{_num(r['order2_kmh'])} | {_num(r['order3_kmh'])} | {_num(r['ramp_kmh'])} "
+        L.append(f"| {r['case']} | {r['creep']} | {_num(r['v_cr_kmh'])} | {vnl_cell(r, 1)} | "
+                 f"{vnl_cell(r, 2)} | {vnl_cell(r, 3)} | {_num(r['ramp_kmh'])} "
                  f"({_num(half, '{:+.2f}')}) | {_num(r['bisect_kmh'])} | {_num(r['orbits_kmh'], '{:.3f}')} | "
                  f"{_num(d, '{:+.2f}')} |")
     return L
