@@ -526,8 +526,8 @@ def turns_there(lam: np.ndarray, ok: np.ndarray, i: int, turn: str, tol: float) 
 
 
 def begins_stable_segment(kind: str, info: dict, lam: np.ndarray, ok: np.ndarray, i: int) -> bool:
-    """Does the special point in row i of a branch (speeds ``lam``, solution rows ``ok``) begin a stable stretch of
-    the branch toward higher speeds, i.e. is it the lower end in speed of a stable segment?
+    """Does the special point in row i of a branch (speeds ``lam``, solution rows ``ok``) begin a stable segment of
+    the branch toward higher speeds, i.e. is it that segment's lower end in speed?
 
     A fold: where the speed turns back up (``turn`` "min") with a stable side; a fold where it turns down ("max")
     with a stable side is that segment's upper end. A Hopf point of the modulation equations (a torus bifurcation
@@ -680,9 +680,10 @@ def analyse(traced: Traced, rows: list[dict], v_cr: float, v_shadow: list, flang
     out["v_nl_kmh"] = cands[0]["v_kmh"] if cands else None
     out["v_nl_branch"] = cands[0]["branch"] if cands else None
     out["v_nl_kind"] = cands[0]["kind"] if cands else None
+    # a fold with a stable side that does not begin its segment ends it (the speed turns down there)
     out["stable_segment_upper_ends"] = [
         dict(v_kmh=d["v_kmh"], branch=d["branch"], y_max_m=d["y_max_m"]) for d in folds
-        if d.get("turn") == "max" and (d.get("stable_before") or d.get("stable_after"))
+        if (d.get("stable_before") or d.get("stable_after")) and not d["begins_stable_segment"]
         and d["branch"] in stable_contact]
     # --- A (Hopf point of branch I), B (its lowest fold that begins a stable segment), C and D (folds of branch II)
     hopf_A = next((h for h in out["hopf_points"] if h["kind"] == "critical" and h["branch"] is not None), None)
@@ -790,7 +791,7 @@ def outcome(an: dict, traced: Traced, v_range, flange: float, watch=None) -> tup
                              f"{_count(traced.n_branches, 'branch', 'branches')}, {_count(folds, 'fold', 'folds')} "
                              f"in all{tops}")
     where = "fold" if an["v_nl_kind"] == "fold" else "Hopf point of the modulation equations (torus bifurcation)"
-    return "found", (f"lowest lower end of a stable segment of flange-contact cycles: a {where} on branch "
+    return "found", (f"the lowest stable segment of flange-contact cycles begins at a {where} on branch "
                      f"{an['v_nl_branch']}")
 
 
