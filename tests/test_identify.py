@@ -356,6 +356,15 @@ def test_every_published_number_gets_a_row_with_a_cause():
     assert "C_sx" in rs["v_cr/II/linear"].cause and "552.20" in rs["v_cr/II/linear"].cause
     v = rs["v_nl/I/linear"].cause
     assert "312.16" in v and "-13.3 km/h from the expansion" in v and "-54.8 km/h" in v
+    assert v.startswith("Like for like: the fold of our second approximation")
+    # a v_nl at a torus bifurcation is not called a fold; a missing one says what was looked for
+    base["per_case"]["I/linear"]["v_nl_order2_kind"] = "hopf"
+    base["per_case"]["I/heuristic"].update(v_nl_order2_kmh=None, v_nl_orbits_kmh=None)
+    rs = {r.key: r for r in comparison.rows(base, ids, ev, targets=["v_cr/I/linear", "v_cr/II/linear"])}
+    assert rs["v_nl/I/linear"].cause.startswith("Our second approximation's stable flange-contact cycles begin at a "
+                                                "torus bifurcation")
+    assert "no stable segment of flange-contact cycles beginning in the branch window" in \
+        rs["v_nl/I/heuristic"].cause
     md = "\n".join(comparison.markdown(list(rs.values()), with_identified=True))
     assert "| linear critical (hunting) speed, Case I, linear creep (km/h) |" in md
     assert "identified vehicles: median [range]" in md

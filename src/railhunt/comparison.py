@@ -171,7 +171,10 @@ def _top_vnl(ev: Evidence, case: str, creep: str, n: int = 2) -> str:
 def _cause_v_nl(r: Row, base: Mapping, ev: Evidence, case: str, creep: str) -> str:
     e = base["per_case"].get(f"{case}/{creep}", {})
     exact, o2 = e.get("v_nl_orbits_kmh"), e.get("v_nl_order2_kmh")
-    s = "Like for like: the fold of our second approximation (the paper's definition)"
+    s = ("Like for like: the fold of our second approximation (the paper's definition)"
+         if e.get("v_nl_order2_kind") != "hopf" else
+         "Our second approximation's stable flange-contact cycles begin at a torus bifurcation (a Hopf point of the "
+         "modulation equations), not at a fold as in the paper's definition")
     if _num(exact):
         s += f"; the exact fold of the full model is {exact:.2f} km/h"
         if _num(o2):
@@ -180,7 +183,8 @@ def _cause_v_nl(r: Row, base: Mapping, ev: Evidence, case: str, creep: str) -> s
                   + (f": order-2/order-1 size ratio {ratio:.0%} there" if _num(ratio) else "") + ")")
         s += f", so {exact - r.paper:+.1f} km/h of the difference is the vehicle, not the method"
     elif not _num(o2):
-        s += "; our second approximation has no stable fold in the branch window"
+        s += ("; our second approximation has no stable segment of flange-contact cycles beginning in the branch "
+              "window")
     s += _top_vnl(ev, case, creep) + "."
     return s + _removed(r, 2.0)
 

@@ -38,6 +38,7 @@ def case_summary(linear=None, bif1=None, bif2=None, orbits=None, ramp=None, vali
         "f_hopf_hz": _get(linear, "f_hopf_hz"),
         "v_nl_order1_kmh": _get(bif1, "v_nl_kmh"),
         "v_nl_order2_kmh": _get(bif2, "v_nl_kmh"),
+        "v_nl_order2_kind": _get(bif2, "v_nl_kind"),  # fold, or hopf: the stable cycles begin at a torus bifurcation
         "v_nl_orbits_kmh": _get(orbits, "v_nl_kmh"),
         "v_nl_bisect_kmh": _get(ramp, "v_nl_bisect_kmh"),
         "v_nl_ramp_kmh": _get(ramp, "v_nl_kmh"),
