@@ -169,6 +169,7 @@ def test_a_v_nl_at_a_torus_bifurcation_is_marked_in_both_tables():
                                  "bifurcation_order3": {"v_nl_kmh": None, "v_nl_kind": None}}}
     nl = report.nonlinear_speeds({"per_case": per})
     assert [nl[0][f"order{k}_torus"] for k in (1, 2, 3)] == [False, True, False]
+    assert "`T`: the stable cycles of that approximation begin at a torus bifurcation" in report.render_nonlinear(nl)[2]
     (row,) = [ln for ln in report.render_nonlinear(nl) if ln.startswith("| II | heuristic")]
     assert row.startswith("| II | heuristic | 349.91 | 331.20 | 333.38T | - |")
     (tex,) = [ln for ln in article.nonlinear_tex(nl).splitlines() if ln.startswith("II & heuristic")]

@@ -222,7 +222,7 @@ def render_nonlinear(rows: list[dict]) -> list[str]:
          "brackets how much higher it collapses at half the rate (positive: the ramp lags the fold, less so when "
          "slower); bisection: the lowest speed at which the cycle survives at constant speed (the ramp's zero-rate "
          "limit); orbits: the fold of the exact periodic orbits of the full 62-state model. Last column: the second "
-         "approximation minus the exact fold. `{TORUS_MARK}`: the stable cycles of that approximation begin at a "
+         f"approximation minus the exact fold. `{TORUS_MARK}`: the stable cycles of that approximation begin at a "
          "torus bifurcation, not a fold. `-`: that method was not run (order 3 left out by config/quick.yaml) "
          "or found no such point in its speed window (the stage's JSON says which).", "",
          "| case | creep | v_cr | order 1 | order 2 | order 3 | ramp (half rate: change) | bisection | orbits | "
