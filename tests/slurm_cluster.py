@@ -108,14 +108,7 @@ def stop_leftover(conf: Path = CONF, names=("slurmctld", "slurmd"), timeout_s: f
         return []
     pids = _pids_named(names)
     for pid in pids:
-        with contextlib.suppress(ProcessLookupError):
-            os.kill(pid, 15)
-    t0 = time.monotonic()
-    while _alive(pids) and time.monotonic() - t0 < timeout_s:
-        time.sleep(0.2)
-    for pid in _alive(pids):
-        with contextlib.suppress(ProcessLookupError):
-            os.kill(pid, 9)
+        _stop(pid, timeout_s, signal=15)
     return pids
 
 
@@ -192,18 +185,20 @@ def _wait_gone(pidfile: Path, timeout_s: float = 20.0, signal: int | None = None
         pid = int(pidfile.read_text().strip())
     except ValueError:
         return
+    _stop(pid, timeout_s, signal)
+
+
+def _stop(pid: int, timeout_s: float, signal: int | None = None) -> None:
+    """Wait for process ``pid`` to end, after sending it ``signal`` if given; SIGKILL after ``timeout_s``."""
     if signal is not None:
         with contextlib.suppress(ProcessLookupError):
             os.kill(pid, signal)
     t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout_s:
-        try:
-            os.kill(pid, 0)
-        except ProcessLookupError:
-            return
+    while _alive([pid]) and time.monotonic() - t0 < timeout_s:
         time.sleep(0.2)
-    with contextlib.suppress(ProcessLookupError):
-        os.kill(pid, 9)
+    if _alive([pid]):
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(pid, 9)
 
 
 #: what a cluster without accounting needs (profiles/slurm/profile.yaml): job status from squeue (sacct sees
