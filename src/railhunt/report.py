@@ -76,8 +76,9 @@ def render_markdown(results: dict, rows: list[comparison.Row], figures: list[tup
          "provenance below). The one calibrated value is `k_creep` (Case I, linear creep, at 377 km/h).", "",
          "## Published numbers beside ours", "",
          "Paper: the number as printed. railhunt (baseline): ours, like for like (the nonlinear critical speed is "
-         "the fold of the second approximation, as in the paper; the exact one is in the cause and in the next "
-         "sections). Difference: ours minus the paper's. "
+         "where the second approximation's stable flange-contact cycles begin: a fold, as in the paper, or a torus "
+         "bifurcation, which the cause names; the exact one is in the cause and in the next sections). "
+         "Difference: ours minus the paper's. "
          + ("Identified vehicles: the same number computed by the whole pipeline for each vehicle the identification "
             "found (fitted to the two linear-creep critical speeds only; every other number is a prediction), as "
             "median [smallest, largest] (n = how many runs have a value). " if with_identified else "")
