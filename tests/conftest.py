@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import collections
+import contextlib
+import os
 import signal
 import warnings
 
@@ -53,14 +55,34 @@ def _quiet_numpy():
             yield
 
 
-def sigterm_as_interrupt(signum, frame):
-    """SIGTERM (a killed job or session) taken as Ctrl-C, after which pytest still tears the session's fixtures
-    down: the background runs and the test cluster, whose daemons would otherwise outlive the session."""
-    raise KeyboardInterrupt(f"signal {signum}")
+#: the stop of each background run still going (its process group, and the test cluster's daemons, outlive a
+#: killed session otherwise); :func:`stop_on_sigterm` calls them
+ON_SIGTERM: list = []
+
+
+def stop_on_sigterm(signum, frame):
+    """SIGTERM (a killed job or session): stop the background runs, then end the process at once, as the default
+    action would. Not as Ctrl-C: a KeyboardInterrupt raised inside a numerical callback can come out as another
+    exception, fail that one test and let the session go on."""
+    signal.signal(signum, signal.SIG_DFL)
+    for stop in reversed(ON_SIGTERM):
+        with contextlib.suppress(Exception):
+            stop()
+    os._exit(128 + signum)
 
 
 def pytest_configure(config):
-    signal.signal(signal.SIGTERM, sigterm_as_interrupt)
+    signal.signal(signal.SIGTERM, stop_on_sigterm)
+
+
+def _background(run):
+    """``run`` (a background run with ``stop()``) for the session: stopped at its end, or on SIGTERM."""
+    ON_SIGTERM.append(run.stop)
+    try:
+        yield run
+    finally:
+        ON_SIGTERM.remove(run.stop)
+        run.stop()
 
 
 SMOKE_FIXTURES = ("smoke_dir", "smoke_linear_dir")
@@ -91,9 +113,7 @@ def _smoke_run(request, tmp_path_factory):
         return
     from .workflow_utils import Background
 
-    run = Background(tmp_path_factory.mktemp("smoke"))
-    yield run
-    run.stop()
+    yield from _background(Background(tmp_path_factory.mktemp("smoke")))
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -106,9 +126,7 @@ def _study_run(request, tmp_path_factory):
     from .slurm_cluster import StudyRun
 
     scratch = tmp_path_factory.mktemp("study")
-    run = StudyRun(scratch / "workdir", scratch / "slurm")
-    yield run
-    run.stop()
+    yield from _background(StudyRun(scratch / "workdir", scratch / "slurm"))
 
 
 @pytest.fixture(scope="session")

@@ -70,27 +70,28 @@ def test_kill_9_mid_stage_then_rerun_completes_identically(tmp_path, smoke_dir):
         assert got[k] == ref[k], f"{k} differs between two runs"
 
 
-#: a session that holds a session fixture while its one test waits; its conftest takes the hook under test
+#: a session whose one test waits while a background run is registered for SIGTERM; its conftest takes the hook
+#: under test
 CONFTEST = "from tests.conftest import pytest_configure  # noqa: F401\n"
 SESSION = """
 import pathlib, time
-import pytest
+from tests.conftest import ON_SIGTERM
 
-@pytest.fixture(scope="session")
-def held():
-    yield
-    pathlib.Path("torn-down").write_text("yes")
+class Run:
+    def stop(self):
+        pathlib.Path("stopped").write_text("yes")
 
-def test_waits(held):
+def test_waits():
+    ON_SIGTERM.append(Run().stop)
     pathlib.Path("started").write_text("yes")
     time.sleep(60)
 """
 
 
 @pytest.mark.slow
-def test_a_terminated_session_still_tears_its_fixtures_down(tmp_path):
-    # the session fixtures stop the background runs and the test cluster; without the handler SIGTERM ends the
-    # interpreter at once and leaves the cluster's daemons running
+def test_a_terminated_session_stops_its_background_runs_and_ends(tmp_path):
+    # the background runs are the smoke run, the study and the test cluster, whose daemons would outlive a
+    # session that SIGTERM ends by default
     (tmp_path / "conftest.py").write_text(CONFTEST)
     (tmp_path / "test_held.py").write_text(SESSION)
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
@@ -102,5 +103,5 @@ def test_a_terminated_session_still_tears_its_fixtures_down(tmp_path):
         time.sleep(0.05)
     proc.send_signal(signal.SIGTERM)
     out = proc.communicate(timeout=30)[0]
-    assert proc.returncode == 2, out  # pytest's "interrupted"
-    assert (tmp_path / "torn-down").read_text() == "yes", out
+    assert proc.returncode == 128 + signal.SIGTERM, out  # ended at once, as by the default action
+    assert (tmp_path / "stopped").read_text() == "yes", out
